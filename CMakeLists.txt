@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled on purpose: Debian's VTK 9.1 config pulls in MPI::MPI_C (see DESIGN.md).
+project(undex VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(UNDEX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(UNDEX_WITH_RENDER "Build the VTK/OSMesa render library and frames" ON)
+option(UNDEX_BUILD_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+if(UNDEX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+add_subdirectory(src)
+if(UNDEX_WITH_RENDER)
+  add_subdirectory(render)
+endif()
+add_subdirectory(src/app)
+
+if(UNDEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

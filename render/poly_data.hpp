@@ -1,0 +1,47 @@
+// ParticleView -> vtkPolyData (the one data structure all writers and renderers share).
+#pragma once
+#include <string>
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+#include "sph/particle_view.hpp"
+
+class vtkPolyData;
+
+namespace undex::render {
+
+// Names of the field-data arrays carried by every particle vtkPolyData (and .vtp file).
+namespace field_data {
+inline constexpr const char* kTime = "TimeValue";  // [s]; the name ParaView reads as time
+inline constexpr const char* kStep = "step";
+inline constexpr const char* kParticleSpacing = "particle_spacing_m";  // initial dx [m]
+inline constexpr const char* kMaterialNames = "material_names";        // index = material_id
+inline constexpr const char* kBodyNames = "body_names";                // index = body_id
+inline constexpr const char* kCaseName = "case_name";
+inline constexpr const char* kMirrored = "mirrored";  // 1 if the mirror image is included
+}  // namespace field_data
+
+// Points (double precision, z = 0 in 2D) with one vertex cell each; every view field becomes a
+// vtkDoubleArray point array of the same name and component count (6-component symmetric
+// tensors in the view's order xx yy zz xy yz xz), every int field a vtkIntArray. Field data:
+// see field_data above. The data is copied: the result outlives the view.
+// With `mirror_full_model` the mirror image about x = 0 is appended (see mirrorAboutYAxis), so a
+// half model on x <= 0 is shown whole.
+vtkSmartPointer<vtkPolyData> toPolyData(const ParticleView& view, bool mirror_full_model = false);
+
+// A copy of `half` followed by its mirror image about the plane x = 0: points x -> -x; in every
+// 3-component point array (vectors) the x component is negated; in every 6-component array
+// (symmetric tensors xx yy zz xy yz xz) xy and xz are negated; scalars and int arrays are copied.
+// The count doubles exactly (particles on x = 0, if any, appear twice). Sets field data
+// "mirrored" = 1.
+vtkSmartPointer<vtkPolyData> mirrorAboutYAxis(vtkPolyData* half);
+
+// Field-data accessors; fall back to `fallback` / empty when the array is absent.
+double timeOf(vtkPolyData* particles, double fallback = 0.0);
+long stepOf(vtkPolyData* particles, long fallback = 0);
+double particleSpacingOf(vtkPolyData* particles, double fallback = 0.0);
+std::vector<std::string> stringsOf(vtkPolyData* particles, const char* array_name);
+bool isMirrored(vtkPolyData* particles);
+
+}  // namespace undex::render

@@ -1,0 +1,112 @@
+#include "render/vtp_series_writer.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkErrorCode.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include "render/atomic_file.hpp"
+#include "render/poly_data.hpp"
+
+namespace undex::render {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Collects VTK error messages instead of letting them go to the terminal; the exception we throw
+// carries them.
+void collectError(vtkObject*, unsigned long, void* client, void* call_data) {
+  auto* text = static_cast<std::string*>(client);
+  if (call_data != nullptr) *text += static_cast<const char*>(call_data);
+}
+
+// Index NNNNN from ".../particles_NNNNN.vtp", or -1.
+long indexOf(const std::string& file) {
+  const std::string stem = fs::path(file).stem().string();
+  const std::size_t us = stem.rfind('_');
+  if (us == std::string::npos) return -1;
+  try {
+    return std::stol(stem.substr(us + 1));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+}  // namespace
+
+void writeVtp(vtkPolyData* particles, const fs::path& path) {
+  writeFileAtomically(path, [&](const fs::path& temp) {
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    std::string errors;
+    vtkNew<vtkCallbackCommand> on_error;
+    on_error->SetCallback(&collectError);
+    on_error->SetClientData(&errors);
+    writer->AddObserver(vtkCommand::ErrorEvent, on_error);
+    writer->SetInputData(particles);
+    writer->SetFileName(temp.c_str());
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();  // raw binary
+    writer->SetCompressorTypeToZLib();
+    writer->SetHeaderTypeToUInt64();  // > 4 GiB arrays stay addressable
+    writer->SetIdTypeToInt64();
+    const int ok = writer->Write();
+    if (ok != 1 || writer->GetErrorCode() != vtkErrorCode::NoError) {
+      throw std::runtime_error(
+          fmt::format("vtkXMLPolyDataWriter failed ({}){}",
+                      vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()),
+                      errors.empty() ? "" : ": " + errors));
+    }
+  });
+}
+
+VtpSeriesWriter::VtpSeriesWriter(fs::path output_case_dir)
+    : VtpSeriesWriter(std::move(output_case_dir), Options{}) {}
+
+VtpSeriesWriter::VtpSeriesWriter(fs::path output_case_dir, Options options)
+    : dir_(std::move(output_case_dir)), options_(options) {
+  ensureDirectory(dir_ / "vtp");
+  if (options_.resume && fs::exists(pvdPath())) {
+    entries_ = readPvd(pvdPath());
+    for (const PvdEntry& e : entries_) next_index_ = std::max(next_index_, indexOf(e.file) + 1);
+    next_index_ = std::max<long>(next_index_, static_cast<long>(entries_.size()));
+  }
+}
+
+fs::path VtpSeriesWriter::write(const ParticleView& view) {
+  return write(toPolyData(view, options_.mirror_full_model));
+}
+
+fs::path VtpSeriesWriter::write(vtkPolyData* particles) {
+  const std::string relative = fmt::format("vtp/particles_{:05d}.vtp", next_index_);
+  const fs::path path = dir_ / relative;
+  writeVtp(particles, path);
+  std::vector<PvdEntry> updated = entries_;
+  updated.push_back({timeOf(particles), relative});
+  writePvd(pvdPath(), updated);  // only now does the series list the new file
+  entries_ = std::move(updated);
+  ++next_index_;
+  return path;
+}
+
+void VtpSeriesWriter::dropEntriesAfter(double time_s) {
+  std::vector<PvdEntry> kept;
+  long next = 0;
+  for (const PvdEntry& e : entries_) {
+    if (e.time_s <= time_s) {
+      kept.push_back(e);
+      next = std::max(next, indexOf(e.file) + 1);
+    }
+  }
+  writePvd(pvdPath(), kept);
+  entries_ = std::move(kept);
+  next_index_ = std::max<long>(next, static_cast<long>(entries_.size()));
+}
+
+}  // namespace undex::render

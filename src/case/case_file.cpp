@@ -1,0 +1,973 @@
+#include "case/case_file.hpp"
+
+#include <toml++/toml.h>
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "case/presets.hpp"
+#include "case/units.hpp"
+#include "core/error.hpp"
+#include "geometry/lattice.hpp"
+
+namespace undex {
+
+using units::Dimension;
+
+namespace {
+
+constexpr double kMaxFrames = 100000.0;
+
+int lineOf(const toml::node& n) {
+  return static_cast<int>(n.source().begin.line);
+}
+
+std::string typeName(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time of day";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "nothing";
+  }
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+std::string quotedList(const std::vector<std::string>& v) {
+  std::vector<std::string> q;
+  for (const auto& x : v) q.push_back("'" + x + "'");
+  return join(q);
+}
+
+std::string didYouMean(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::string m = closestMatch(word, candidates);
+  return m.empty() ? "" : "; did you mean '" + m + "'?";
+}
+
+std::string fmtNum(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string fmtPoint(const Vec2& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", p.x(), p.y());
+  return buf;
+}
+
+// One TOML table with its dotted path, the keys it may hold, and typed getters that throw
+// InputError with file, line and key.
+class Reader {
+ public:
+  Reader(const std::string& file, const toml::table& t, std::string path,
+         std::vector<std::string> allowed)
+      : file_(file), t_(t), path_(std::move(path)), allowed_(std::move(allowed)) {
+    for (auto&& [k, v] : t_) {
+      const std::string key(k.str());
+      if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end())
+        throw InputError(file_, ::undex::lineOf(v), keyPath(key),
+                         (path_.empty() ? "unknown top-level table or key" : "unknown key") +
+                             didYouMean(key, allowed_) + " (allowed here: " + join(allowed_) + ")");
+    }
+  }
+
+  const std::string& file() const { return file_; }
+  int line() const { return static_cast<int>(t_.source().begin.line); }
+  std::string keyPath(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+  const toml::node* node(std::string_view key) const { return t_.get(key); }
+  bool has(std::string_view key) const { return t_.get(key) != nullptr; }
+  int lineOf(std::string_view key) const {
+    const toml::node* n = node(key);
+    return n ? ::undex::lineOf(*n) : line();
+  }
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const {
+    throw InputError(file_, lineOf(key), keyPath(key), what);
+  }
+  [[noreturn]] void missing(std::string_view key, const std::string& what) const {
+    throw InputError(file_, line(), keyPath(key),
+                     "missing required key (" + what + ")" +
+                         (path_.empty()                          ? std::string()
+                          : path_.find('[') != std::string::npos ? " in " + path_
+                                                                 : " in [" + path_ + "]"));
+  }
+
+  // Numbers: a TOML number (SI) or a string "<number> <unit>".
+  std::optional<double> optQuantity(std::string_view key, Dimension dim) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    return quantityOf(*n, dim, keyPath(key));
+  }
+  double quantity(std::string_view key, Dimension dim) const {
+    auto v = optQuantity(key, dim);
+    if (!v) missing(key, units::dimensionName(dim));
+    return *v;
+  }
+  double quantity(std::string_view key, Dimension dim, double def) const {
+    return optQuantity(key, dim).value_or(def);
+  }
+  double quantityOf(const toml::node& n, Dimension dim, const std::string& key) const {
+    if (auto i = n.as_integer()) return static_cast<double>(i->get());
+    if (auto f = n.as_floating_point()) {
+      const double v = f->get();
+      if (!std::isfinite(v))
+        throw InputError(file_, ::undex::lineOf(n), key, "expected a finite number");
+      return v;
+    }
+    if (auto s = n.as_string())
+      return units::parseQuantity(s->get(), dim, file_, ::undex::lineOf(n), key);
+    throw InputError(
+        file_, ::undex::lineOf(n), key,
+        "expected " + units::dimensionName(dim) +
+            (dim == Dimension::Dimensionless
+                 ? std::string(" (a number)")
+                 : " (a number in SI units or a string such as \"5 " +
+                       units::exampleUnits(dim).substr(0, units::exampleUnits(dim).find(',')) +
+                       "\")") +
+            ", got " + typeName(n));
+  }
+  // Checked ranges. `what` reads as "must be <what>".
+  void require(std::string_view key, bool ok, const std::string& what, double v) const {
+    if (ok) return;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    fail(key, "must be " + what + " (got " + buf + " in SI units)");
+  }
+  std::optional<double> optPositive(std::string_view key, Dimension dim) const {
+    auto v = optQuantity(key, dim);
+    if (v) require(key, *v > 0.0, "positive", *v);
+    return v;
+  }
+  double positive(std::string_view key, Dimension dim) const {
+    const double v = quantity(key, dim);
+    require(key, v > 0.0, "positive", v);
+    return v;
+  }
+
+  std::optional<std::string> optString(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    if (auto s = n->as_string()) return s->get();
+    fail(key, "expected a string, got " + typeName(*n));
+  }
+  std::string string(std::string_view key, const std::string& what) const {
+    auto v = optString(key);
+    if (!v) missing(key, what);
+    return *v;
+  }
+  // One of `allowed`; `def` when absent (required when def is empty).
+  std::string choice(std::string_view key, const std::vector<std::string>& allowed,
+                     const std::string& def = "") const {
+    auto v = optString(key);
+    if (!v) {
+      if (def.empty()) missing(key, "one of " + quotedList(allowed));
+      return def;
+    }
+    if (std::find(allowed.begin(), allowed.end(), *v) == allowed.end())
+      fail(key, "unknown value '" + *v + "'" + didYouMean(*v, allowed) + " (expected one of " +
+                    quotedList(allowed) + ")");
+    return *v;
+  }
+  std::optional<bool> optBool(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    if (auto b = n->as_boolean()) return b->get();
+    fail(key, "expected true or false, got " + typeName(*n));
+  }
+  bool boolean(std::string_view key, bool def) const { return optBool(key).value_or(def); }
+  long long integer(std::string_view key, long long def, long long lo, long long hi) const {
+    const toml::node* n = node(key);
+    if (!n) return def;
+    auto i = n->as_integer();
+    if (!i) fail(key, "expected an integer, got " + typeName(*n));
+    const long long v = i->get();
+    if (v < lo || v > hi)
+      fail(key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + " (got " +
+                    std::to_string(v) + ")");
+    return v;
+  }
+  const toml::array* optArray(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) return nullptr;
+    if (auto a = n->as_array()) return a;
+    fail(key, "expected an array, got " + typeName(*n));
+  }
+  const toml::table* optTable(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) return nullptr;
+    if (auto t = n->as_table()) return t;
+    fail(key, "expected a table, got " + typeName(*n));
+  }
+  // [x, y], each a number or a string with a unit.
+  Vec2 vec2Of(const toml::node& n, Dimension dim, const std::string& key) const {
+    auto a = n.as_array();
+    if (!a || a->size() != 2)
+      throw InputError(file_, ::undex::lineOf(n), key,
+                       "expected a pair [x, y], each " + units::dimensionName(dim) + ", got " +
+                           (a ? "an array of " + std::to_string(a->size()) : typeName(n)));
+    return Vec2(quantityOf(*a->get(0), dim, key + "[0]"), quantityOf(*a->get(1), dim, key + "[1]"));
+  }
+  std::optional<Vec2> optVec2(std::string_view key, Dimension dim) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    return vec2Of(*n, dim, keyPath(key));
+  }
+  Vec2 vec2(std::string_view key, Dimension dim) const {
+    auto v = optVec2(key, dim);
+    if (!v) missing(key, "a pair [x, y], each " + units::dimensionName(dim));
+    return *v;
+  }
+  // Exactly one of two synonyms (or neither).
+  std::string_view oneOf(std::string_view a, std::string_view b) const {
+    if (has(a) && has(b))
+      throw InputError(file_, std::max(lineOf(a), lineOf(b)), keyPath(b),
+                       "give only one of '" + std::string(a) + "' and '" + std::string(b) + "'");
+    return has(b) ? b : a;
+  }
+
+ private:
+  const std::string& file_;
+  const toml::table& t_;
+  std::string path_;
+  std::vector<std::string> allowed_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// [case]
+
+struct CaseInfo {
+  double end_time_s = 0.0;
+  int end_time_line = 0;
+  std::optional<double> charge_radius_m;
+};
+
+CaseInfo parseCaseTable(const Reader& top, Scene& scene) {
+  const toml::table* t = top.optTable("case");
+  if (!t)
+    throw InputError(top.file(), 0, "case",
+                     "missing required table [case] (with at least end_time = \"1.6 ms\")");
+  Reader r(top.file(), *t, "case", {"name", "description", "end_time", "charge_radius"});
+  CaseInfo info;
+  if (auto n = r.optString("name")) {
+    if (n->empty()) r.fail("name", "must not be empty");
+    scene.name = *n;
+  }
+  (void)r.optString("description");
+  info.end_time_s = r.positive("end_time", Dimension::Time);
+  info.end_time_line = r.lineOf("end_time");
+  info.charge_radius_m = r.optPositive("charge_radius", Dimension::Length);
+  return info;
+}
+
+// ---------------------------------------------------------------------------------------------
+// [numerics]
+
+SymmetryPlane parseSymmetry(const Reader& r, const toml::node& n, const std::string& key) {
+  auto s = n.as_string();
+  if (!s)
+    throw InputError(r.file(), lineOf(n), key,
+                     "expected a string \"x=<value>\" or \"y=<value>\", got " + typeName(n));
+  const std::string& text = s->get();
+  std::size_t i = 0;
+  while (i < text.size() && text[i] == ' ') ++i;
+  SymmetryPlane pl;
+  const char c = i < text.size() ? text[i] : '\0';
+  std::size_t eq = text.find('=', i);
+  bool ok = (c == 'x' || c == 'y' || c == 'X' || c == 'Y') && eq != std::string::npos;
+  if (ok)
+    for (std::size_t k = i + 1; k < eq; ++k) ok = ok && text[k] == ' ';
+  if (!ok)
+    throw InputError(r.file(), lineOf(n), key,
+                     "cannot parse symmetry plane '" + text +
+                         "'; expected \"x=<value>\" or \"y=<value>\", e.g. \"x=0\"");
+  pl.axis = (c == 'x' || c == 'X') ? 0 : 1;
+  const std::string value = text.substr(eq + 1);
+  // A bare number is SI; a number with a unit is a length.
+  std::string trimmed = value;
+  trimmed.erase(0, trimmed.find_first_not_of(' '));
+  try {
+    pl.offset_m = units::parseQuantity(trimmed, Dimension::Length, r.file(), lineOf(n), key);
+  } catch (const InputError&) {
+    try {
+      pl.offset_m =
+          units::parseQuantity(trimmed, Dimension::Dimensionless, r.file(), lineOf(n), key);
+    } catch (const InputError&) {
+      throw InputError(r.file(), lineOf(n), key,
+                       "cannot parse symmetry plane '" + text +
+                           "': the offset must be a length, e.g. \"x=0\" or \"x=-0.5 m\"");
+    }
+  }
+  return pl;
+}
+
+void parseNumerics(const Reader& top, Scene& scene) {
+  const toml::table* t = top.optTable("numerics");
+  if (!t)
+    throw InputError(top.file(), 0, "numerics",
+                     "missing required table [numerics] (with at least dx = \"5 mm\")");
+  Reader r(top.file(), *t, "numerics",
+           {"dx", "h_over_dx", "kernel", "density", "density_weighted_stress", "cfl", "av_alpha",
+            "av_beta", "artificial_stress", "artificial_stress_n", "adaptive_h_max_ratio",
+            "symmetry", "sort_interval", "threads", "max_steps", "dt_floor"});
+  Numerics& nm = scene.numerics;
+  nm.dx_m = r.positive("dx", Dimension::Length);
+  nm.h_over_dx = r.quantity("h_over_dx", Dimension::Dimensionless, nm.h_over_dx);
+  r.require("h_over_dx", nm.h_over_dx >= 1.0 && nm.h_over_dx <= 3.0, "within [1, 3]", nm.h_over_dx);
+  nm.kernel = r.choice("kernel", {"cubic_spline", "wendland_c2"}, "cubic_spline") == "wendland_c2"
+                  ? KernelKind::WendlandC2
+                  : KernelKind::CubicSpline;
+  const std::string density = r.choice("density", {"paper", "paper_volume", "standard"}, "paper");
+  nm.density = density == "standard"       ? DensityForm::StandardSumMj
+               : density == "paper_volume" ? DensityForm::PaperVolume
+                                           : DensityForm::PaperOwnMass;
+  nm.density_weighted_stress = r.boolean("density_weighted_stress", nm.density_weighted_stress);
+  nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
+  r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);
+  nm.av_alpha = r.quantity("av_alpha", Dimension::Dimensionless, nm.av_alpha);
+  r.require("av_alpha", nm.av_alpha >= 0.0, "non-negative", nm.av_alpha);
+  nm.av_beta = r.quantity("av_beta", Dimension::Dimensionless, nm.av_beta);
+  r.require("av_beta", nm.av_beta >= 0.0, "non-negative", nm.av_beta);
+  nm.artificial_stress_eps =
+      r.quantity("artificial_stress", Dimension::Dimensionless, nm.artificial_stress_eps);
+  r.require("artificial_stress", nm.artificial_stress_eps >= 0.0 && nm.artificial_stress_eps <= 1.0,
+            "within [0, 1]", nm.artificial_stress_eps);
+  nm.artificial_stress_n =
+      r.quantity("artificial_stress_n", Dimension::Dimensionless, nm.artificial_stress_n);
+  r.require("artificial_stress_n", nm.artificial_stress_n > 0.0 && nm.artificial_stress_n <= 16.0,
+            "within (0, 16]", nm.artificial_stress_n);
+  nm.adaptive_h_max_ratio =
+      r.quantity("adaptive_h_max_ratio", Dimension::Dimensionless, nm.adaptive_h_max_ratio);
+  r.require("adaptive_h_max_ratio",
+            nm.adaptive_h_max_ratio >= 1.0 && nm.adaptive_h_max_ratio <= 10.0, "within [1, 10]",
+            nm.adaptive_h_max_ratio);
+  nm.sort_interval = static_cast<int>(r.integer("sort_interval", nm.sort_interval, 1, 1000000));
+  nm.threads = static_cast<int>(r.integer("threads", nm.threads, 0, 4096));
+  nm.max_steps =
+      static_cast<long>(r.integer("max_steps", nm.max_steps, 1, std::numeric_limits<long>::max()));
+  nm.dt_floor_s = r.quantity("dt_floor", Dimension::Time, nm.dt_floor_s);
+  r.require("dt_floor", nm.dt_floor_s > 0.0, "positive", nm.dt_floor_s);
+  nm.symmetry.clear();
+  if (const toml::array* a = r.optArray("symmetry")) {
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string key = r.keyPath("symmetry") + "[" + std::to_string(i) + "]";
+      SymmetryPlane pl = parseSymmetry(r, *a->get(i), key);
+      for (const SymmetryPlane& q : nm.symmetry)
+        if (q.axis == pl.axis)
+          throw InputError(r.file(), lineOf(*a->get(i)), key,
+                           std::string("a second symmetry plane normal to ") +
+                               (pl.axis == 0 ? "x" : "y") + "; give at most one per axis");
+      nm.symmetry.push_back(pl);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// [materials.<name>]
+
+const std::vector<std::string> kMaterialKeys = {"preset",
+                                                "rho0",
+                                                "c0",
+                                                "s",
+                                                "gamma0",
+                                                "gamma",
+                                                "p_inf",
+                                                "A",
+                                                "B",
+                                                "R1",
+                                                "R2",
+                                                "omega",
+                                                "E0",
+                                                "e0",
+                                                "D",
+                                                "p_cj",
+                                                "p_min",
+                                                "cavitation_pressure",
+                                                "shear_modulus",
+                                                "yield",
+                                                "jc_A",
+                                                "jc_B",
+                                                "jc_n",
+                                                "jc_C",
+                                                "jc_m",
+                                                "jc_strain_rate0",
+                                                "T_melt",
+                                                "T_room",
+                                                "c_v",
+                                                "thermal_softening",
+                                                "strength",
+                                                "failure",
+                                                "failure_strain",
+                                                "D1",
+                                                "D2",
+                                                "D3",
+                                                "D4",
+                                                "D5",
+                                                "artificial_stress",
+                                                "adaptive_h",
+                                                "explosive"};
+
+const char* eosName(const eos::Eos& e) {
+  switch (e.index()) {
+    case 0:
+      return "ideal-gas";
+    case 1:
+      return "stiffened-gas";
+    case 2:
+      return "Mie-Grüneisen";
+    default:
+      return "JWL";
+  }
+}
+
+Material parseMaterial(const std::string& file, const std::string& name, const toml::table& t) {
+  Reader r(file, t, "materials." + name, kMaterialKeys);
+  const std::string preset = r.string("preset", "a preset name: " + join(materialPresetNames()));
+  const auto& names = materialPresetNames();
+  if (std::find(names.begin(), names.end(), preset) == names.end())
+    r.fail("preset", "unknown material preset '" + preset + "'" + didYouMean(preset, names) +
+                         " (known: " + join(names) + ")");
+  Material m = materialPreset(preset);
+  m.name = name;
+
+  auto* mg = std::get_if<eos::MieGruneisen>(&m.eos);
+  auto* jwl = std::get_if<eos::Jwl>(&m.eos);
+  auto* ig = std::get_if<eos::IdealGas>(&m.eos);
+  auto* sg = std::get_if<eos::StiffenedGas>(&m.eos);
+  // EOS-specific keys: an error when they do not apply to the preset's EOS.
+  auto eosKey = [&](std::string_view key, bool applies, Dimension dim) -> std::optional<double> {
+    if (!r.has(key)) return std::nullopt;
+    if (!applies)
+      r.fail(key, std::string("does not apply to the ") + eosName(m.eos) + " EOS of preset '" +
+                      preset + "'");
+    return r.optQuantity(key, dim);
+  };
+  auto positive = [&](std::string_view key, double v) { r.require(key, v > 0.0, "positive", v); };
+  auto nonNegative = [&](std::string_view key, double v) {
+    r.require(key, v >= 0.0, "non-negative", v);
+  };
+
+  if (auto v = r.optPositive("rho0", Dimension::Density)) {
+    m.density0_kg_m3 = *v;
+    if (mg) mg->rho0 = *v;
+    if (jwl) jwl->rho0 = *v;
+  }
+  if (auto v = eosKey("c0", mg, Dimension::Velocity)) positive("c0", mg->c0 = *v);
+  if (auto v = eosKey("s", mg, Dimension::Dimensionless)) nonNegative("s", mg->s = *v);
+  if (auto v = eosKey("gamma0", mg, Dimension::Dimensionless))
+    nonNegative("gamma0", mg->gamma0 = *v);
+  if (auto v = eosKey("gamma", ig || sg, Dimension::Dimensionless)) {
+    r.require("gamma", *v > 1.0, "greater than 1", *v);
+    if (ig) ig->gamma = *v;
+    if (sg) sg->gamma = *v;
+  }
+  if (auto v = eosKey("p_inf", sg, Dimension::Pressure)) nonNegative("p_inf", sg->p_inf_pa = *v);
+  if (auto v = eosKey("A", jwl, Dimension::Pressure)) nonNegative("A", jwl->A_pa = *v);
+  if (auto v = eosKey("B", jwl, Dimension::Pressure)) nonNegative("B", jwl->B_pa = *v);
+  if (auto v = eosKey("R1", jwl, Dimension::Dimensionless)) positive("R1", jwl->R1 = *v);
+  if (auto v = eosKey("R2", jwl, Dimension::Dimensionless)) positive("R2", jwl->R2 = *v);
+  if (auto v = eosKey("omega", jwl, Dimension::Dimensionless)) positive("omega", jwl->omega = *v);
+  if (auto v = eosKey("D", jwl, Dimension::Velocity)) positive("D", jwl->D = *v);
+  if (auto v = eosKey("p_cj", jwl, Dimension::Pressure)) positive("p_cj", jwl->p_cj_pa = *v);
+  // Initial energy: E0 per volume (JWL convention) or e0 per mass.
+  const std::string_view e_key = r.oneOf("E0", "e0");
+  if (e_key == "E0") {
+    if (auto v = eosKey("E0", jwl, Dimension::Pressure)) {
+      nonNegative("E0", *v);
+      m.e0_J_kg = *v / m.density0_kg_m3;
+    }
+  } else if (auto v = r.optQuantity("e0", Dimension::SpecificEnergy)) {
+    nonNegative("e0", *v);
+    m.e0_J_kg = *v;
+  }
+  if (jwl) jwl->e0 = m.e0_J_kg;
+
+  // Cavitation / pressure floor: a pressure, or "none" for no floor.
+  const std::string_view pm_key = r.oneOf("p_min", "cavitation_pressure");
+  if (const toml::node* n = r.node(pm_key)) {
+    auto s = n->as_string();
+    if (s && (s->get() == "none" || s->get() == "-inf"))
+      m.p_min_pa = -std::numeric_limits<double>::infinity();
+    else
+      m.p_min_pa = r.quantityOf(*n, Dimension::Pressure, r.keyPath(pm_key));
+  }
+
+  // Strength.
+  if (r.has("strength")) {
+    const std::string s =
+        r.choice("strength", {"none", "elastic", "elastic_plastic", "johnson_cook"});
+    m.strength = s == "none"              ? StrengthModel::None
+                 : s == "elastic"         ? StrengthModel::Elastic
+                 : s == "elastic_plastic" ? StrengthModel::ElasticPerfectlyPlastic
+                                          : StrengthModel::JohnsonCook;
+  }
+  if (auto v = r.optQuantity("shear_modulus", Dimension::Pressure))
+    nonNegative("shear_modulus", m.shear_modulus_pa = *v);
+  if (auto v = r.optQuantity("yield", Dimension::Pressure)) nonNegative("yield", m.yield_pa = *v);
+  if (auto v = r.optQuantity("jc_A", Dimension::Pressure)) positive("jc_A", m.jc.A_pa = *v);
+  if (auto v = r.optQuantity("jc_B", Dimension::Pressure)) nonNegative("jc_B", m.jc.B_pa = *v);
+  if (auto v = r.optQuantity("jc_n", Dimension::Dimensionless)) positive("jc_n", m.jc.n = *v);
+  if (auto v = r.optQuantity("jc_C", Dimension::Dimensionless)) nonNegative("jc_C", m.jc.C = *v);
+  if (auto v = r.optQuantity("jc_m", Dimension::Dimensionless)) positive("jc_m", m.jc.m = *v);
+  if (auto v = r.optQuantity("jc_strain_rate0", Dimension::Rate))
+    positive("jc_strain_rate0", m.jc.strain_rate0 = *v);
+  if (auto v = r.optQuantity("T_room", Dimension::Temperature))
+    positive("T_room", m.jc.T_room_K = *v);
+  if (auto v = r.optQuantity("T_melt", Dimension::Temperature)) {
+    m.jc.T_melt_K = *v;
+    r.require("T_melt", *v > m.jc.T_room_K, "above T_room", *v);
+  }
+  if (auto v = r.optQuantity("c_v", Dimension::SpecificHeat))
+    positive("c_v", m.heat_capacity_J_kgK = *v);
+  m.jc.thermal_softening = r.boolean("thermal_softening", m.jc.thermal_softening);
+  if (m.hasStrength() && !(m.shear_modulus_pa > 0.0))
+    throw InputError(file, r.lineOf(r.has("shear_modulus") ? "shear_modulus" : "strength"),
+                     r.keyPath("shear_modulus"),
+                     "a material with strength needs a positive shear_modulus");
+  if (m.strength == StrengthModel::ElasticPerfectlyPlastic && !(m.yield_pa > 0.0))
+    throw InputError(file, r.lineOf(r.has("yield") ? "yield" : "strength"), r.keyPath("yield"),
+                     "strength 'elastic_plastic' needs a positive yield stress");
+
+  // Failure.
+  if (r.has("failure")) {
+    const std::string f = r.choice("failure", {"none", "plastic_strain", "johnson_cook"});
+    m.failure.model = f == "none"             ? failure::Model::None
+                      : f == "plastic_strain" ? failure::Model::PlasticStrain
+                                              : failure::Model::JohnsonCookDamage;
+  }
+  if (auto v = r.optQuantity("failure_strain", Dimension::Dimensionless))
+    positive("failure_strain", m.failure.plastic_strain_limit = *v);
+  const char* d_keys[] = {"D1", "D2", "D3", "D4", "D5"};
+  double* d_vals[] = {&m.failure.D1, &m.failure.D2, &m.failure.D3, &m.failure.D4, &m.failure.D5};
+  for (int i = 0; i < 5; ++i)
+    if (auto v = r.optQuantity(d_keys[i], Dimension::Dimensionless)) *d_vals[i] = *v;
+  if (m.failure.model != failure::Model::None &&
+      !(m.strength == StrengthModel::JohnsonCook ||
+        m.strength == StrengthModel::ElasticPerfectlyPlastic))
+    throw InputError(file, r.lineOf(r.has("failure") ? "failure" : "strength"),
+                     r.keyPath("failure"),
+                     "failure needs plastic strain: use strength 'johnson_cook' or "
+                     "'elastic_plastic', or failure = \"none\"");
+
+  m.artificial_stress = r.boolean("artificial_stress", m.artificial_stress);
+  m.adaptive_h = r.boolean("adaptive_h", m.adaptive_h);
+  m.explosive = r.boolean("explosive", m.explosive);
+  if (m.explosive && !jwl) r.fail("explosive", "only a JWL material (preset 'tnt') can detonate");
+  return m;
+}
+
+void parseMaterials(const Reader& top, Scene& scene) {
+  const toml::table* t = top.optTable("materials");
+  if (!t || t->empty())
+    throw InputError(top.file(), t ? static_cast<int>(t->source().begin.line) : 0, "materials",
+                     "missing [materials.<name>] tables (e.g. [materials.water] preset = "
+                     "\"water\")");
+  // In the order they appear in the file.
+  std::vector<std::pair<std::string, const toml::node*>> entries;
+  for (auto&& [k, v] : *t) entries.emplace_back(std::string(k.str()), &v);
+  std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    return lineOf(*a.second) < lineOf(*b.second);
+  });
+  for (const auto& [name, node] : entries) {
+    auto mt = node->as_table();
+    if (!mt)
+      throw InputError(top.file(), lineOf(*node), "materials." + name,
+                       "expected a table [materials." + name + "], got " + typeName(*node));
+    scene.materials.push_back(parseMaterial(top.file(), name, *mt));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// [[bodies]]
+
+const std::vector<std::string> kShapeKeys = {"shape",        "center",    "radius", "outer_radius",
+                                             "inner_radius", "thickness", "min",    "max"};
+
+Shape parseShape(const Reader& r) {
+  const std::string kind = r.choice("shape", {"disk", "annulus", "rectangle"});
+  const std::vector<std::string> applies =
+      kind == "disk" ? std::vector<std::string>{"center", "radius"}
+      : kind == "annulus"
+          ? std::vector<std::string>{"center", "outer_radius", "inner_radius", "thickness"}
+          : std::vector<std::string>{"min", "max"};
+  for (const std::string& k : kShapeKeys) {
+    if (k == "shape" || !r.has(k)) continue;
+    if (std::find(applies.begin(), applies.end(), k) == applies.end())
+      r.fail(k, "does not apply to shape '" + kind + "' (its keys: " + join(applies) + ")");
+  }
+  Shape s;
+  if (kind == "disk") {
+    s.kind = Shape::Kind::Disk;
+    s.center_m = r.optVec2("center", Dimension::Length).value_or(Vec2::Zero());
+    s.radius_m = r.positive("radius", Dimension::Length);
+  } else if (kind == "annulus") {
+    s.kind = Shape::Kind::Annulus;
+    s.center_m = r.optVec2("center", Dimension::Length).value_or(Vec2::Zero());
+    s.radius_m = r.positive("outer_radius", Dimension::Length);
+    const std::string_view k = r.oneOf("inner_radius", "thickness");
+    if (!r.has(k)) r.missing("inner_radius", "a length; or give thickness");
+    if (k == "thickness") {
+      const double t = r.positive("thickness", Dimension::Length);
+      r.require("thickness", t < s.radius_m, "smaller than outer_radius", t);
+      s.inner_radius_m = s.radius_m - t;
+    } else {
+      s.inner_radius_m = r.quantity("inner_radius", Dimension::Length);
+      r.require("inner_radius", s.inner_radius_m >= 0.0, "non-negative", s.inner_radius_m);
+      if (!(s.inner_radius_m < s.radius_m))
+        r.fail("inner_radius", "must be smaller than outer_radius (inner " +
+                                   fmtNum(s.inner_radius_m) + " m, outer " + fmtNum(s.radius_m) +
+                                   " m)");
+    }
+  } else {
+    s.kind = Shape::Kind::Rectangle;
+    s.min_m = r.vec2("min", Dimension::Length);
+    s.max_m = r.vec2("max", Dimension::Length);
+    if (!(s.max_m.x() > s.min_m.x() && s.max_m.y() > s.min_m.y()))
+      r.fail("max", "must exceed min in both x and y (min " + fmtPoint(s.min_m) + ", max " +
+                        fmtPoint(s.max_m) + ")");
+  }
+  return s;
+}
+
+void parseBodies(const Reader& top, Scene& scene) {
+  const toml::node* n = top.node("bodies");
+  if (!n) throw InputError(top.file(), 0, "bodies", "missing [[bodies]]: a scene needs a body");
+  auto a = n->as_array();
+  if (!a || !a->is_array_of_tables() || a->empty())
+    throw InputError(top.file(), lineOf(*n), "bodies",
+                     "expected an array of tables [[bodies]], got " + typeName(*n));
+  std::vector<std::string> material_names;
+  for (const Material& m : scene.materials) material_names.push_back(m.name);
+  std::vector<std::string> body_names;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table& t = *a->get(i)->as_table();
+    const std::string path = "bodies[" + std::to_string(i) + "]";
+    std::vector<std::string> keys = kShapeKeys;
+    keys.insert(keys.begin(), {"name", "material"});
+    keys.insert(keys.end(), {"subtract", "subtract_bodies", "fill_below_y", "velocity", "lattice"});
+    Reader r(top.file(), t, path, keys);
+    Body b;
+    b.case_line = r.line();
+    b.name = r.string("name", "a string naming the body");
+    if (b.name.empty()) r.fail("name", "must not be empty");
+    if (std::find(body_names.begin(), body_names.end(), b.name) != body_names.end())
+      r.fail("name", "a second body named '" + b.name + "'; body names must be unique");
+    const std::string mat = r.string("material", "the name of a [materials.<name>] table");
+    const auto it = std::find(material_names.begin(), material_names.end(), mat);
+    if (it == material_names.end())
+      r.fail("material", "unknown material '" + mat + "'" + didYouMean(mat, material_names) +
+                             " (defined: " + join(material_names) + ")");
+    b.material = static_cast<int>(it - material_names.begin());
+    b.add.push_back(parseShape(r));
+    b.lattice = r.choice("lattice", {"square", "polar"}, "square") == "polar"
+                    ? Body::Lattice::Polar
+                    : Body::Lattice::Square;
+    if (b.lattice == Body::Lattice::Polar && b.add[0].kind == Shape::Kind::Rectangle)
+      r.fail("lattice", "a polar lattice needs shape 'disk' or 'annulus'");
+    if (const toml::array* sub = r.optArray("subtract")) {
+      for (std::size_t k = 0; k < sub->size(); ++k) {
+        const std::string sk = r.keyPath("subtract") + "[" + std::to_string(k) + "]";
+        auto st = sub->get(k)->as_table();
+        if (!st)
+          throw InputError(
+              top.file(), lineOf(*sub->get(k)), sk,
+              "expected an inline table {shape = ..., ...}, got " + typeName(*sub->get(k)));
+        Reader sr(top.file(), *st, sk, kShapeKeys);
+        b.subtract.push_back(parseShape(sr));
+      }
+    }
+    if (const toml::array* sb = r.optArray("subtract_bodies")) {
+      for (std::size_t k = 0; k < sb->size(); ++k) {
+        const toml::node& e = *sb->get(k);
+        const std::string sk = r.keyPath("subtract_bodies") + "[" + std::to_string(k) + "]";
+        auto s = e.as_string();
+        if (!s)
+          throw InputError(top.file(), lineOf(e), sk,
+                           "expected the name of an earlier body, got " + typeName(e));
+        const std::string& target = s->get();
+        const auto bt = std::find(body_names.begin(), body_names.end(), target);
+        if (bt == body_names.end())
+          throw InputError(top.file(), lineOf(e), sk,
+                           "unknown body '" + target + "'" +
+                               (target == b.name ? std::string(" (a body cannot subtract itself)")
+                                                 : didYouMean(target, body_names)) +
+                               " (subtract_bodies names bodies defined earlier in the file: " +
+                               (body_names.empty() ? "none" : join(body_names)) + ")");
+        // The named body's outline (its add shapes) is removed from this one.
+        const Body& other = scene.bodies[static_cast<std::size_t>(bt - body_names.begin())];
+        b.subtract.insert(b.subtract.end(), other.add.begin(), other.add.end());
+      }
+    }
+    b.fill_below_y_m = r.optQuantity("fill_below_y", Dimension::Length);
+    b.initial_velocity_m_s = r.optVec2("velocity", Dimension::Velocity).value_or(Vec2::Zero());
+    body_names.push_back(b.name);
+    scene.bodies.push_back(std::move(b));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// [detonation], [[probes]], [output]
+
+void parseDetonation(const Reader& top, Scene& scene) {
+  const toml::table* t = top.optTable("detonation");
+  if (!t) return;  // mode none
+  Reader r(top.file(), *t, "detonation", {"mode", "point", "burn_width"});
+  const std::string mode = r.choice("mode", {"programmed", "instantaneous", "none"}, "programmed");
+  Detonation& d = scene.detonation;
+  d.mode = mode == "none"            ? Detonation::Mode::None
+           : mode == "instantaneous" ? Detonation::Mode::Instantaneous
+                                     : Detonation::Mode::Programmed;
+  d.burn_width_h = r.quantity("burn_width", Dimension::Dimensionless, d.burn_width_h);
+  r.require("burn_width", d.burn_width_h > 0.0 && d.burn_width_h <= 100.0, "within (0, 100]",
+            d.burn_width_h);
+  if (d.mode == Detonation::Mode::None) {
+    d.point_m = r.optVec2("point", Dimension::Length).value_or(Vec2::Zero());
+    return;
+  }
+  d.point_m = r.vec2("point", Dimension::Length);
+  std::vector<std::string> explosive;
+  bool inside = false;
+  for (const Body& b : scene.bodies) {
+    if (!scene.materials[static_cast<std::size_t>(b.material)].explosive) continue;
+    explosive.push_back(b.name);
+    inside = inside || b.contains(d.point_m);
+  }
+  if (explosive.empty())
+    r.fail("mode", "detonation mode '" + mode +
+                       "' needs an explosive body (material with preset 'tnt'); use mode = "
+                       "\"none\" or add a charge");
+  if (!inside)
+    r.fail("point", "detonation point " + fmtPoint(d.point_m) +
+                        " m lies outside every explosive body (" + join(explosive) + ")");
+  if (!keptBySymmetry(scene, d.point_m))
+    r.fail("point", "detonation point " + fmtPoint(d.point_m) +
+                        " m lies on the discarded side of a symmetry plane");
+}
+
+void parseProbes(const Reader& top, Scene& scene) {
+  const toml::node* n = top.node("probes");
+  if (!n) return;
+  auto a = n->as_array();
+  if (a && a->empty()) return;  // probes = []
+  if (!a || !a->is_array_of_tables())
+    throw InputError(top.file(), lineOf(*n), "probes",
+                     "expected an array of tables [[probes]], got " + typeName(*n));
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    Reader r(top.file(), *a->get(i)->as_table(), "probes[" + std::to_string(i) + "]",
+             {"name", "position", "quantity"});
+    Probe p;
+    p.case_line = r.line();
+    p.name = r.string("name", "a string naming the probe");
+    if (p.name.empty()) r.fail("name", "must not be empty");
+    for (const Probe& q : scene.probes)
+      if (q.name == p.name) r.fail("name", "a second probe named '" + p.name + "'");
+    p.position_m = r.vec2("position", Dimension::Length);
+    p.quantity = r.choice("quantity", {"pressure", "displacement"}, "pressure");
+    if (!keptBySymmetry(scene, p.position_m))
+      r.fail("position", "probe '" + p.name + "' at " + fmtPoint(p.position_m) +
+                             " m lies on the discarded side of a symmetry plane");
+    if (p.quantity == "pressure") {
+      bool inside = false;
+      for (const Body& b : scene.bodies) inside = inside || b.contains(p.position_m);
+      if (!inside)
+        r.fail("position", "pressure probe '" + p.name + "' at " + fmtPoint(p.position_m) +
+                               " m lies outside all material");
+    }
+    scene.probes.push_back(std::move(p));
+  }
+}
+
+RenderRegion parseRegion(const Reader& parent, std::string_view key) {
+  const toml::table* t = parent.optTable(key);
+  Reader r(parent.file(), *t, parent.keyPath(key), {"center", "radius", "min", "max"});
+  RenderRegion g;
+  const bool circle = r.has("center") || r.has("radius");
+  const bool rect = r.has("min") || r.has("max");
+  if (circle == rect)
+    throw InputError(parent.file(), parent.lineOf(key), parent.keyPath(key),
+                     "expected {center = [x, y], radius = r} or {min = [x, y], max = [x, y]}");
+  if (circle) {
+    g.kind = RenderRegion::Kind::Circle;
+    g.center_m = r.vec2("center", Dimension::Length);
+    g.radius_m = r.positive("radius", Dimension::Length);
+  } else {
+    g.kind = RenderRegion::Kind::Rectangle;
+    g.min_m = r.vec2("min", Dimension::Length);
+    g.max_m = r.vec2("max", Dimension::Length);
+    if (!(g.max_m.x() > g.min_m.x() && g.max_m.y() > g.min_m.y()))
+      r.fail("max", "must exceed min in both x and y");
+  }
+  return g;
+}
+
+void parseRange(const Reader& r, std::string_view key, Dimension dim, double out[2]) {
+  const toml::node* n = r.node(key);
+  if (!n) return;
+  const Vec2 v = r.vec2Of(*n, dim, r.keyPath(key));
+  if (!(v.y() > v.x())) r.fail(key, "expected [low, high] with high > low");
+  out[0] = v.x();
+  out[1] = v.y();
+}
+
+void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
+  Outputs& o = scene.outputs;
+  const double end = info.end_time_s;
+  // Defaults: a region of 10 charge radii about the detonation point (or the origin).
+  const Vec2 c =
+      scene.detonation.mode != Detonation::Mode::None ? scene.detonation.point_m : Vec2::Zero();
+  const double reach = 10.0 * scene.charge_radius_m;
+  o.pressure_region.kind = RenderRegion::Kind::Circle;
+  o.pressure_region.center_m = c;
+  o.pressure_region.radius_m = reach;
+  o.strain_region.kind = RenderRegion::Kind::Rectangle;
+  o.strain_region.min_m = c - Vec2::Constant(reach);
+  o.strain_region.max_m = c + Vec2::Constant(reach);
+  o.interval_s = std::min(1e-5, end);
+  const toml::table* t = top.optTable("output");
+  if (!t) return;
+  Reader r(top.file(), *t, "output",
+           {"interval", "vtp", "frames", "mirror", "pressure_region", "pressure_range",
+            "strain_region", "strain_range", "image_size", "montage_times"});
+  if (auto v = r.optPositive("interval", Dimension::Time)) {
+    o.interval_s = *v;
+    if (o.interval_s > end)
+      r.fail("interval", "output interval " + fmtNum(o.interval_s) + " s is longer than end_time " +
+                             fmtNum(end) + " s");
+    if (end / o.interval_s > kMaxFrames)
+      r.fail("interval",
+             "end_time / interval = " + std::to_string(std::llround(end / o.interval_s)) +
+                 " outputs, more than 100000; lengthen the interval");
+  }
+  o.vtp = r.boolean("vtp", o.vtp);
+  o.frames = r.boolean("frames", o.frames);
+  o.mirror_full_model = r.boolean("mirror", o.mirror_full_model);
+  if (r.has("pressure_region")) o.pressure_region = parseRegion(r, "pressure_region");
+  if (r.has("strain_region")) o.strain_region = parseRegion(r, "strain_region");
+  parseRange(r, "pressure_range", Dimension::Pressure, o.pressure_range_pa);
+  parseRange(r, "strain_range", Dimension::Dimensionless, o.strain_range);
+  o.image_px = static_cast<int>(r.integer("image_size", o.image_px, 16, 16384));
+  if (const toml::array* a = r.optArray("montage_times")) {
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string k = r.keyPath("montage_times") + "[" + std::to_string(i) + "]";
+      const double tm = r.quantityOf(*a->get(i), Dimension::Time, k);
+      if (!(tm >= 0.0 && tm <= end))
+        throw InputError(top.file(), lineOf(*a->get(i)), k,
+                         "montage time must lie within [0, end_time = " + fmtNum(end) + " s]");
+      o.montage_times_s.push_back(tm);
+    }
+  }
+}
+
+std::string stem(const std::string& path) {
+  std::string s = path.substr(path.find_last_of('/') + 1);
+  const std::size_t dot = s.rfind('.');
+  if (dot != std::string::npos && dot > 0) s.erase(dot);
+  return s.empty() ? "case" : s;
+}
+
+}  // namespace
+
+std::string closestMatch(std::string_view word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const std::string& c : candidates) {
+    // Case-insensitive Levenshtein distance.
+    const std::size_t n = word.size(), m = c.size();
+    if (n > 64 || m > 64) continue;
+    std::vector<std::size_t> prev(m + 1), cur(m + 1);
+    for (std::size_t j = 0; j <= m; ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= n; ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= m; ++j) {
+        const bool same = std::tolower(static_cast<unsigned char>(word[i - 1])) ==
+                          std::tolower(static_cast<unsigned char>(c[j - 1]));
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
+      }
+      std::swap(prev, cur);
+    }
+    if (prev[m] < best_d) {
+      best_d = prev[m];
+      best = c;
+    }
+  }
+  if (best.empty() || best_d > 2 || 2 * best_d >= std::max<std::size_t>(word.size(), 2)) return "";
+  return best;
+}
+
+Scene parseCase(const std::string& text, const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source_name, static_cast<int>(e.source().begin.line), "",
+                     "TOML syntax error: " + std::string(e.description()));
+  }
+  Scene scene;
+  scene.source_file = source_name;
+  scene.source_text = text;
+  scene.name = stem(source_name);
+  const Reader top(source_name, root, "",
+                   {"case", "numerics", "materials", "bodies", "detonation", "probes", "output"});
+  const CaseInfo info = parseCaseTable(top, scene);
+  parseNumerics(top, scene);
+  scene.numerics.end_time_s = info.end_time_s;
+  parseMaterials(top, scene);
+  parseBodies(top, scene);
+  // Charge radius for the normalised damage metrics: given, or the first explosive disk's.
+  scene.charge_radius_m = 0.1;
+  if (info.charge_radius_m) {
+    scene.charge_radius_m = *info.charge_radius_m;
+  } else {
+    for (const Body& b : scene.bodies)
+      if (scene.materials[static_cast<std::size_t>(b.material)].explosive &&
+          b.add[0].kind == Shape::Kind::Disk) {
+        scene.charge_radius_m = b.add[0].radius_m;
+        break;
+      }
+  }
+  parseDetonation(top, scene);
+  parseProbes(top, scene);
+  parseOutput(top, scene, info);
+  checkBodyResolution(scene);
+  return scene;
+}
+
+Scene loadCase(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(path, 0, "", std::string("cannot open case file: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "", "cannot read case file");
+  return parseCase(ss.str(), path);
+}
+
+}  // namespace undex

@@ -1,0 +1,124 @@
+// A scene as described by a case file, validated: materials, bodies built from shapes, detonation,
+// probes, numerics and outputs. Plain data; src/case/case_file parses TOML into it and
+// src/geometry turns bodies into particles. SI units throughout.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "materials/material.hpp"
+
+namespace undex {
+
+struct Shape {
+  enum class Kind { Disk, Annulus, Rectangle };
+  Kind kind = Kind::Disk;
+  Vec2 center_m = Vec2::Zero();      // disk, annulus
+  double radius_m = 0.0;             // disk; annulus outer radius
+  double inner_radius_m = 0.0;       // annulus
+  Vec2 min_m = Vec2::Zero(), max_m = Vec2::Zero();  // rectangle
+  bool contains(const Vec2& p) const;
+  // Axis-aligned bounds, for domain checks.
+  void bounds(Vec2& lo, Vec2& hi) const;
+};
+
+struct Body {
+  std::string name;
+  int material = 0;                  // index into Scene::materials
+  std::vector<Shape> add;            // union of these...
+  std::vector<Shape> subtract;       // ...minus these
+  // "Fill to level" (paper Fig. 2, interlayer water): keep only the part below y = fill_level_y.
+  std::optional<double> fill_below_y_m;
+  Vec2 initial_velocity_m_s = Vec2::Zero();
+  // Square: the scene-wide lattice of spacing dx. Polar: concentric rings about the centre of each
+  // disk/annulus in `add` (smooth shells; src/geometry/lattice).
+  enum class Lattice { Square, Polar };
+  Lattice lattice = Lattice::Square;
+  int case_line = 0;                 // where it was defined, for messages
+  bool contains(const Vec2& p) const;
+};
+
+struct Detonation {
+  enum class Mode { None, Programmed, Instantaneous };
+  Mode mode = Mode::None;
+  Vec2 point_m = Vec2::Zero();
+  // Programmed burn (Wilkins 1969; AUTODYN/LS-DYNA "programmed burn"): a particle lights at
+  // t_L = |x − x_d| / D and its burn fraction rises linearly over `burn_width_h` smoothing lengths.
+  double burn_width_h = 1.5;
+};
+
+struct Probe {
+  std::string name;
+  Vec2 position_m = Vec2::Zero();
+  // "pressure" samples the field at a fixed point (SPH interpolation); "displacement" tracks the
+  // material particle nearest the point at t = 0 (deflection at points A and B).
+  std::string quantity = "pressure";
+  int case_line = 0;
+};
+
+enum class KernelKind { CubicSpline, WendlandC2 };
+// Continuity equation: the paper's Eq. 6 (dρ_i/dt = m_i Σ v_ij·∇W), the paper's Eq. 3 before its
+// equal-volume step (dρ_i/dt = ρ_i Σ V_j v_ij·∇W), or the standard dρ_i/dt = Σ m_j v_ij·∇W.
+enum class DensityForm { PaperOwnMass, PaperVolume, StandardSumMj };
+
+struct SymmetryPlane {
+  int axis = 0;          // 0: plane x = offset (normal along x); 1: plane y = offset
+  double offset_m = 0.0;
+};
+
+struct Numerics {
+  double dx_m = 0.01;
+  double h_over_dx = 1.3;
+  KernelKind kernel = KernelKind::CubicSpline;
+  DensityForm density = DensityForm::PaperOwnMass;
+  // Pair stress: each particle's own (false) or the Hu & Adams (2006) density-weighted average.
+  bool density_weighted_stress = true;
+  double av_alpha = 1.0, av_beta = 2.0;  // Monaghan artificial viscosity
+  double artificial_stress_eps = 0.3;    // Monaghan (2000) ε; exponent n below
+  double artificial_stress_n = 4.0;
+  double cfl = 0.3;
+  double end_time_s = 1e-4;
+  long max_steps = 100000000;
+  double adaptive_h_max_ratio = 2.0;     // h ≤ ratio · h0
+  double dt_floor_s = 1e-13;             // below this the run is stopped as a blow-up
+  std::vector<SymmetryPlane> symmetry;
+  int sort_interval = 20;                // steps between cell re-sorts of the particle arrays
+  int threads = 0;                       // 0: OpenMP default
+};
+
+struct RenderRegion {
+  enum class Kind { Circle, Rectangle };
+  Kind kind = Kind::Circle;
+  Vec2 center_m = Vec2::Zero();
+  double radius_m = 1.0;
+  Vec2 min_m = Vec2::Zero(), max_m = Vec2::Zero();
+};
+
+struct Outputs {
+  double interval_s = 1e-5;
+  bool vtp = true;
+  bool frames = true;
+  bool mirror_full_model = false;
+  RenderRegion pressure_region;
+  double pressure_range_pa[2] = {0.0, 2.0e9};
+  RenderRegion strain_region;
+  double strain_range[2] = {0.0, 0.5};
+  int image_px = 800;
+  std::vector<double> montage_times_s;
+};
+
+struct Scene {
+  std::string name;
+  std::string source_file;  // path of the case file ("<built-in>" for the default scene)
+  std::string source_text;  // its text, for checkpoints
+  std::vector<Material> materials;
+  std::vector<Body> bodies;
+  Detonation detonation;
+  std::vector<Probe> probes;
+  Numerics numerics;
+  Outputs outputs;
+  double charge_radius_m = 0.1;  // for normalised damage metrics (K, N, H)
+};
+
+}  // namespace undex

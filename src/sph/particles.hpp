@@ -1,0 +1,62 @@
+// Particle state as structure-of-arrays. Real particles occupy [0, n_real); mirror ghosts are
+// appended after them for the duration of one derivative evaluation and never leave the solver.
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace undex {
+
+template <int Dim>
+struct Particles {
+  using V = Vec<Dim>;
+  using M = Mat<Dim>;
+
+  std::size_t n_real = 0;
+
+  // --- evolved state ---
+  std::vector<V> x;          // position [m]
+  std::vector<V> v;          // velocity [m/s]
+  std::vector<double> rho;   // density [kg/m³]
+  std::vector<double> e;     // specific internal energy [J/kg]
+  std::vector<M> S;          // in-plane deviatoric stress [Pa] (out-of-plane from tr S = 0)
+  std::vector<double> eps_p; // equivalent plastic strain
+  std::vector<double> damage;  // failure measure, fails at 1
+  // --- fixed per particle ---
+  std::vector<V> x0;         // initial position, for displacement [m]
+  std::vector<double> m;     // mass [kg per unit depth^(3−Dim)]
+  std::vector<double> h0;    // initial smoothing length [m]
+  std::vector<int> mat, body;
+  std::vector<double> light_time;  // detonation lighting time [s] (+inf: never; explosive only)
+  std::vector<int> id;       // original index, stable across re-sorts
+  // --- per-evaluation derived values ---
+  std::vector<double> h;     // current smoothing length [m]
+  std::vector<double> p;     // pressure [Pa]
+  std::vector<double> c;     // signal speed (bulk + shear) [m/s]
+  std::vector<double> burn;  // burn fraction [0, 1] (1 for non-explosives)
+  std::vector<int> failed;   // 1 once failed: no shear, no tension
+  std::vector<M> sigma;      // total stress −pI + S [Pa]
+  std::vector<M> art;        // artificial stress R (Monaghan 2000) [Pa]
+  // --- rates ---
+  std::vector<V> dv;
+  std::vector<double> drho, de;
+  std::vector<M> L;          // velocity gradient ∂v_a/∂x_b
+  std::vector<M> dS;         // Jaumann rate of S
+  std::vector<double> mu_max;  // max viscous μ over neighbours (time step)
+
+  std::size_t size() const { return x.size(); }
+
+  // Apply `f` to every per-particle array (for resizing and re-sorting).
+  template <class F>
+  void forEachArray(F&& f) {
+    f(x), f(v), f(rho), f(e), f(S), f(eps_p), f(damage), f(x0), f(m), f(h0), f(mat), f(body);
+    f(light_time), f(id), f(h), f(p), f(c), f(burn), f(failed), f(sigma), f(art), f(dv), f(drho);
+    f(de), f(L), f(dS), f(mu_max);
+  }
+  void resize(std::size_t n) {
+    forEachArray([n](auto& a) { a.resize(n); });
+  }
+};
+
+}  // namespace undex

@@ -1,0 +1,616 @@
+// Implementation of the SPH solver; see simulation.hpp for the scheme.
+#include "sph/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "sph/kernel.hpp"
+
+namespace undex {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr unsigned char kStrength = 1;  // particle carries deviatoric stress
+constexpr unsigned char kArtStress = 2; // particle has a non-zero artificial stress
+
+// Artificial stress of Monaghan (2000) / Gray, Monaghan & Swift (2001): in the principal frame
+// R'_a = −ε σ'_a where σ'_a > 0 (tension), else 0; rotated back. Returns the zero matrix in
+// compression.
+template <int Dim>
+Mat<Dim> artificialStress(const Mat<Dim>& sigma, double eps) {
+  if constexpr (Dim == 1) {
+    Mat<1> R;
+    R(0, 0) = sigma(0, 0) > 0.0 ? -eps * sigma(0, 0) : 0.0;
+    return R;
+  } else {
+    const double sxx = sigma(0, 0), syy = sigma(1, 1), sxy = sigma(0, 1);
+    const double mean = 0.5 * (sxx + syy);
+    const double rad = std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+    const double s1 = mean + rad, s2 = mean - rad;
+    if (s1 <= 0.0) return Mat<2>::Zero();
+    const double theta = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+    const double cs = std::cos(theta), sn = std::sin(theta);
+    const double r1 = s1 > 0.0 ? -eps * s1 : 0.0, r2 = s2 > 0.0 ? -eps * s2 : 0.0;
+    Mat<2> R;
+    R(0, 0) = r1 * cs * cs + r2 * sn * sn;
+    R(1, 1) = r1 * sn * sn + r2 * cs * cs;
+    R(0, 1) = R(1, 0) = (r1 - r2) * cs * sn;
+    return R;
+  }
+}
+
+}  // namespace
+
+template <int Dim>
+Simulation<Dim>::Simulation(std::vector<Material> materials, Numerics numerics,
+                            const InitialParticles<Dim>& init, DetonationSetup<Dim> detonation)
+    : mats_(std::move(materials)), num_(std::move(numerics)), det_(detonation) {
+  initialize(init);
+}
+
+template <int Dim>
+void Simulation<Dim>::initialize(const InitialParticles<Dim>& init) {
+  const std::size_t n = init.x.size();
+  if (n == 0) throw InputError("", 0, "bodies", "the scene has no particles");
+  P_.resize(n);
+  P_.n_real = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Material& mat = mats_.at(init.mat[i]);
+    P_.x[i] = init.x[i];
+    P_.x0[i] = init.x[i];
+    P_.v[i] = init.v.empty() ? Vec<Dim>::Zero() : init.v[i];
+    P_.rho[i] = init.rho.empty() ? mat.density0_kg_m3 : init.rho[i];
+    P_.e[i] = init.e.empty() ? mat.e0_J_kg : init.e[i];
+    P_.m[i] = mat.density0_kg_m3 * init.volume[i];
+    if (!init.rho.empty()) P_.m[i] = init.rho[i] * init.volume[i];
+    // h0 from the particle's own volume (square lattice: h_over_dx·dx; polar rings and
+    // equal-mass set-ups get theirs).
+    const double h0 = num_.h_over_dx * std::pow(init.volume[i], 1.0 / Dim);
+    P_.h0[i] = h0;
+    P_.h[i] = h0;
+    P_.mat[i] = init.mat[i];
+    P_.body[i] = init.body.empty() ? 0 : init.body[i];
+    P_.id[i] = static_cast<int>(i);
+    P_.S[i].setZero();
+    P_.eps_p[i] = P_.damage[i] = 0.0;
+    P_.failed[i] = 0;
+    P_.light_time[i] = std::numeric_limits<double>::infinity();
+    if (mat.explosive) {
+      if (det_.mode == Detonation::Mode::Instantaneous) {
+        P_.light_time[i] = 0.0;
+      } else if (det_.mode == Detonation::Mode::Programmed) {
+        const auto& jwl = std::get<eos::Jwl>(mat.eos);
+        P_.light_time[i] = (init.x[i] - det_.point).norm() / jwl.D;
+      }
+    }
+  }
+  sortParticles();
+}
+
+template <int Dim>
+void Simulation<Dim>::computeDerived(std::size_t n) {
+  const double t = time_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Material& mat = mats_[P_.mat[i]];
+    double h = P_.h0[i];
+    if (mat.adaptive_h) {
+      // h = h0 (ρ_ref/ρ)^(1/Dim) (Monaghan 2005 §2.4), bounded to [h0/ratio, ratio·h0] so the
+      // cell size (2 h_max) and the neighbour count stay bounded. ρ_ref = ρ_i at t = 0 = m/V0.
+      const double rho_ref = P_.m[i] / std::pow(P_.h0[i] / num_.h_over_dx, Dim);
+      const double grow = std::pow(rho_ref / P_.rho[i], 1.0 / Dim);
+      const double r = num_.adaptive_h_max_ratio;
+      h *= std::clamp(grow, 1.0 / r, r);
+    }
+    P_.h[i] = h;
+    double burn = 1.0;
+    if (mat.explosive) {
+      if (det_.mode == Detonation::Mode::Instantaneous) {
+        burn = 1.0;
+      } else if (det_.mode == Detonation::Mode::Programmed) {
+        // Programmed burn with the volumetric (beta) term, as LS-DYNA *MAT_HIGH_EXPLOSIVE_BURN
+        // (Giroux 1973; Wilkins 1969): F = max(F_time, F_vol), F_time = (t − t_L) D/(w h0),
+        // F_vol = (1 − V)/(1 − V_CJ), V = ρ0/ρ, V_CJ = 1 − P_CJ/(ρ0 D²). Without F_vol the
+        // unreacted explosive (p = 0) is crushed ahead of the front and lights at twice ρ0.
+        const auto& jwl = std::get<eos::Jwl>(mat.eos);
+        const double f_time = (t - P_.light_time[i]) * jwl.D / (det_.burn_width_h * P_.h0[i]);
+        const double v_cj = 1.0 - jwl.p_cj_pa / (jwl.rho0 * jwl.D * jwl.D);
+        const double f_vol = (1.0 - jwl.rho0 / P_.rho[i]) / (1.0 - v_cj);
+        burn = std::clamp(std::max(f_time, f_vol), 0.0, 1.0);
+        if (P_.light_time[i] > t) burn = std::clamp(f_vol, 0.0, 1.0);
+      } else {
+        burn = 0.0;
+      }
+    }
+    P_.burn[i] = burn;
+    const eos::State st = eos::evaluate(mat.eos, P_.rho[i], P_.e[i]);
+    double p = burn * st.pressure_pa;
+    p = std::max(p, mat.p_min_pa);
+    if (P_.failed[i]) p = std::max(p, 0.0);  // failed material carries no tension
+    P_.p[i] = p;
+    const bool strong = mat.hasStrength() && !P_.failed[i];
+    double c2 = st.sound_speed2;
+    if (strong) c2 += 4.0 * mat.shear_modulus_pa / (3.0 * P_.rho[i]);
+    P_.c[i] = std::sqrt(c2);
+    if (!strong) P_.S[i].setZero();
+    P_.sigma[i] = P_.S[i] - p * Mat<Dim>::Identity();
+    if (strong && mat.artificial_stress)
+      P_.art[i] = artificialStress<Dim>(P_.sigma[i], num_.artificial_stress_eps);
+    else
+      P_.art[i].setZero();
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::buildGhosts() {
+  const std::size_t nr = P_.n_real;
+  double hmax = 0.0;
+  for (std::size_t i = 0; i < nr; ++i) hmax = std::max(hmax, P_.h[i]);
+  const double reach = 2.0 * hmax;
+  // Ghost list: (source, reflection mask). A second plane also reflects the first plane's ghosts
+  // (corner ghosts).
+  ghost_src_.clear();
+  std::vector<int>& masks = ghost_mask_;
+  masks.clear();
+  for (std::size_t k = 0; k < num_.symmetry.size(); ++k) {
+    const SymmetryPlane& pl = num_.symmetry[k];
+    if (pl.axis >= Dim) continue;
+    const std::size_t existing = ghost_src_.size();
+    for (std::size_t i = 0; i < nr; ++i)
+      if (std::abs(P_.x[i][pl.axis] - pl.offset_m) < reach) {
+        ghost_src_.push_back(i);
+        masks.push_back(1 << k);
+      }
+    for (std::size_t g = 0; g < existing; ++g) {
+      // Test the ghost's own position: parallel planes must not mirror each other's ghosts.
+      double coord = P_.x[ghost_src_[g]][pl.axis];
+      for (std::size_t kk = 0; kk < k; ++kk)
+        if ((masks[g] & (1 << kk)) && num_.symmetry[kk].axis == pl.axis)
+          coord = 2.0 * num_.symmetry[kk].offset_m - coord;
+      const std::size_t i = ghost_src_[g];
+      if (std::abs(coord - pl.offset_m) < reach) {
+        ghost_src_.push_back(i);
+        masks.push_back(masks[g] | (1 << k));
+      }
+    }
+  }
+  const std::size_t ng = ghost_src_.size();
+  P_.resize(nr + ng);
+  for (std::size_t g = 0; g < ng; ++g) {
+    const std::size_t i = ghost_src_[g], j = nr + g;
+    Vec<Dim> s = Vec<Dim>::Ones();  // −1 on reflected axes
+    Vec<Dim> x = P_.x[i];
+    for (std::size_t k = 0; k < num_.symmetry.size(); ++k)
+      if (masks[g] & (1 << k)) {
+        const SymmetryPlane& pl = num_.symmetry[k];
+        x[pl.axis] = 2.0 * pl.offset_m - x[pl.axis];
+        s[pl.axis] = -1.0;
+      }
+    const Mat<Dim> sign = s * s.transpose();  // tensor components flip with s_a s_b
+    P_.x[j] = x;
+    P_.v[j] = P_.v[i].cwiseProduct(s);
+    P_.rho[j] = P_.rho[i];
+    P_.e[j] = P_.e[i];
+    P_.m[j] = P_.m[i];
+    P_.h[j] = P_.h[i];
+    P_.h0[j] = P_.h0[i];
+    P_.p[j] = P_.p[i];
+    P_.c[j] = P_.c[i];
+    P_.mat[j] = P_.mat[i];
+    P_.failed[j] = P_.failed[i];
+    P_.S[j] = P_.S[i].cwiseProduct(sign);
+    P_.sigma[j] = P_.sigma[i].cwiseProduct(sign);
+    P_.art[j] = P_.art[i].cwiseProduct(sign);
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::computeRates() {
+  auto t0 = Clock::now();
+  const std::size_t nr = P_.n_real;
+  computeDerived(nr);
+  timings_.eos += secondsSince(t0);
+  t0 = Clock::now();
+  buildGhosts();
+  timings_.ghosts += secondsSince(t0);
+  const std::size_t n = P_.size();
+  flags_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Material& mat = mats_[P_.mat[i]];
+    if (mat.hasStrength() && !P_.failed[i]) flags_[i] |= kStrength;
+    if (P_.art[i].squaredNorm() > 0.0) flags_[i] |= kArtStress;
+    P_.dv[i].setZero();
+    P_.drho[i] = 0.0;
+    P_.de[i] = 0.0;
+    P_.L[i].setZero();
+    P_.mu_max[i] = 0.0;
+  }
+  t0 = Clock::now();
+  double hmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) hmax = std::max(hmax, P_.h[i]);
+  grid_.build(P_.x, n, 2.0 * hmax);
+  timings_.grid += secondsSince(t0);
+  t0 = Clock::now();
+  if (num_.kernel == KernelKind::WendlandC2)
+    pairLoop<WendlandC2<Dim>>();
+  else
+    pairLoop<CubicSpline<Dim>>();
+  timings_.pairs += secondsSince(t0);
+  finishRates();
+  P_.resize(nr);  // drop the ghosts (capacity is kept: no allocation per step)
+}
+
+template <int Dim>
+template <class Kernel>
+void Simulation<Dim>::pairLoop() {
+  const std::size_t nr = P_.n_real;
+  const DensityForm form = num_.density;
+  const bool density_weighted = num_.density_weighted_stress;
+  const double alpha = num_.av_alpha, beta = num_.av_beta;
+  const double an = num_.artificial_stress_n;
+  const double inv_hdx = 1.0 / num_.h_over_dx;
+  std::size_t pairs = 0;
+  auto& x = P_.x;
+  auto& v = P_.v;
+  grid_.forEachPair([&](std::uint32_t i, std::uint32_t j) {
+    if (i >= nr && j >= nr) return;
+    const Vec<Dim> dx = x[i] - x[j];
+    const double r2 = dx.squaredNorm();
+    const double hij = 0.5 * (P_.h[i] + P_.h[j]);
+    const double supp = Kernel::kSupport * hij;
+    if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
+    ++pairs;
+    const double r = std::sqrt(r2);
+    const Vec<Dim> gradW = dx * (Kernel::derivative(r, hij) / r);
+    const Vec<Dim> vij = v[i] - v[j];
+    const double vdot = vij.dot(gradW);
+    const double mi = P_.m[i], mj = P_.m[j];
+    const double Vi = mi / P_.rho[i], Vj = mj / P_.rho[j];
+    // Continuity: paper Eq. 6 (own mass m_i Σ v_ij·∇W), paper Eq. 3 (ρ_i Σ V_j v_ij·∇W, no
+    // neighbour mass either) or the standard Σ m_j v_ij·∇W.
+    double wi, wj;  // own-stress weights of the momentum/energy pair, see below
+    if (form == DensityForm::PaperOwnMass) {
+      P_.drho[i] += mi * vdot;
+      P_.drho[j] += mj * vdot;
+      wi = Vi * Vi, wj = Vj * Vj;
+    } else if (form == DensityForm::PaperVolume) {
+      P_.drho[i] += P_.rho[i] * Vj * vdot;
+      P_.drho[j] += P_.rho[j] * Vi * vdot;
+      wi = wj = Vi * Vj;
+    } else {
+      P_.drho[i] += mj * vdot;
+      P_.drho[j] += mi * vdot;
+      wi = mi * mj / (P_.rho[i] * P_.rho[i]), wj = mi * mj / (P_.rho[j] * P_.rho[j]);
+    }
+    // Monaghan artificial viscosity as a viscous pressure q_ij = ρ̄(−α c̄ μ + β μ²) [Pa], so that
+    // it enters the volume form exactly like p (V_i V_j q ≈ m_i m_j Π_ij of Monaghan 1992).
+    double q = 0.0;
+    const double xv = vij.dot(dx);
+    if (xv < 0.0) {
+      const double mu = hij * xv / (r2 + 0.01 * hij * hij);
+      const double cbar = 0.5 * (P_.c[i] + P_.c[j]);
+      const double rhobar = 0.5 * (P_.rho[i] + P_.rho[j]);
+      q = rhobar * (-alpha * cbar * mu + beta * mu * mu);
+      const double amu = -mu;
+      P_.mu_max[i] = std::max(P_.mu_max[i], amu);
+      P_.mu_max[j] = std::max(P_.mu_max[j], amu);
+    }
+    Mat<Dim> si = P_.sigma[i], sj = P_.sigma[j];
+    if ((flags_[i] | flags_[j]) & kArtStress) {
+      const double f = Kernel::value(r, hij) / Kernel::value(hij * inv_hdx, hij);
+      const double fn = std::pow(f, an);
+      si += fn * P_.art[i];
+      sj += fn * P_.art[j];
+    }
+    // Momentum and energy consistent with the chosen continuity equation: own-term weights
+    // w_i = V_i² for Eq. 6 (ρ_i = m_i Σ W, volume element 1/Σ W: the variational pair of Saitoh &
+    // Makino 2013 / Hopkins 2013), w_i = V_i V_j for Eq. 3 (the symmetric volume form of the
+    // paper's Eq. 7), w_i = m_i m_j/ρ_i² for the standard form (Monaghan 1992).
+    // F_ij = (w_i σ_i + w_j σ_j)∇W − V_i V_j q ∇W conserves momentum exactly; m_i ė_i =
+    // −w_i v_ij·σ_i∇W (+ half the viscous work) conserves energy exactly and is ė_i = σ_i:L_i/ρ_i
+    // with the velocity gradient L_i = −Σ (w_i/V_i) v_ij⊗∇W that matches the continuity equation.
+    const double vv = Vi * Vj;
+    if (density_weighted) {
+      // Hu & Adams (2006) inter-particle average σ̃ = (ρ_j σ_i + ρ_i σ_j)/(ρ_i + ρ_j), weights
+      // (V_i² + V_j²): the pair sees the contact stress, not the sum, across a density jump.
+      const double inv = 1.0 / (P_.rho[i] + P_.rho[j]);
+      const Mat<Dim> sbar = (P_.rho[j] * inv) * si + (P_.rho[i] * inv) * sj;
+      const double wsum = Vi * Vi + Vj * Vj;
+      wi = wj = 0.5 * wsum;
+      si = sbar, sj = sbar;
+    }
+    const Vec<Dim> si_g = si * gradW, sj_g = sj * gradW;
+    const Vec<Dim> F = wi * si_g + wj * sj_g - (vv * q) * gradW;
+    P_.dv[i] += F;
+    P_.dv[j] -= F;
+    const double visc = 0.5 * vv * q * vdot;
+    P_.de[i] += -wi * vij.dot(si_g) + visc;
+    P_.de[j] += -wj * vij.dot(sj_g) + visc;
+    if ((flags_[i] | flags_[j]) & kStrength) {
+      const Mat<Dim> vg = vij * gradW.transpose();
+      P_.L[i] -= (wi / Vi) * vg;
+      P_.L[j] -= (wj / Vj) * vg;
+    }
+  });
+  pairs_ = pairs;
+}
+
+template <int Dim>
+void Simulation<Dim>::finishRates() {
+  const std::size_t nr = P_.n_real;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < nr; ++i) {
+    P_.dv[i] /= P_.m[i];
+    P_.de[i] /= P_.m[i];
+    const Material& mat = mats_[P_.mat[i]];
+    if (mat.hasStrength() && !P_.failed[i])
+      P_.dS[i] = strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_.S[i], P_.L[i]);
+    else
+      P_.dS[i].setZero();
+  }
+}
+
+template <int Dim>
+double Simulation<Dim>::nextDt() const {
+  double dt = std::numeric_limits<double>::infinity();
+  const double alpha = num_.av_alpha, beta = num_.av_beta;
+  for (std::size_t i = 0; i < P_.n_real; ++i) {
+    // Monaghan (1992) signal-speed condition with the viscous term, and the force condition.
+    const double c = P_.c[i];
+    const double dt_cv = P_.h[i] / (c + 0.6 * (alpha * c + beta * P_.mu_max[i]));
+    const double a = P_.dv[i].norm();
+    const double dt_f = a > 0.0 ? std::sqrt(P_.h[i] / a) : dt_cv * 1e3;
+    dt = std::min({dt, dt_cv, dt_f});
+  }
+  dt *= num_.cfl;
+  if (dt_ > 0.0) dt = std::min(dt, 1.25 * dt_);  // gentle growth
+  return dt;
+}
+
+template <int Dim>
+void Simulation<Dim>::step() {
+  if (!have_rates_) {
+    computeRates();
+    have_rates_ = true;
+    dt_ = nextDt();
+  }
+  if (!(dt_ >= num_.dt_floor_s) || !std::isfinite(dt_)) {
+    std::ostringstream os;
+    os << "time step collapsed to " << dt_ << " s (floor " << num_.dt_floor_s << " s) at step "
+       << step_ << ", t = " << time_ << " s";
+    throw SolverError(os.str());
+  }
+  auto t0 = Clock::now();
+  const std::size_t n = P_.n_real;
+  const double dt = dt_;
+  x_n_.assign(P_.x.begin(), P_.x.end());
+  v_n_.assign(P_.v.begin(), P_.v.end());
+  rho_n_.assign(P_.rho.begin(), P_.rho.end());
+  e_n_.assign(P_.e.begin(), P_.e.end());
+  S_n_.assign(P_.S.begin(), P_.S.end());
+  const double hdt = 0.5 * dt;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    P_.x[i] = x_n_[i] + hdt * v_n_[i];
+    P_.v[i] = v_n_[i] + hdt * P_.dv[i];
+    P_.rho[i] = rho_n_[i] + hdt * P_.drho[i];
+    P_.e[i] = e_n_[i] + hdt * P_.de[i];
+    P_.S[i] = S_n_[i] + hdt * P_.dS[i];
+  }
+  timings_.integrate += secondsSince(t0);
+  const double t_start = time_;
+  time_ = t_start + hdt;  // rates at the midpoint (burn fractions use it)
+  computeRates();
+  time_ = t_start;
+  t0 = Clock::now();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec<Dim> v_new = v_n_[i] + dt * P_.dv[i];
+    P_.x[i] = x_n_[i] + hdt * (v_n_[i] + v_new);
+    P_.v[i] = v_new;
+    P_.rho[i] = rho_n_[i] + dt * P_.drho[i];
+    P_.e[i] = e_n_[i] + dt * P_.de[i];
+    const Material& mat = mats_[P_.mat[i]];
+    if (!mat.hasStrength() || P_.failed[i]) {
+      P_.S[i].setZero();
+      continue;
+    }
+    P_.S[i] = S_n_[i] + dt * P_.dS[i];
+    if (mat.strength == StrengthModel::Elastic) continue;
+    const double rate = strength::equivalentStrainRate<Dim>(P_.L[i]);
+    double Y = mat.yield_pa;
+    if (mat.strength == StrengthModel::JohnsonCook) {
+      const double T = mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK;
+      Y = mat.jc.yield(P_.eps_p[i], rate, T);
+    }
+    const double svm = strength::vonMises<Dim>(P_.S[i]);
+    const double dep = strength::radialReturn<Dim>(mat.shear_modulus_pa, Y, P_.S[i]);
+    if (dep > 0.0) {
+      P_.eps_p[i] += dep;
+      const double Tstar =
+          mat.strength == StrengthModel::JohnsonCook
+              ? (mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK -
+                 mat.jc.T_room_K) / (mat.jc.T_melt_K - mat.jc.T_room_K)
+              : 0.0;
+      P_.damage[i] += failure::damageIncrement(mat.failure, dep, P_.eps_p[i], P_.p[i], svm, rate, Tstar);
+      if (P_.damage[i] >= 1.0) {
+        P_.damage[i] = 1.0;
+        P_.failed[i] = 1;
+        P_.S[i].setZero();
+      }
+    }
+  }
+  time_ = t_start + dt;
+  ++step_;
+  dt_ = nextDt();
+  timings_.integrate += secondsSince(t0);
+  checkState();
+  if (num_.sort_interval > 0 && step_ % num_.sort_interval == 0) {
+    t0 = Clock::now();
+    sortParticles();
+    timings_.sort += secondsSince(t0);
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::advanceTo(double t_end) {
+  while (time_ < t_end * (1.0 - 1e-12) && step_ < num_.max_steps) step();
+}
+
+template <int Dim>
+void Simulation<Dim>::checkState() const {
+  for (std::size_t i = 0; i < P_.n_real; ++i) {
+    bool ok = std::isfinite(P_.rho[i]) && P_.rho[i] > 0.0 && std::isfinite(P_.e[i]) &&
+              P_.x[i].allFinite() && P_.v[i].allFinite();
+    if (ok) continue;
+    std::ostringstream os;
+    os << "numerical blow-up at step " << step_ << ", t = " << time_ << " s: particle " << P_.id[i]
+       << " (material '" << mats_[P_.mat[i]].name << "', body " << P_.body[i] << ") at x = ("
+       << P_.x[i].transpose() << ") m has rho = " << P_.rho[i] << " kg/m3, e = " << P_.e[i]
+       << " J/kg, v = (" << P_.v[i].transpose() << ") m/s, p = " << P_.p[i] << " Pa.\n"
+       << "Neighbourhood (within 2h):\n";
+    int shown = 0;
+    for (std::size_t j = 0; j < P_.n_real && shown < 12; ++j) {
+      if (j == i || !((P_.x[j] - P_.x[i]).norm() < 2.0 * P_.h[i])) continue;
+      os << "  particle " << P_.id[j] << " '" << mats_[P_.mat[j]].name << "' x = ("
+         << P_.x[j].transpose() << ") rho = " << P_.rho[j] << " p = " << P_.p[j] << " v = ("
+         << P_.v[j].transpose() << ")\n";
+      ++shown;
+    }
+    throw SolverError(os.str());
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::sortParticles() {
+  const std::size_t n = P_.n_real;
+  double hmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) hmax = std::max(hmax, P_.h[i]);
+  grid_.build(P_.x, n, 2.0 * std::max(hmax, 1e-12));
+  const auto& order = grid_.order();
+  P_.forEachArray([&](auto& a) {
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    std::vector<T> tmp(n);
+    for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
+    a.swap(tmp);
+  });
+}
+
+template <int Dim>
+void Simulation<Dim>::refreshDerived() {
+  have_rates_ = false;
+}
+
+template <int Dim>
+EnergyBudget Simulation<Dim>::energy() const {
+  EnergyBudget b;
+  for (std::size_t i = 0; i < P_.n_real; ++i) {
+    b.kinetic_J += 0.5 * P_.m[i] * P_.v[i].squaredNorm();
+    b.internal_J += P_.m[i] * P_.e[i];
+  }
+  return b;
+}
+
+template <int Dim>
+Vec<Dim> Simulation<Dim>::momentum() const {
+  Vec<Dim> s = Vec<Dim>::Zero();
+  for (std::size_t i = 0; i < P_.n_real; ++i) s += P_.m[i] * P_.v[i];
+  return s;
+}
+
+template <int Dim>
+double Simulation<Dim>::totalMass() const {
+  double s = 0.0;
+  for (std::size_t i = 0; i < P_.n_real; ++i) s += P_.m[i];
+  return s;
+}
+
+template <int Dim>
+double Simulation<Dim>::samplePressure(const Vec<Dim>& point) const {
+  double num = 0.0, den = 0.0;
+  for (std::size_t j = 0; j < P_.n_real; ++j) {
+    const double r = (P_.x[j] - point).norm();
+    const double h = P_.h[j];
+    if (r >= 2.0 * h) continue;
+    const double w = (num_.kernel == KernelKind::WendlandC2 ? WendlandC2<Dim>::value(r, h)
+                                                              : CubicSpline<Dim>::value(r, h)) *
+                     P_.m[j] / P_.rho[j];
+    num += w * P_.p[j];
+    den += w;
+  }
+  return den > 0.0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+}
+
+template <int Dim>
+ParticleView Simulation<Dim>::view(const std::string& case_name,
+                                   const std::vector<std::string>& body_names) {
+  const std::size_t n = P_.n_real;
+  vb_pos_.assign(3 * n, 0.0);
+  vb_vel_.assign(3 * n, 0.0);
+  vb_disp_.assign(3 * n, 0.0);
+  vb_sig_.assign(6 * n, 0.0);
+  vb_p_.resize(n), vb_rho_.resize(n), vb_e_.resize(n), vb_eps_.resize(n), vb_vm_.resize(n);
+  vb_dmg_.resize(n), vb_h_.resize(n), vb_mat_.resize(n), vb_body_.resize(n), vb_failed_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) {
+      vb_pos_[3 * i + d] = P_.x[i][d];
+      vb_vel_[3 * i + d] = P_.v[i][d];
+      vb_disp_[3 * i + d] = P_.x[i][d] - P_.x0[i][d];
+    }
+    const Mat<Dim>& S = P_.S[i];
+    const double p = P_.p[i];
+    const double s_out = Dim < 3 ? -S.trace() / (3 - Dim) : 0.0;
+    // 6 components xx yy zz xy yz xz; out-of-plane diagonal from tr S = 0.
+    vb_sig_[6 * i + 0] = S(0, 0) - p;
+    vb_sig_[6 * i + 1] = (Dim >= 2 ? S(Dim - 1, Dim - 1) : s_out) - p;
+    vb_sig_[6 * i + 2] = s_out - p;
+    if constexpr (Dim == 2) vb_sig_[6 * i + 3] = S(0, 1);
+    vb_p_[i] = p;
+    vb_rho_[i] = P_.rho[i];
+    vb_e_[i] = P_.e[i];
+    vb_eps_[i] = P_.eps_p[i];
+    vb_vm_[i] = strength::vonMises<Dim>(S);
+    vb_dmg_[i] = P_.damage[i];
+    vb_h_[i] = P_.h[i];
+    vb_mat_[i] = P_.mat[i];
+    vb_body_[i] = P_.body[i];
+    vb_failed_[i] = P_.failed[i];
+  }
+  ParticleView pv;
+  pv.count = n;
+  pv.dim = Dim;
+  pv.time_s = time_;
+  pv.step = step_;
+  pv.position_m = vb_pos_.data();
+  pv.fields = {{"pressure_Pa", 1, vb_p_.data()},
+               {"density_kg_m3", 1, vb_rho_.data()},
+               {"velocity_m_s", 3, vb_vel_.data()},
+               {"displacement_m", 3, vb_disp_.data()},
+               {"internal_energy_J_kg", 1, vb_e_.data()},
+               {"plastic_strain", 1, vb_eps_.data()},
+               {"von_mises_Pa", 1, vb_vm_.data()},
+               {"stress_Pa", 6, vb_sig_.data()},
+               {"damage", 1, vb_dmg_.data()},
+               {"smoothing_length_m", 1, vb_h_.data()}};
+  pv.int_fields = {{"material_id", vb_mat_.data()},
+                   {"body_id", vb_body_.data()},
+                   {"failed", vb_failed_.data()}};
+  for (const auto& m : mats_) pv.material_names.push_back(m.name);
+  pv.body_names = body_names;
+  pv.particle_spacing_m = num_.dx_m;
+  pv.case_name = case_name;
+  return pv;
+}
+
+template class Simulation<1>;
+template class Simulation<2>;
+
+}  // namespace undex

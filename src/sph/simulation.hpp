@@ -1,0 +1,123 @@
+// The SPH solver: multi-material, dimension-generic (1D uniaxial strain, 2D plane strain).
+//
+// Per step (predictor–corrector with one derivative evaluation, Monaghan 1989 / SPHysics):
+//   q* = qⁿ + ½dt·q̇ (rates of the previous evaluation), x* = xⁿ + ½dt·vⁿ
+//   q̇ = rates(q*);  qⁿ⁺¹ = qⁿ + dt·q̇;  xⁿ⁺¹ = xⁿ + dt·(vⁿ + ½dt·v̇)
+// for q = (v, ρ, e, S); then the von Mises radial return, plastic strain, damage and failure.
+//
+// Rates (paper §1.1): continuity Eq. 6 (own mass) or the standard Σ m_j form; momentum in the
+// symmetric volume form F_ij = V_i V_j (σ_i + σ_j − q_ij I + (R_i + R_j) fⁿ) ∇_i W_ij, which is the
+// paper's Eq. 7 multiplied by m_i and conserves momentum to round-off; energy assigns to each
+// particle the work of its own stress (m_i ė_i = V_i σ_i : L_i), so Σ(½mv² + m e) is conserved
+// exactly in continuous time, and the viscous work is shared evenly (paper Eq. 8).
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "case/scene.hpp"
+#include "materials/material.hpp"
+#include "sph/grid.hpp"
+#include "sph/particle_view.hpp"
+#include "sph/particles.hpp"
+
+namespace undex {
+
+template <int Dim>
+struct InitialParticles {
+  std::vector<Vec<Dim>> x, v;
+  std::vector<double> volume;  // m^Dim (area in 2D)
+  std::vector<int> mat, body;
+  // Optional initial overrides (empty: material reference state).
+  std::vector<double> rho, e;
+};
+
+template <int Dim>
+struct DetonationSetup {
+  Detonation::Mode mode = Detonation::Mode::None;
+  Vec<Dim> point = Vec<Dim>::Zero();
+  double burn_width_h = 1.5;
+};
+
+struct EnergyBudget {
+  double kinetic_J = 0.0;   // per unit depth in 2D
+  double internal_J = 0.0;  // includes the chemical energy of the explosive (JWL e0)
+  double total() const { return kinetic_J + internal_J; }
+};
+
+struct StepTimings {  // accumulated wall seconds by phase
+  double eos = 0, ghosts = 0, grid = 0, pairs = 0, integrate = 0, sort = 0;
+};
+
+template <int Dim>
+class Simulation {
+ public:
+  Simulation(std::vector<Material> materials, Numerics numerics, const InitialParticles<Dim>& init,
+             DetonationSetup<Dim> detonation = {});
+
+  void step();
+  // Advance until time ≥ t_end (the last step is not shortened).
+  void advanceTo(double t_end);
+
+  double time() const { return time_; }
+  long stepCount() const { return step_; }
+  double dt() const { return dt_; }
+  const Particles<Dim>& particles() const { return P_; }
+  Particles<Dim>& mutableParticles() { return P_; }
+  const std::vector<Material>& materials() const { return mats_; }
+  const Numerics& numerics() const { return num_; }
+  EnergyBudget energy() const;
+  Vec<Dim> momentum() const;
+  double totalMass() const;
+  const StepTimings& timings() const { return timings_; }
+  std::size_t pairCount() const { return pairs_; }
+
+  // SPH interpolation (Shepard-normalised) of pressure at a point; NaN if no particle is near.
+  double samplePressure(const Vec<Dim>& point) const;
+
+  // Fill a read-only view for observers (buffers live in this object until the next call).
+  ParticleView view(const std::string& case_name, const std::vector<std::string>& body_names);
+
+  // Restart support: state arrays are restored by the caller, then this recomputes derived data.
+  void restoreClock(double time, long step, double dt) { time_ = time, step_ = step, dt_ = dt; }
+  void refreshDerived();
+
+ private:
+  void initialize(const InitialParticles<Dim>& init);
+  void computeDerived(std::size_t n);  // p, c, σ, R, h for real particles
+  void buildGhosts();
+  void computeRates();                 // fills dv, drho, de, L and the next dt
+  template <class Kernel>
+  void pairLoop();
+  void finishRates();
+  void sortParticles();
+  void checkState() const;
+  double nextDt() const;
+
+  std::vector<Material> mats_;
+  Numerics num_;
+  DetonationSetup<Dim> det_;
+  Particles<Dim> P_;
+  CellGrid<Dim> grid_;
+  std::vector<std::size_t> ghost_src_;  // source particle of each ghost
+  std::vector<int> ghost_mask_;         // which symmetry planes reflect each ghost (bits)
+  std::vector<unsigned char> flags_;    // per-particle physics flags for the pair loop
+  double time_ = 0.0, dt_ = 0.0;
+  long step_ = 0;
+  bool have_rates_ = false;
+  std::size_t pairs_ = 0;
+  StepTimings timings_;
+  // saved qⁿ
+  std::vector<Vec<Dim>> x_n_, v_n_;
+  std::vector<double> rho_n_, e_n_;
+  std::vector<Mat<Dim>> S_n_;
+  // view buffers
+  std::vector<double> vb_pos_, vb_p_, vb_rho_, vb_vel_, vb_disp_, vb_e_, vb_eps_, vb_vm_, vb_sig_,
+      vb_dmg_, vb_h_;
+  std::vector<int> vb_mat_, vb_body_, vb_failed_;
+};
+
+extern template class Simulation<1>;
+extern template class Simulation<2>;
+
+}  // namespace undex

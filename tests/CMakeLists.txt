@@ -1,0 +1,7 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_subdirectory(unit)
+add_subdirectory(verification)
+if(UNDEX_WITH_RENDER)
+  add_subdirectory(regression)
+endif()

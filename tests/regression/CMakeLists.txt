@@ -1,0 +1,34 @@
+# Regression tests of render/: VTK XML series round trip, offscreen rendering without X, and
+# image hashes of deterministic synthetic frames. Label: regression.
+#
+# Refreshing the stored hashes on purpose (after an intended change of the figures):
+#   UNDEX_UPDATE_HASHES=1 ctest -R RenderHashes      (or run render_hash_test directly)
+# rewrites tests/regression/hashes/render_hashes.txt and keeps the accepted images under
+# <build>/tests/regression/reference/ so later mismatches on this machine come with a diff image.
+if(NOT TARGET undex_render)
+  message(STATUS "tests/regression skipped: undex_render is not built (UNDEX_WITH_RENDER=OFF)")
+  return()
+endif()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(UNDEX_REGRESSION_OUT "${CMAKE_CURRENT_BINARY_DIR}/output")
+
+function(undex_regression_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE undex_render GTest::gtest_main)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE
+    UNDEX_TEST_OUTPUT_DIR="${UNDEX_REGRESSION_OUT}"
+    UNDEX_SAMPLES_DIR="${CMAKE_BINARY_DIR}/samples"
+    UNDEX_HASH_FILE="${CMAKE_CURRENT_SOURCE_DIR}/hashes/render_hashes.txt"
+    UNDEX_REFERENCE_DIR="${CMAKE_CURRENT_BINARY_DIR}/reference")
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS regression TIMEOUT 120
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+undex_regression_test(vtp_series_test vtp_series_test.cpp)
+undex_regression_test(offscreen_render_test offscreen_render_test.cpp)
+undex_regression_test(render_hash_test render_hash_test.cpp)
+undex_regression_test(render_series_test render_series_test.cpp)

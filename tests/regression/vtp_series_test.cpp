@@ -1,0 +1,270 @@
+// VTK XML series: exact round trip of every array and time, the .pvd index, mirror mode, and
+// atomic writes that fail loudly without damaging earlier files.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include "render/poly_data.hpp"
+#include "render/pvd.hpp"
+#include "render/vtp_series_writer.hpp"
+#include "synthetic_particles.hpp"
+
+namespace fs = std::filesystem;
+using namespace undex;
+using namespace undex::render;
+using undex::test::SyntheticState;
+
+namespace {
+
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::path(UNDEX_TEST_OUTPUT_DIR) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+vtkSmartPointer<vtkPolyData> readBack(const fs::path& path) {
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  EXPECT_EQ(reader->GetErrorCode(), 0u) << path;
+  vtkSmartPointer<vtkPolyData> out = reader->GetOutput();
+  return out;
+}
+
+// Every field, int field, position and field-data value of `view` is in `pd`, bit for bit.
+void expectSameAsView(const ParticleView& view, vtkPolyData* pd) {
+  ASSERT_EQ(pd->GetNumberOfPoints(), static_cast<vtkIdType>(view.count));
+  ASSERT_EQ(pd->GetNumberOfVerts(), static_cast<vtkIdType>(view.count));
+  for (std::size_t i = 0; i < view.count; ++i) {
+    double p[3];
+    pd->GetPoint(static_cast<vtkIdType>(i), p);
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(p[c], view.position_m[3 * i + c]) << "point " << i;
+  }
+  for (const FieldRef& f : view.fields) {
+    vtkDataArray* a = pd->GetPointData()->GetArray(f.name.c_str());
+    ASSERT_NE(a, nullptr) << f.name;
+    EXPECT_EQ(a->GetDataType(), VTK_DOUBLE) << f.name;
+    ASSERT_EQ(a->GetNumberOfComponents(), f.components) << f.name;
+    for (std::size_t i = 0; i < view.count; ++i) {
+      for (int c = 0; c < f.components; ++c) {
+        ASSERT_EQ(a->GetComponent(static_cast<vtkIdType>(i), c), f.data[f.components * i + c])
+            << f.name << " particle " << i << " component " << c;
+      }
+    }
+  }
+  for (const IntFieldRef& f : view.int_fields) {
+    auto* a = vtkIntArray::SafeDownCast(pd->GetPointData()->GetArray(f.name.c_str()));
+    ASSERT_NE(a, nullptr) << f.name << " must be a vtkIntArray";
+    for (std::size_t i = 0; i < view.count; ++i) {
+      ASSERT_EQ(a->GetValue(static_cast<vtkIdType>(i)), f.data[i]) << f.name << " " << i;
+    }
+  }
+  EXPECT_EQ(pd->GetPointData()->GetNumberOfArrays(),
+            static_cast<int>(view.fields.size() + view.int_fields.size()));
+  EXPECT_EQ(timeOf(pd, -1.0), view.time_s);
+  EXPECT_EQ(stepOf(pd, -1), view.step);
+  EXPECT_EQ(particleSpacingOf(pd), view.particle_spacing_m);
+  EXPECT_EQ(stringsOf(pd, field_data::kMaterialNames), view.material_names);
+  EXPECT_EQ(stringsOf(pd, field_data::kBodyNames), view.body_names);
+  EXPECT_EQ(stringsOf(pd, field_data::kCaseName), std::vector<std::string>{view.case_name});
+  EXPECT_FALSE(isMirrored(pd));
+}
+
+}  // namespace
+
+TEST(VtpSeries, RoundTripThreeStepsExactly) {
+  const fs::path dir = freshDir("round_trip");
+  // Times that are not short decimals, to prove the .pvd keeps all 17 digits.
+  const double times[3] = {0.0, 1.0 / 3.0 * 1e-4, 2.0e-4 + 1e-19};
+  std::vector<SyntheticState> states;
+  for (int k = 0; k < 3; ++k) states.emplace_back(k, times[k], 100L * k + 7);
+  ASSERT_GE(states[0].count(), 2000u);
+
+  VtpSeriesWriter writer(dir);
+  for (int k = 0; k < 3; ++k) {
+    const fs::path written = writer.write(states[k].view());
+    EXPECT_EQ(written, dir / ("vtp/particles_0000" + std::to_string(k) + ".vtp"));
+    // The collection is complete after every file.
+    ASSERT_EQ(readPvd(dir / "particles.pvd").size(), static_cast<std::size_t>(k + 1));
+  }
+
+  const std::vector<PvdEntry> entries = readPvd(dir / "particles.pvd");
+  ASSERT_EQ(entries.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE("step " + std::to_string(k));
+    EXPECT_EQ(entries[k].time_s, times[k]);
+    EXPECT_EQ(entries[k].file, "vtp/particles_0000" + std::to_string(k) + ".vtp");
+    expectSameAsView(states[k].view(), readBack(dir / entries[k].file));
+  }
+  // The written files say what the brief asks for: appended raw binary, zlib, 64-bit headers.
+  const std::string head = slurp(dir / entries[0].file).substr(0, 400);
+  EXPECT_NE(head.find("header_type=\"UInt64\""), std::string::npos) << head;
+  EXPECT_NE(head.find("vtkZLibDataCompressor"), std::string::npos) << head;
+  // No temporary files left behind.
+  for (const auto& e : fs::directory_iterator(dir / "vtp")) {
+    EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+  }
+}
+
+TEST(VtpSeries, MirrorDoublesCountAndFlipsSigns) {
+  SyntheticState state(1, 1e-4, 5);
+  const ParticleView view = state.view();
+  auto half = toPolyData(view, false);
+  auto full = toPolyData(view, true);
+  const auto n = static_cast<vtkIdType>(view.count);
+  ASSERT_EQ(full->GetNumberOfPoints(), 2 * n);
+  ASSERT_EQ(full->GetNumberOfVerts(), 2 * n);
+  EXPECT_TRUE(isMirrored(full));
+  EXPECT_EQ(timeOf(full), view.time_s);
+
+  vtkPointData* pd = full->GetPointData();
+  vtkDataArray* v = pd->GetArray("velocity_m_s");
+  vtkDataArray* u = pd->GetArray("displacement_m");
+  vtkDataArray* s = pd->GetArray("stress_Pa");
+  vtkDataArray* p = pd->GetArray("pressure_Pa");
+  vtkDataArray* m = pd->GetArray("material_id");
+  ASSERT_TRUE(v && u && s && p && m);
+  EXPECT_NE(vtkIntArray::SafeDownCast(m), nullptr);
+  for (vtkIdType i = 0; i < n; ++i) {
+    double a[3], b[3];
+    full->GetPoint(i, a);
+    full->GetPoint(n + i, b);
+    ASSERT_EQ(b[0], -a[0]);
+    ASSERT_EQ(b[1], a[1]);
+    ASSERT_EQ(a[0], view.position_m[3 * i]);  // the original half comes first, unchanged
+    ASSERT_EQ(v->GetComponent(n + i, 0), -v->GetComponent(i, 0));
+    ASSERT_EQ(v->GetComponent(n + i, 1), v->GetComponent(i, 1));
+    ASSERT_EQ(u->GetComponent(n + i, 0), -u->GetComponent(i, 0));
+    ASSERT_EQ(u->GetComponent(n + i, 1), u->GetComponent(i, 1));
+    for (int c : {0, 1, 2, 4}) ASSERT_EQ(s->GetComponent(n + i, c), s->GetComponent(i, c)) << c;
+    for (int c : {3, 5}) ASSERT_EQ(s->GetComponent(n + i, c), -s->GetComponent(i, c)) << c;
+    ASSERT_EQ(p->GetComponent(n + i, 0), p->GetComponent(i, 0));
+    ASSERT_EQ(m->GetComponent(n + i, 0), m->GetComponent(i, 0));
+  }
+  // The mirrored series is written and read back like any other.
+  const fs::path dir = freshDir("mirror");
+  VtpSeriesWriter writer(dir, {.mirror_full_model = true, .resume = false});
+  const auto back = readBack(writer.write(view));
+  EXPECT_EQ(back->GetNumberOfPoints(), 2 * n);
+  EXPECT_TRUE(isMirrored(back));
+}
+
+TEST(VtpSeries, UnwritableFolderThrowsWithPath) {
+  const fs::path dir = freshDir("unwritable");
+  const fs::path blocker = dir / "a_file";
+  std::ofstream(blocker) << "not a folder";
+  const fs::path target = blocker / "case";  // cannot exist: its parent is a regular file
+  try {
+    VtpSeriesWriter writer(target);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(target.string()), std::string::npos) << e.what();
+  }
+  SyntheticState state;
+  try {
+    writeVtp(toPolyData(state.view()), target / "x.vtp");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find((target / "x.vtp").string()), std::string::npos)
+        << e.what();
+  }
+  // Without root rights a read-only folder is the natural case; root ignores permissions.
+  if (geteuid() != 0) {
+    const fs::path ro = freshDir("read_only");
+    VtpSeriesWriter writer(ro);
+    const fs::path first = writer.write(state.view());
+    const std::string before = slurp(first);
+    fs::permissions(ro / "vtp", fs::perms::owner_read | fs::perms::owner_exec);
+    EXPECT_THROW(writer.write(state.view()), std::runtime_error);
+    fs::permissions(ro / "vtp", fs::perms::owner_all);
+    EXPECT_EQ(slurp(first), before);
+  }
+}
+
+// "Disk full" while replacing an existing file: the file size limit (RLIMIT_FSIZE, honoured for
+// root too) makes the write fail halfway. The good file must survive untouched, the .pvd too,
+// and no temporary file may remain.
+TEST(VtpSeries, FailedWriteLeavesPreviousFilesIntact) {
+  const fs::path dir = freshDir("disk_full");
+  {
+    VtpSeriesWriter writer(dir);
+    writer.write(SyntheticState(0, 0.0, 0).view());
+    writer.write(SyntheticState(1, 1e-4, 10).view());
+  }
+  const fs::path second = dir / "vtp/particles_00001.vtp";
+  const std::string good_vtp = slurp(second);
+  ASSERT_GT(good_vtp.size(), 20000u);
+
+  // Resume from a checkpoint at t = 0: the next write replaces particles_00001.vtp.
+  VtpSeriesWriter writer(dir, {.mirror_full_model = false, .resume = true});
+  ASSERT_EQ(writer.entries().size(), 2u);
+  writer.dropEntriesAfter(0.0);
+  ASSERT_EQ(readPvd(writer.pvdPath()).size(), 1u);
+  const std::string good_pvd = slurp(writer.pvdPath());
+
+  rlimit old_limit{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old_limit), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // get EFBIG instead of a kill
+  rlimit small = old_limit;
+  small.rlim_cur = 8192;  // far less than one file
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  bool threw = false;
+  std::string message;
+  try {
+    writer.write(SyntheticState(2, 2e-4, 20).view());
+  } catch (const std::runtime_error& e) {
+    threw = true;
+    message = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &old_limit);
+  std::signal(SIGXFSZ, old_handler);
+
+  EXPECT_TRUE(threw);
+  EXPECT_NE(message.find(second.string()), std::string::npos) << message;
+  EXPECT_EQ(slurp(second), good_vtp);
+  EXPECT_EQ(slurp(writer.pvdPath()), good_pvd);
+  EXPECT_EQ(writer.entries().size(), 1u);
+  for (const auto& e : fs::directory_iterator(dir / "vtp")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  // And after the "disk" has room again, the series continues where it should.
+  writer.write(SyntheticState(2, 2e-4, 20).view());
+  const auto entries = readPvd(writer.pvdPath());
+  ASSERT_EQ(entries.size(), 2u);
+  EXPECT_EQ(entries[1].file, "vtp/particles_00001.vtp");
+  EXPECT_EQ(entries[1].time_s, 2e-4);
+  EXPECT_EQ(stepOf(readBack(second)), 20);
+}
+
+TEST(Pvd, ParsesParaViewStyleCollections) {
+  const fs::path dir = freshDir("pvd");
+  std::ofstream(dir / "other.pvd") << "<?xml version=\"1.0\"?>\n<VTKFile type='Collection'>\n"
+                                      "<Collection>\n  <DataSet part=\"0\" timestep=\"1.5e-05\"\n"
+                                      "    file='a&amp;b.vtp' />\n</Collection></VTKFile>\n";
+  const auto entries = readPvd(dir / "other.pvd");
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0].time_s, 1.5e-05);
+  EXPECT_EQ(entries[0].file, "a&b.vtp");
+  EXPECT_THROW(readPvd(dir / "missing.pvd"), std::runtime_error);
+}

@@ -1,0 +1,599 @@
+// Case files: units, every bad input named by file, line and key, a bounded mutation fuzz test,
+// and every file in cases/ parsing.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "case/case_file.hpp"
+#include "case/default_case.hpp"
+#include "case/units.hpp"
+#include "core/error.hpp"
+#include "geometry/lattice.hpp"
+
+#ifndef UNDEX_SOURCE_DIR
+#error "define UNDEX_SOURCE_DIR (the repository root) for the test"
+#endif
+
+namespace undex {
+namespace {
+
+namespace fs = std::filesystem;
+using units::Dimension;
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+std::string repo(const std::string& rel) {
+  return std::string(UNDEX_SOURCE_DIR) + "/" + rel;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Units
+
+TEST(Units, ParsesSiAndPrefixedUnits) {
+  struct Row {
+    const char* text;
+    Dimension dim;
+    double si;
+  } rows[] = {
+      {"5 mm", Dimension::Length, 0.005},
+      {"5mm", Dimension::Length, 0.005},
+      {"-3.9 m", Dimension::Length, -3.9},
+      {"+2 cm", Dimension::Length, 0.02},
+      {"1.6 ms", Dimension::Time, 1.6e-3},
+      {"480 us", Dimension::Time, 480e-6},
+      {"480 \xC2\xB5s", Dimension::Time, 480e-6},  // µ (micro sign)
+      {"480 \xCE\xBCs", Dimension::Time, 480e-6},  // μ (Greek mu)
+      {"2 min", Dimension::Time, 120.0},
+      {"2 GPa", Dimension::Pressure, 2e9},
+      {"1 bar", Dimension::Pressure, 1e5},
+      {"1 atm", Dimension::Pressure, 101325.0},
+      {"7 GJ/m^3", Dimension::Pressure, 7e9},
+      {"7830 kg/m^3", Dimension::Density, 7830.0},
+      {"7830 kg/m\xC2\xB3", Dimension::Density, 7830.0},
+      {"7.83 g/cm^3", Dimension::Density, 7830.0},
+      {"1647 m/s", Dimension::Velocity, 1647.0},
+      {"6.93 km/s", Dimension::Velocity, 6930.0},
+      {"6.93 mm/us", Dimension::Velocity, 6930.0},
+      {"1647 m*s^-1", Dimension::Velocity, 1647.0},
+      {"4.294 MJ/kg", Dimension::SpecificEnergy, 4.294e6},
+      {"477 J/(kg K)", Dimension::SpecificHeat, 477.0},
+      {"477 J/kg/K", Dimension::SpecificHeat, 477.0},
+      {"1793 K", Dimension::Temperature, 1793.0},
+      {"1 1/s", Dimension::Rate, 1.0},
+      {"1e3 /s", Dimension::Rate, 1000.0},
+      {"0.3", Dimension::Dimensionless, 0.3},
+      {"1e-3 s", Dimension::Time, 1e-3},
+  };
+  for (const Row& r : rows) {
+    SCOPED_TRACE(r.text);
+    EXPECT_NEAR(units::parseQuantity(r.text, r.dim, "f.toml", 3, "k"), r.si,
+                1e-12 * std::abs(r.si));
+  }
+}
+
+TEST(Units, ErrorsNameFileLineKeyFoundAndExpected) {
+  struct Row {
+    const char* text;
+    Dimension dim;
+    const char* fragment;
+  } rows[] = {
+      {"5 kg", Dimension::Length, "unit 'kg' is a mass; expected a length (m, mm"},
+      {"5 furlong", Dimension::Length, "unknown unit 'furlong' in '5 furlong'; expected a length"},
+      {"5 ms", Dimension::Length, "unit 'ms' is a time; expected a length"},
+      {"1.6", Dimension::Time, "has no unit"},
+      {"fast", Dimension::Velocity, "is not a number with a unit"},
+      {"1e400 m", Dimension::Length, "not a number"},
+      {"inf m", Dimension::Length, "not a number"},
+      {"2 GPa", Dimension::Density, "is a pressure; expected a density (kg/m^3"},
+      {"5 m^9", Dimension::Length, "unknown unit"},
+      {"5 m//s", Dimension::Velocity, "unknown unit"},
+      {"5 (m", Dimension::Length, "unknown unit"},
+      {"3 m", Dimension::Dimensionless, "expected a plain number"},
+  };
+  for (const Row& r : rows) {
+    SCOPED_TRACE(r.text);
+    try {
+      units::parseQuantity(r.text, r.dim, "f.toml", 7, "numerics.dx");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "f.toml");
+      EXPECT_EQ(e.line(), 7);
+      EXPECT_EQ(e.key(), "numerics.dx");
+      EXPECT_NE(std::string(e.what()).find(r.fragment), std::string::npos) << e.what();
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// A small valid case; the bad cases below change one line of it (line numbers as marked).
+
+const std::string kBase =
+    "[case]\n"                          // 1
+    "end_time = \"100 us\"\n"           // 2
+    "[numerics]\n"                      // 3
+    "dx = \"5 mm\"\n"                   // 4
+    "symmetry = [\"x=0\"]\n"            // 5
+    "[materials.tnt]\n"                 // 6
+    "preset = \"tnt\"\n"                // 7
+    "[materials.water]\n"               // 8
+    "preset = \"water\"\n"              // 9
+    "[[bodies]]\n"                      // 10
+    "name = \"charge\"\n"               // 11
+    "material = \"tnt\"\n"              // 12
+    "shape = \"disk\"\n"                // 13
+    "radius = \"0.05 m\"\n"             // 14
+    "[[bodies]]\n"                      // 15
+    "name = \"water\"\n"                // 16
+    "material = \"water\"\n"            // 17
+    "shape = \"disk\"\n"                // 18
+    "radius = \"0.5 m\"\n"              // 19
+    "subtract_bodies = [\"charge\"]\n"  // 20
+    "[detonation]\n"                    // 21
+    "point = [0, 0]\n"                  // 22
+    "[[probes]]\n"                      // 23
+    "name = \"p\"\n"                    // 24
+    "position = [-0.2, 0]\n"            // 25
+    "[output]\n"                        // 26
+    "interval = \"10 us\"\n";           // 27
+
+// kBase with the (unique) line `from` replaced by `to` (which may hold several lines).
+std::string edit(const std::string& from, const std::string& to) {
+  const std::string needle = from + "\n";
+  const std::size_t at = kBase.find(needle);
+  if (at == std::string::npos || kBase.find(needle, at + 1) != std::string::npos)
+    throw std::logic_error("edit(): '" + from + "' is not a unique line of kBase");
+  std::string s = kBase;
+  s.replace(at, needle.size(), to + "\n");
+  return s;
+}
+
+TEST(CaseFile, BaseCaseIsValid) {
+  const Scene sc = parseCase(kBase, "base.toml");
+  EXPECT_EQ(sc.name, "base");
+  EXPECT_EQ(sc.source_file, "base.toml");
+  ASSERT_EQ(sc.bodies.size(), 2u);
+  EXPECT_EQ(sc.bodies[0].case_line, 10);
+  EXPECT_EQ(sc.bodies[1].case_line, 15);
+  ASSERT_EQ(sc.probes.size(), 1u);
+  EXPECT_EQ(sc.probes[0].case_line, 23);
+  EXPECT_EQ(sc.bodies[1].subtract.size(), 1u);
+  EXPECT_EQ(sc.detonation.mode, Detonation::Mode::Programmed);
+  EXPECT_DOUBLE_EQ(sc.numerics.end_time_s, 100e-6);
+  EXPECT_DOUBLE_EQ(sc.charge_radius_m, 0.05);  // from the explosive disk
+  EXPECT_DOUBLE_EQ(sc.outputs.interval_s, 10e-6);
+  EXPECT_NO_THROW(buildParticles(sc));
+}
+
+struct BadCase {
+  const char* what;
+  std::string text;
+  int line;
+  const char* key;
+  const char* fragment;
+};
+
+std::vector<BadCase> badCases() {
+  return {
+      {"syntax error", edit("dx = \"5 mm\"", "dx = \"5 mm"), 4, "", "TOML syntax error"},
+      {"duplicate key", edit("dx = \"5 mm\"", "dx = \"5 mm\"\ndx = \"4 mm\""), 5, "",
+       "TOML syntax error"},
+      {"unknown top-level table", kBase + "[outptu]\nvtp = true\n", 28, "outptu",
+       "did you mean 'output'?"},
+      {"unknown top-level key", edit("[case]", "materails = 1\n[case]"), 1, "materails",
+       "did you mean 'materials'?"},
+      {"unknown key in numerics", edit("dx = \"5 mm\"", "dx = \"5 mm\"\nkernal = \"wendland_c2\""),
+       5, "numerics.kernal", "did you mean 'kernel'?"},
+      {"unknown key in body", edit("radius = \"0.5 m\"", "raduis = \"0.5 m\""), 19,
+       "bodies[1].raduis", "did you mean 'radius'?"},
+      {"unknown key in material", edit("preset = \"water\"", "preset = \"water\"\nc00 = 1500"), 10,
+       "materials.water.c00", "did you mean 'c0'?"},
+      {"missing end_time", edit("end_time = \"100 us\"", "name = \"x\""), 1, "case.end_time",
+       "missing required key"},
+      {"missing dx", edit("dx = \"5 mm\"", "cfl = 0.3"), 3, "numerics.dx", "missing required key"},
+      {"missing body material", edit("material = \"water\"", "lattice = \"square\""), 15,
+       "bodies[1].material", "missing required key"},
+      {"missing case table", edit("[case]\nend_time = \"100 us\"", ""), 0, "case",
+       "missing required table [case]"},
+      {"dx wrong type", edit("dx = \"5 mm\"", "dx = true"), 4, "numerics.dx", "got a boolean"},
+      {"dx wrong dimension", edit("dx = \"5 mm\"", "dx = \"5 kg\""), 4, "numerics.dx",
+       "unit 'kg' is a mass; expected a length"},
+      {"dx unknown unit", edit("dx = \"5 mm\"", "dx = \"5 furlong\""), 4, "numerics.dx",
+       "unknown unit 'furlong'"},
+      {"dx negative", edit("dx = \"5 mm\"", "dx = -0.005"), 4, "numerics.dx", "must be positive"},
+      {"dx zero", edit("dx = \"5 mm\"", "dx = \"0 mm\""), 4, "numerics.dx", "must be positive"},
+      {"end_time negative", edit("end_time = \"100 us\"", "end_time = \"-1 ms\""), 2,
+       "case.end_time", "must be positive"},
+      {"end_time wrong unit", edit("end_time = \"100 us\"", "end_time = \"100 m\""), 2,
+       "case.end_time", "expected a time"},
+      {"interval > end_time", edit("interval = \"10 us\"", "interval = \"1 ms\""), 27,
+       "output.interval", "longer than end_time"},
+      {"too many frames", edit("interval = \"10 us\"", "interval = \"0.0001 us\""), 27,
+       "output.interval", "more than 100000"},
+      {"interval zero", edit("interval = \"10 us\"", "interval = 0"), 27, "output.interval",
+       "must be positive"},
+      {"cfl above 1", edit("dx = \"5 mm\"", "dx = \"5 mm\"\ncfl = 1.5"), 5, "numerics.cfl",
+       "within (0, 1]"},
+      {"cfl zero", edit("dx = \"5 mm\"", "dx = \"5 mm\"\ncfl = 0"), 5, "numerics.cfl",
+       "within (0, 1]"},
+      {"h_over_dx too small", edit("dx = \"5 mm\"", "dx = \"5 mm\"\nh_over_dx = 0.5"), 5,
+       "numerics.h_over_dx", "within [1, 3]"},
+      {"kernel unknown", edit("dx = \"5 mm\"", "dx = \"5 mm\"\nkernel = \"gauss\""), 5,
+       "numerics.kernel", "unknown value 'gauss'"},
+      {"symmetry axis", edit("symmetry = [\"x=0\"]", "symmetry = [\"z=0\"]"), 5,
+       "numerics.symmetry[0]", "cannot parse symmetry plane 'z=0'"},
+      {"symmetry value", edit("symmetry = [\"x=0\"]", "symmetry = [\"x=abc\"]"), 5,
+       "numerics.symmetry[0]", "cannot parse symmetry plane 'x=abc'"},
+      {"symmetry twice", edit("symmetry = [\"x=0\"]", "symmetry = [\"x=0\", \"x=1\"]"), 5,
+       "numerics.symmetry[1]", "a second symmetry plane"},
+      {"unknown preset", edit("preset = \"tnt\"", "preset = \"tnx\""), 7, "materials.tnt.preset",
+       "unknown material preset 'tnx'; did you mean 'tnt'?"},
+      {"material key not for EOS", edit("preset = \"water\"", "preset = \"water\"\nomega = 0.3"),
+       10, "materials.water.omega", "does not apply to the Mie-Grüneisen EOS"},
+      {"rho0 negative", edit("preset = \"water\"", "preset = \"water\"\nrho0 = -1000"), 10,
+       "materials.water.rho0", "must be positive"},
+      {"rho0 wrong unit", edit("preset = \"water\"", "preset = \"water\"\nrho0 = \"1000 kg/m^2\""),
+       10, "materials.water.rho0", "expected a density"},
+      {"failure without plasticity",
+       edit("preset = \"water\"", "preset = \"water\"\nfailure = \"plastic_strain\""), 10,
+       "materials.water.failure", "failure needs plastic strain"},
+      {"strength without shear modulus",
+       edit("preset = \"water\"", "preset = \"water\"\nstrength = \"elastic\""), 10,
+       "materials.water.shear_modulus", "positive shear_modulus"},
+      {"body unknown material", edit("material = \"water\"", "material = \"watr\""), 17,
+       "bodies[1].material", "unknown material 'watr'; did you mean 'water'?"},
+      {"unknown subtract body",
+       edit("subtract_bodies = [\"charge\"]", "subtract_bodies = [\"charg\"]"), 20,
+       "bodies[1].subtract_bodies[0]", "unknown body 'charg'; did you mean 'charge'?"},
+      {"shape unknown",
+       edit("shape = \"disk\"\nradius = \"0.5 m\"", "shape = \"circle\"\nradius = 1"), 18,
+       "bodies[1].shape", "unknown value 'circle'"},
+      {"key not for shape",
+       edit("radius = \"0.5 m\"", "radius = \"0.5 m\"\ninner_radius = \"0.1 m\""), 20,
+       "bodies[1].inner_radius", "does not apply to shape 'disk'"},
+      {"inner >= outer",
+       edit("shape = \"disk\"\nradius = \"0.5 m\"",
+            "shape = \"annulus\"\nouter_radius = \"0.5 m\"\ninner_radius = \"0.6 m\""),
+       20, "bodies[1].inner_radius", "must be smaller than outer_radius"},
+      {"radius negative", edit("radius = \"0.5 m\"", "radius = \"-0.5 m\""), 19, "bodies[1].radius",
+       "must be positive"},
+      {"center not a pair", edit("radius = \"0.5 m\"", "radius = \"0.5 m\"\ncenter = [0, 0, 0]"),
+       20, "bodies[1].center", "expected a pair [x, y]"},
+      {"duplicate body name", edit("name = \"water\"", "name = \"charge\""), 16, "bodies[1].name",
+       "must be unique"},
+      {"bad subtract entry",
+       edit("subtract_bodies = [\"charge\"]", "subtract = [{shape = \"disk\", radius = \"5 kg\"}]"),
+       20, "bodies[1].subtract[0].radius", "is a mass"},
+      {"thin body", edit("radius = \"0.05 m\"", "radius = \"5 mm\""), 10, "bodies[0]",
+       "only 2.00 particles across"},
+      {"detonation outside charge", edit("point = [0, 0]", "point = [-0.3, 0]"), 22,
+       "detonation.point", "outside every explosive body (charge)"},
+      {"detonation mode unknown", edit("point = [0, 0]", "mode = \"delayed\"\npoint = [0, 0]"), 22,
+       "detonation.mode", "unknown value 'delayed'"},
+      {"detonation without explosive", edit("material = \"tnt\"", "material = \"water\""), 21,
+       "detonation.mode", "needs an explosive body"},
+      {"probe outside material", edit("position = [-0.2, 0]", "position = [-0.9, 0]"), 25,
+       "probes[0].position", "lies outside all material"},
+      {"probe on discarded side", edit("position = [-0.2, 0]", "position = [0.2, 0]"), 25,
+       "probes[0].position", "discarded side"},
+      {"probe position wrong type", edit("position = [-0.2, 0]", "position = \"-0.2, 0\""), 25,
+       "probes[0].position", "expected a pair [x, y]"},
+      {"probe quantity", edit("position = [-0.2, 0]", "position = [-0.2, 0]\nquantity = \"temp\""),
+       26, "probes[0].quantity", "unknown value 'temp'"},
+      {"montage time beyond end",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nmontage_times = [\"1 ms\"]"), 28,
+       "output.montage_times[0]", "within [0, end_time"},
+      {"image size not integer",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nimage_size = \"big\""), 28,
+       "output.image_size", "expected an integer"},
+      {"region neither circle nor box",
+       edit("interval = \"10 us\"",
+            "interval = \"10 us\"\npressure_region = {radius = 1, min = [0, 0]}"),
+       28, "output.pressure_region", "expected {center"},
+      {"pressure range reversed",
+       edit("interval = \"10 us\"",
+            "interval = \"10 us\"\npressure_range = [\"2 GPa\", \"0 GPa\"]"),
+       28, "output.pressure_range", "high > low"},
+      {"probes not a table array",
+       "probes = 3\n" + edit("[[probes]]\nname = \"p\"\nposition = [-0.2, 0]", ""), 1, "probes",
+       "expected an array of tables"},
+  };
+}
+
+TEST(CaseFile, BadCasesNameFileLineAndKey) {
+  const auto cases = badCases();
+  EXPECT_GE(cases.size(), 30u);
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.what);
+    try {
+      parseCase(c.text, "bad.toml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      if (std::getenv("UNDEX_SHOW_MESSAGES")) std::printf("%s\n", e.what());
+      EXPECT_EQ(e.file(), "bad.toml");
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      EXPECT_EQ(e.key(), c.key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
+      // The message itself starts with file:line.
+      const std::string where = c.line > 0 ? "bad.toml:" + std::to_string(c.line) : "bad.toml";
+      EXPECT_EQ(std::string(e.what()).rfind(where, 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(CaseFile, BadCaseFilesInFolder) {
+  struct Row {
+    const char* file;
+    int line;
+    const char* key;
+    const char* fragment;
+  } rows[] = {
+      {"syntax_error.toml", 5, "", "TOML syntax error"},
+      {"wrong_unit.toml", 6, "numerics.dx", "unit 'kg' is a mass; expected a length"},
+      {"unknown_table.toml", 5, "numerix", "did you mean 'numerics'?"},
+      {"inner_ge_outer.toml", 16, "bodies[0].inner_radius", "must be smaller than outer_radius"},
+      {"detonation_outside.toml", 29, "detonation.point", "outside every explosive body"},
+  };
+  for (const Row& r : rows) {
+    SCOPED_TRACE(r.file);
+    const std::string path = repo(std::string("tests/unit/bad_cases/") + r.file);
+    try {
+      loadCase(path);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), path);
+      EXPECT_EQ(e.line(), r.line) << e.what();
+      EXPECT_EQ(e.key(), r.key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(r.fragment), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(CaseFile, MissingFileIsInputError) {
+  try {
+    loadCase("/nonexistent/case.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/case.toml");
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+  }
+}
+
+TEST(CaseFile, ClosestMatch) {
+  EXPECT_EQ(closestMatch("kernal", {"kernel", "density", "cfl"}), "kernel");
+  EXPECT_EQ(closestMatch("DX", {"dx", "cfl"}), "dx");
+  EXPECT_EQ(closestMatch("zzzzzz", {"dx", "cfl"}), "");
+  EXPECT_EQ(closestMatch("ab", {"xy"}), "");
+}
+
+TEST(CaseFile, OverridesAndOptions) {
+  const std::string text = edit("preset = \"water\"",
+                                "preset = \"water\"\nc0 = \"1480 m/s\"\ncavitation_pressure = "
+                                "\"none\"\nrho0 = \"998 kg/m^3\"") +
+                           "";
+  Scene sc = parseCase(text, "o.toml");
+  const Material& w = sc.materials[1];
+  EXPECT_EQ(w.name, "water");
+  EXPECT_DOUBLE_EQ(std::get<eos::MieGruneisen>(w.eos).c0, 1480.0);
+  EXPECT_DOUBLE_EQ(std::get<eos::MieGruneisen>(w.eos).rho0, 998.0);
+  EXPECT_DOUBLE_EQ(w.density0_kg_m3, 998.0);
+  EXPECT_TRUE(std::isinf(w.p_min_pa));
+
+  const std::string t2 =
+      edit("preset = \"tnt\"", "preset = \"tnt\"\nE0 = \"6 GJ/m^3\"\nD = \"6.9 km/s\"");
+  sc = parseCase(t2, "o.toml");
+  EXPECT_NEAR(sc.materials[0].e0_J_kg, 6e9 / 1630.0, 1e-6);
+  EXPECT_NEAR(std::get<eos::Jwl>(sc.materials[0].eos).e0, 6e9 / 1630.0, 1e-6);
+  EXPECT_DOUBLE_EQ(std::get<eos::Jwl>(sc.materials[0].eos).D, 6900.0);
+
+  const std::string t3 = edit("dx = \"5 mm\"",
+                              "dx = \"5 mm\"\nkernel = \"wendland_c2\"\ndensity = \"standard\"\n"
+                              "density_weighted_stress = false\n"
+                              "sort_interval = 5\nthreads = 2\nmax_steps = 1000") +
+                         "mirror = true\npressure_region = {min = [-1, -1], max = [0, 1]}\n";
+  sc = parseCase(t3, "o.toml");
+  EXPECT_EQ(sc.numerics.kernel, KernelKind::WendlandC2);
+  EXPECT_EQ(sc.numerics.density, DensityForm::StandardSumMj);
+  EXPECT_FALSE(sc.numerics.density_weighted_stress);
+  EXPECT_EQ(sc.numerics.sort_interval, 5);
+  EXPECT_EQ(sc.numerics.threads, 2);
+  EXPECT_EQ(sc.numerics.max_steps, 1000);
+  EXPECT_TRUE(sc.outputs.mirror_full_model);
+  EXPECT_EQ(sc.outputs.pressure_region.kind, RenderRegion::Kind::Rectangle);
+
+  // No [detonation]: mode none, accepted.
+  const std::string t4 = edit("[detonation]\npoint = [0, 0]", "");
+  sc = parseCase(t4, "o.toml");
+  EXPECT_EQ(sc.detonation.mode, Detonation::Mode::None);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Good files
+
+TEST(CaseFile, EveryFileInCasesParses) {
+  int n = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(repo("cases"))) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    Scene sc;
+    ASSERT_NO_THROW(sc = loadCase(entry.path().string())) << [&] {
+      try {
+        loadCase(entry.path().string());
+      } catch (const std::exception& e) {
+        return std::string(e.what());
+      }
+      return std::string();
+    }();
+    EXPECT_FALSE(sc.bodies.empty());
+    EXPECT_GT(estimateParticleCount(sc).particles, 0);
+    ++n;
+  }
+  EXPECT_GE(n, 8);
+}
+
+TEST(CaseFile, PaperScenesAsSpecified) {
+  const Scene sh = loadCase(repo("cases/single_hull.toml"));
+  EXPECT_EQ(sh.name, "single_hull");
+  EXPECT_DOUBLE_EQ(sh.numerics.dx_m, 0.005);
+  EXPECT_DOUBLE_EQ(sh.numerics.end_time_s, 1.6e-3);
+  ASSERT_EQ(sh.numerics.symmetry.size(), 1u);
+  EXPECT_EQ(sh.numerics.symmetry[0].axis, 0);
+  ASSERT_EQ(sh.bodies.size(), 3u);
+  EXPECT_EQ(sh.bodies[0].case_line, 29);
+  EXPECT_EQ(sh.bodies[0].lattice, Body::Lattice::Polar);
+  EXPECT_NEAR(sh.bodies[0].add[0].inner_radius_m, 3.5, 1e-12);
+  EXPECT_EQ(sh.detonation.mode, Detonation::Mode::Programmed);
+  EXPECT_EQ(sh.detonation.point_m, Vec2(0.0, -3.628));
+  ASSERT_EQ(sh.probes.size(), 4u);
+  EXPECT_EQ(sh.probes[1].name, "B");
+  EXPECT_EQ(sh.probes[1].position_m, Vec2(-0.3285, -3.504));
+  EXPECT_EQ(sh.probes[1].case_line, 67);
+  EXPECT_EQ(sh.probes[0].quantity, "displacement");
+  // Charge touches the shell: its top is at the shell's outer radius.
+  EXPECT_NEAR(sh.bodies[1].add[0].center_m.y() + sh.bodies[1].add[0].radius_m, -3.528, 1e-12);
+
+  const Scene d25 = loadCase(repo("cases/double_hull_25.toml"));
+  ASSERT_EQ(d25.bodies.size(), 5u);
+  ASSERT_TRUE(d25.bodies[2].fill_below_y_m.has_value());
+  EXPECT_NEAR(*d25.bodies[2].fill_below_y_m, -2.763017, 1e-9);
+  const Scene d0 = loadCase(repo("cases/double_hull_0.toml"));
+  EXPECT_EQ(d0.bodies.size(), 4u);
+  const Scene d100 = loadCase(repo("cases/double_hull_100.toml"));
+  EXPECT_FALSE(d100.bodies[2].fill_below_y_m.has_value());
+  const Scene ff = loadCase(repo("cases/free_field.toml"));
+  EXPECT_DOUBLE_EQ(ff.numerics.dx_m, 0.01);
+  ASSERT_EQ(ff.probes.size(), 2u);
+  EXPECT_NEAR((ff.probes[0].position_m - ff.detonation.point_m).norm(), 1.5, 1e-12);
+  EXPECT_NEAR((ff.probes[1].position_m - ff.detonation.point_m).norm(), 2.0, 1e-12);
+}
+
+TEST(CaseFile, SchemaExampleParses) {
+  const std::string doc = readFile(repo("src/case/SCHEMA.md"));
+  const std::size_t b = doc.find("```toml\n");
+  ASSERT_NE(b, std::string::npos);
+  const std::size_t e = doc.find("```", b + 8);
+  ASSERT_NE(e, std::string::npos);
+  const Scene sc = parseCase(doc.substr(b + 8, e - b - 8), "SCHEMA.md");
+  EXPECT_EQ(sc.bodies.size(), 3u);
+  EXPECT_DOUBLE_EQ(sc.materials[2].failure.plastic_strain_limit, 0.25);
+}
+
+TEST(CaseFile, DefaultCaseIsEmbeddedAndSmall) {
+  EXPECT_EQ(std::string(kDefaultCaseToml), readFile(repo("cases/default.toml")))
+      << "regenerate src/case/default_case.hpp from cases/default.toml";
+  const Scene sc = parseCase(kDefaultCaseToml, "<built-in>");
+  const ParticleLattice p = buildParticles(sc);
+  std::printf("default case: %zu particles, end time %.0f us\n", p.size(),
+              sc.numerics.end_time_s * 1e6);
+  EXPECT_GE(p.size(), 20000u);
+  EXPECT_LE(p.size(), 40000u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fuzz: 2000 seeded mutations of cases/single_hull.toml; parseCase returns a Scene or throws
+// InputError, nothing else.
+
+std::string mutate(std::string s, std::mt19937& rng) {
+  auto pick = [&](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
+  const int n_mut = 1 + static_cast<int>(pick(3));
+  for (int k = 0; k < n_mut && !s.empty(); ++k) {
+    switch (pick(7)) {
+      case 0:  // flip a byte
+        s[pick(s.size())] = static_cast<char>(pick(256));
+        break;
+      case 1: {  // delete a range
+        const std::size_t at = pick(s.size());
+        s.erase(at, 1 + pick(std::min<std::size_t>(40, s.size() - at)));
+        break;
+      }
+      case 2: {  // duplicate a line
+        const std::size_t at = s.rfind('\n', pick(s.size()));
+        const std::size_t b = at == std::string::npos ? 0 : at + 1;
+        const std::size_t e = s.find('\n', b);
+        const std::string line =
+            s.substr(b, e == std::string::npos ? std::string::npos : e - b + 1);
+        s.insert(b, line);
+        break;
+      }
+      case 3: {  // swap two numbers (digit runs)
+        std::vector<std::pair<std::size_t, std::size_t>> runs;
+        for (std::size_t i = 0; i < s.size();) {
+          if (std::isdigit(static_cast<unsigned char>(s[i]))) {
+            std::size_t j = i;
+            while (j < s.size() && (std::isdigit(static_cast<unsigned char>(s[j])) || s[j] == '.'))
+              ++j;
+            runs.emplace_back(i, j - i);
+            i = j;
+          } else {
+            ++i;
+          }
+        }
+        if (runs.size() < 2) break;
+        auto a = runs[pick(runs.size())], b = runs[pick(runs.size())];
+        if (a.first > b.first) std::swap(a, b);
+        if (a.first + a.second > b.first) break;
+        const std::string sa = s.substr(a.first, a.second), sb = s.substr(b.first, b.second);
+        s.replace(b.first, b.second, sa);
+        s.replace(a.first, a.second, sb);
+        break;
+      }
+      case 4: {  // insert a TOML-significant character
+        static const char chars[] = "[]{}=\"',.-+0123456789e#\n \\";
+        s.insert(s.begin() + static_cast<long>(pick(s.size())), chars[pick(sizeof chars - 1)]);
+        break;
+      }
+      case 5: {  // replace a digit with an extreme value
+        const std::size_t at = s.find_first_of("0123456789", pick(s.size()));
+        static const char* vals[] = {
+            "0", "-1", "1e308", "1e-308", "nan", "inf", "99999999999999999999"};
+        if (at != std::string::npos) s.replace(at, 1, vals[pick(7)]);
+        break;
+      }
+      default: {  // bit flip
+        s[pick(s.size())] ^= static_cast<char>(1 << pick(8));
+        break;
+      }
+    }
+  }
+  return s;
+}
+
+TEST(CaseFile, FuzzMutationsOnlyEverThrowInputError) {
+  const std::string original = readFile(repo("cases/single_hull.toml"));
+  ASSERT_FALSE(original.empty());
+  std::mt19937 rng(20240611u);
+  int accepted = 0, rejected = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 2000; ++i) {
+    const std::string text = mutate(original, rng);
+    try {
+      const Scene sc = parseCase(text, "fuzz.toml");
+      EXPECT_FALSE(sc.bodies.empty());
+      ++accepted;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "fuzz.toml");
+      ++rejected;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "mutation " << i << " threw a non-InputError: " << e.what() << "\n" << text;
+    } catch (...) {
+      ADD_FAILURE() << "mutation " << i << " threw a non-exception\n" << text;
+    }
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("fuzz: %d accepted, %d rejected with InputError, %.2f s\n", accepted, rejected, secs);
+  EXPECT_GT(rejected, 0);
+  EXPECT_LT(secs, 10.0);
+}
+
+}  // namespace
+}  // namespace undex

@@ -1,0 +1,310 @@
+// Shapes, lattices, fill levels and the particle counts of the paper's scenes.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+#include "case/case_file.hpp"
+#include "core/error.hpp"
+#include "geometry/fill_level.hpp"
+#include "geometry/lattice.hpp"
+
+#ifndef UNDEX_SOURCE_DIR
+#error "define UNDEX_SOURCE_DIR (the repository root) for the test"
+#endif
+
+namespace undex {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Shape disk(Vec2 c, double r) {
+  Shape s;
+  s.kind = Shape::Kind::Disk;
+  s.center_m = c;
+  s.radius_m = r;
+  return s;
+}
+Shape annulus(Vec2 c, double r_in, double r_out) {
+  Shape s = disk(c, r_out);
+  s.kind = Shape::Kind::Annulus;
+  s.inner_radius_m = r_in;
+  return s;
+}
+Shape rectangle(Vec2 lo, Vec2 hi) {
+  Shape s;
+  s.kind = Shape::Kind::Rectangle;
+  s.min_m = lo;
+  s.max_m = hi;
+  return s;
+}
+
+// A one-material scene with the given bodies (material 0 for all).
+Scene sceneOf(std::vector<Body> bodies, double dx, bool half = false) {
+  Scene sc;
+  sc.source_file = "test.toml";
+  sc.materials.push_back(Material{});
+  sc.numerics.dx_m = dx;
+  if (half) sc.numerics.symmetry.push_back(SymmetryPlane{0, 0.0});
+  sc.bodies = std::move(bodies);
+  return sc;
+}
+Body bodyOf(const std::string& name, Shape s, int line = 1) {
+  Body b;
+  b.name = name;
+  b.add.push_back(s);
+  b.case_line = line;
+  return b;
+}
+double totalArea(const ParticleLattice& p) {
+  return std::accumulate(p.area_m2.begin(), p.area_m2.end(), 0.0);
+}
+
+TEST(Shapes, HalfOpenMembershipAndBounds) {
+  const Shape a = annulus(Vec2(0, 0), 1.0, 2.0);
+  EXPECT_TRUE(a.contains(Vec2(1.0, 0.0)));   // r = r_in belongs to the annulus
+  EXPECT_FALSE(a.contains(Vec2(2.0, 0.0)));  // r = r_out does not
+  EXPECT_FALSE(a.contains(Vec2(0.5, 0.0)));
+  const Shape d = disk(Vec2(2.0, 0.0), 0.5);
+  EXPECT_TRUE(d.contains(Vec2(2.4, 0.0)));
+  EXPECT_FALSE(d.contains(Vec2(2.5, 0.0)));
+  const Shape r = rectangle(Vec2(-1, -1), Vec2(1, 2));
+  EXPECT_TRUE(r.contains(Vec2(-1, -1)));
+  EXPECT_FALSE(r.contains(Vec2(1, 0)));
+  Vec2 lo, hi;
+  a.bounds(lo, hi);
+  EXPECT_EQ(lo, Vec2(-2, -2));
+  EXPECT_EQ(hi, Vec2(2, 2));
+  r.bounds(lo, hi);
+  EXPECT_EQ(lo, Vec2(-1, -1));
+  EXPECT_EQ(hi, Vec2(1, 2));
+}
+
+TEST(Shapes, BodySubtractAndFillLevel) {
+  Body b = bodyOf("w", annulus(Vec2::Zero(), 1.0, 2.0));
+  b.subtract.push_back(disk(Vec2(0, -1.5), 0.2));
+  b.fill_below_y_m = 0.5;
+  EXPECT_TRUE(b.contains(Vec2(-1.5, 0.0)));
+  EXPECT_FALSE(b.contains(Vec2(0, -1.5)));  // subtracted
+  EXPECT_FALSE(b.contains(Vec2(0, 1.5)));   // above the fill level
+  EXPECT_TRUE(b.contains(Vec2(-1.4, 0.4)));
+}
+
+// Square-lattice counts equal area / dx² within 0.5 % (boundary staircase; the shapes are ≥ 100
+// spacings across) for a disk, an annulus and a rectangle.
+TEST(Lattice, SquareCountsMatchArea) {
+  const double dx = 0.01;
+  struct Case {
+    Shape s;
+    double area;
+  } cases[] = {
+      {disk(Vec2(0.123, -0.456), 0.6), kPi * 0.36},
+      {annulus(Vec2(0.01, 0.02), 0.5, 0.8), kPi * (0.64 - 0.25)},
+      {rectangle(Vec2(-0.5, -0.3), Vec2(0.7, 0.4)), 1.2 * 0.7},
+  };
+  for (const auto& c : cases) {
+    const ParticleLattice p = buildParticles(sceneOf({bodyOf("b", c.s)}, dx));
+    const double expected = c.area / (dx * dx);
+    EXPECT_NEAR(static_cast<double>(p.size()), expected, 0.005 * expected);
+    EXPECT_NEAR(totalArea(p), c.area, 0.005 * c.area);
+    EXPECT_NEAR(
+        static_cast<double>(estimateParticleCount(sceneOf({bodyOf("b", c.s)}, dx)).particles),
+        expected, 0.01 * expected);
+  }
+}
+
+TEST(Lattice, HalfModelKeepsOnlyNegativeXAtHalfOffsets) {
+  const double dx = 0.01;
+  const Shape d = disk(Vec2::Zero(), 0.5);
+  const ParticleLattice full = buildParticles(sceneOf({bodyOf("b", d)}, dx));
+  const ParticleLattice half = buildParticles(sceneOf({bodyOf("b", d)}, dx, true));
+  EXPECT_EQ(2 * half.size(), full.size());  // the plane falls midway between columns
+  double max_x = -1e9;
+  for (const Vec2& p : half.position_m) max_x = std::max(max_x, p.x());
+  EXPECT_NEAR(max_x, -0.5 * dx, 1e-12);
+  // Points at (i + ½) dx.
+  for (const Vec2& p : half.position_m) {
+    EXPECT_NEAR(std::fmod(std::abs(p.x()) / dx, 1.0), 0.5, 1e-9);
+    EXPECT_NEAR(std::fmod(std::abs(p.y()) / dx, 1.0), 0.5, 1e-9);
+  }
+  // Symmetry plane away from the origin: the lattice follows it.
+  Scene sc = sceneOf({bodyOf("b", d)}, dx, true);
+  sc.numerics.symmetry[0].offset_m = 0.1234;
+  const ParticleLattice off = buildParticles(sc);
+  max_x = -1e9;
+  for (const Vec2& p : off.position_m) max_x = std::max(max_x, p.x());
+  EXPECT_NEAR(max_x, 0.1234 - 0.5 * dx, 1e-12);
+}
+
+TEST(Lattice, PolarRingsSumToAnnulusArea) {
+  const double dx = 0.005;
+  Body shell = bodyOf("shell", annulus(Vec2::Zero(), 3.5, 3.528));
+  shell.lattice = Body::Lattice::Polar;
+  const double area = kPi * (3.528 * 3.528 - 3.5 * 3.5);
+  const ParticleLattice full = buildParticles(sceneOf({shell}, dx));
+  EXPECT_NEAR(totalArea(full), area, 0.01 * area);
+  EXPECT_NEAR(totalArea(full), area, 1e-9 * area);  // midpoint rule is exact here
+  const ParticleLattice half = buildParticles(sceneOf({shell}, dx, true));
+  EXPECT_EQ(2 * half.size(), full.size());
+  EXPECT_NEAR(totalArea(half), 0.5 * area, 0.01 * area);
+  for (const Vec2& p : half.position_m) {
+    EXPECT_LT(p.x(), 0.0);
+    const double r = p.norm();
+    EXPECT_GT(r, 3.5);
+    EXPECT_LT(r, 3.528);
+  }
+  // 28 mm at 5 mm: round(5.6) = 6 rings, each ≈ 2πr/dx particles.
+  EXPECT_NEAR(static_cast<double>(full.size()), 6 * 2 * kPi * 3.514 / dx, 12.0);
+  // A polar disk too.
+  Body charge = bodyOf("charge", disk(Vec2(0.0, -3.628), 0.1));
+  charge.lattice = Body::Lattice::Polar;
+  const ParticleLattice c = buildParticles(sceneOf({charge}, dx, true));
+  EXPECT_NEAR(totalArea(c), 0.5 * kPi * 0.01, 1e-9);
+}
+
+TEST(Lattice, InitialVelocityMaterialAndBodyIndices) {
+  Scene sc =
+      sceneOf({bodyOf("a", disk(Vec2(-1, 0), 0.1)), bodyOf("b", disk(Vec2(1, 0), 0.1))}, 0.01);
+  sc.materials.push_back(Material{});
+  sc.bodies[1].material = 1;
+  sc.bodies[1].initial_velocity_m_s = Vec2(0, 100);
+  const ParticleLattice p = buildParticles(sc);
+  ASSERT_EQ(p.material.size(), p.size());
+  ASSERT_EQ(p.velocity_m_s.size(), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(p.material[i], p.body[i]);
+    EXPECT_EQ(p.velocity_m_s[i], p.body[i] == 1 ? Vec2(0, 100) : Vec2(0, 0));
+    EXPECT_EQ(p.position_m[i].x() > 0, p.body[i] == 1);
+  }
+}
+
+TEST(Lattice, OverlapIsInputErrorOnLaterBody) {
+  Scene sc = sceneOf({bodyOf("water", disk(Vec2::Zero(), 0.5), 10),
+                      bodyOf("charge", disk(Vec2(0.0, -0.2), 0.1), 17)},
+                     0.01);
+  try {
+    buildParticles(sc);
+    FAIL() << "overlap not detected";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "test.toml");
+    EXPECT_EQ(e.line(), 17);
+    EXPECT_EQ(e.key(), "bodies[1]");
+    EXPECT_NE(std::string(e.what()).find("bodies 'water' and 'charge' overlap near ("),
+              std::string::npos)
+        << e.what();
+  }
+  // Subtracting the charge resolves it.
+  sc.bodies[0].subtract.push_back(sc.bodies[1].add[0]);
+  EXPECT_NO_THROW(buildParticles(sc));
+  // A polar body overlapping a square one.
+  sc.bodies[0].subtract.clear();
+  sc.bodies[1].lattice = Body::Lattice::Polar;
+  EXPECT_THROW(buildParticles(sc), InputError);
+}
+
+TEST(Lattice, UnderResolvedBodyNamesCountAcross) {
+  Scene sc = sceneOf({bodyOf("shell", annulus(Vec2::Zero(), 1.0, 1.012), 23)}, 0.005);
+  try {
+    buildParticles(sc);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 23);
+    EXPECT_EQ(e.key(), "bodies[0]");
+    EXPECT_NE(std::string(e.what()).find("only 2.40 particles across"), std::string::npos)
+        << e.what();
+  }
+  sc.bodies[0].add[0] = disk(Vec2::Zero(), 0.007);  // 2.8 across
+  EXPECT_THROW(buildParticles(sc), InputError);
+}
+
+TEST(Lattice, BodyOnDiscardedSideIsInputError) {
+  Scene sc = sceneOf({bodyOf("a", disk(Vec2(-1, 0), 0.1)), bodyOf("b", disk(Vec2(1, 0), 0.1), 9)},
+                     0.01, true);
+  try {
+    buildParticles(sc);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 9);
+    EXPECT_NE(std::string(e.what()).find("no particles"), std::string::npos);
+  }
+}
+
+TEST(FillLevel, FractionsOfTheInterlayer) {
+  const double ri = 3.528, ro = 4.3;
+  const double total = kPi * (ro * ro - ri * ri);
+  EXPECT_DOUBLE_EQ(fillLevelForFraction(ri, ro, 0.0), -ro);
+  EXPECT_DOUBLE_EQ(fillLevelForFraction(ri, ro, 1.0), ro);
+  EXPECT_NEAR(fillLevelForFraction(ri, ro, 0.5), 0.0, 1e-9);
+  double prev = -ro;
+  for (double f : {0.1, 0.25, 0.5, 0.75, 0.9}) {
+    const double y = fillLevelForFraction(ri, ro, f);
+    EXPECT_GT(y, prev);
+    prev = y;
+    EXPECT_NEAR(annulusAreaBelow(ri, ro, y), f * total, 1e-9 * total);
+  }
+  // The numbers written in cases/double_hull_{25,50,75}.toml.
+  const double y25 = fillLevelForFraction(ri, ro, 0.25);
+  const double y75 = fillLevelForFraction(ri, ro, 0.75);
+  std::printf("interlayer fill levels: 25%% y = %.6f m, 50%% y = %.6f m, 75%% y = %.6f m\n", y25,
+              fillLevelForFraction(ri, ro, 0.5), y75);
+  EXPECT_NEAR(y25, -2.763017, 5e-7);
+  EXPECT_NEAR(y75, 2.763017, 5e-7);
+  // Segment formula against a direct count: the half disk below y = 0.
+  EXPECT_NEAR(diskAreaBelow(2.0, 0.0), 2.0 * kPi, 1e-12);
+  EXPECT_NEAR(diskAreaBelow(2.0, -2.5), 0.0, 1e-12);
+  EXPECT_NEAR(diskAreaBelow(2.0, 2.5), 4.0 * kPi, 1e-12);
+}
+
+TEST(FillLevel, LatticeParticlesBelowLevelMatchFraction) {
+  const double ri = 3.528, ro = 4.3, dx = 0.02;
+  for (double f : {0.25, 0.5, 0.75}) {
+    Body w = bodyOf("inter", annulus(Vec2::Zero(), ri, ro));
+    w.fill_below_y_m = fillLevelForFraction(ri, ro, f);
+    const ParticleLattice half = buildParticles(sceneOf({w}, dx, true));
+    const double expected = f * 0.5 * kPi * (ro * ro - ri * ri);
+    EXPECT_NEAR(totalArea(half), expected, 0.01 * expected) << f;
+  }
+}
+
+// Particle counts of the paper's half models at dx = 5 mm, printed against the paper's.
+TEST(Lattice, PaperSceneParticleCounts) {
+  struct Row {
+    const char* file;
+    long paper;
+  } rows[] = {{"single_hull.toml", 689119},
+              {"double_hull_0.toml", 603247},
+              {"double_hull_100.toml", 698725}};
+  for (const Row& row : rows) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Scene sc = loadCase(std::string(UNDEX_SOURCE_DIR) + "/cases/" + row.file);
+    ASSERT_DOUBLE_EQ(sc.numerics.dx_m, 0.005);
+    const ParticleLattice p = buildParticles(sc);
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const ParticleEstimate est = estimateParticleCount(sc);
+    Scene coarse = sc;
+    coarse.numerics.dx_m = 0.01;
+    const ParticleEstimate est10 = estimateParticleCount(coarse);
+    std::vector<long> per_body(sc.bodies.size(), 0);
+    for (int b : p.body) ++per_body[static_cast<std::size_t>(b)];
+    std::printf(
+        "%-22s dx 5 mm: %8zu particles (estimate %lld, %.0f MB at 600 B); paper %ld; "
+        "ratio %.3f; at dx 10 mm ~%lld (%.3f of paper); built in %.2f s\n",
+        row.file, p.size(), est.particles, est.bytes / 1e6, row.paper,
+        static_cast<double>(p.size()) / row.paper, est10.particles,
+        static_cast<double>(est10.particles) / row.paper, secs);
+    for (std::size_t b = 0; b < sc.bodies.size(); ++b)
+      std::printf("    %-18s %8ld\n", sc.bodies[b].name.c_str(), per_body[b]);
+    EXPECT_NEAR(static_cast<double>(est.particles), static_cast<double>(p.size()),
+                0.01 * static_cast<double>(p.size()));
+    // Area conservation: the particles tile the half model's material area.
+    double area = 0.0;
+    for (double a : p.area_m2) area += a;
+    EXPECT_NEAR(area, static_cast<double>(p.size()) * 25e-6, 0.01 * area);
+  }
+}
+
+}  // namespace
+}  // namespace undex
