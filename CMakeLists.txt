@@ -32,7 +32,9 @@ add_subdirectory(src)
 if(UNDEX_WITH_RENDER)
   add_subdirectory(render)
 endif()
-add_subdirectory(src/app)
+if(UNDEX_WITH_RENDER)
+  add_subdirectory(src/app)  # the command renders, so it needs render/
+endif()
 
 if(UNDEX_BUILD_TESTS)
   enable_testing()

@@ -1,2 +1,3 @@
-add_executable(undex main.cpp)
-target_link_libraries(undex PRIVATE undex_solver)
+add_executable(undex main.cpp run_case.cpp)
+target_include_directories(undex PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(undex PRIVATE undex_solver undex_render fmt::fmt)

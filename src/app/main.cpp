@@ -1,1 +1,56 @@
-int main() { return 0; }
+// The `undex` command: run, check and render cases. A thin layer over src/ and render/.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include <fmt/core.h>
+
+#include "app/run_case.hpp"
+#include "core/error.hpp"
+#include "render/render_series.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"undex: SPH for contact underwater explosions against hull structures"};
+  app.require_subcommand(0, 1);
+  undex::app::RunOptions opts;
+  std::string case_path, render_dir;
+
+  auto* run = app.add_subcommand("run", "run a case (no argument: the built-in default scene)");
+  run->add_option("case", case_path, "case file (TOML)");
+  run->add_option("--output", opts.output_root, "output root folder")->capture_default_str();
+  run->add_flag("--overwrite", opts.overwrite, "replace an earlier run of the same case");
+  run->add_flag("--force", opts.force, "allow very large particle counts");
+  run->add_option("--resolution", opts.resolution_factor,
+                  "multiply dx by this factor (2: twice as coarse)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--threads", opts.threads, "OpenMP threads (0: default)");
+  bool no_frames = false;
+  run->add_flag("--no-frames", no_frames, "write the .vtp series but render no PNG frames");
+
+  auto* check = app.add_subcommand("check", "validate a case and estimate its cost");
+  check->add_option("case", case_path, "case file (TOML)")->required();
+  check->add_option("--resolution", opts.resolution_factor, "multiply dx by this factor");
+  check->add_flag("--force", opts.force, "build even very large particle counts");
+
+  auto* rend = app.add_subcommand("render", "render frames again from output/<case>");
+  rend->add_option("folder", render_dir, "output folder of a run")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  opts.frames = !no_frames;
+  try {
+    if (*check) return undex::app::checkCase(undex::app::loadScene(case_path, opts), opts);
+    if (*rend) {
+      const auto r = undex::render::renderSeries(render_dir);
+      fmt::print("undex: {} frames, {} montages\n", r.frames.size(), r.montages.size());
+      return 0;
+    }
+    // `undex` alone behaves as `undex run`.
+    return undex::app::runCase(undex::app::loadScene(case_path, opts), opts);
+  } catch (const undex::InputError& e) {
+    fmt::print(stderr, "undex: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "undex: error: {}\n", e.what());
+    return 1;
+  }
+}
