@@ -106,7 +106,39 @@ vtkSmartPointer<vtkPolyData> readVtp(const fs::path& path) {
 
 }  // namespace
 
-RenderSeriesResult renderSeries(const fs::path& case_output_dir, const RenderSettings& settings) {
+std::vector<std::filesystem::path> renderFrame(vtkPolyData* input, std::size_t index,
+                                               const fs::path& frames_dir,
+                                               const RenderSettings& settings) {
+  ensureDirectory(frames_dir);
+  FrameOptions base;
+  base.width_px = settings.width_px;
+  base.height_px = settings.height_px;
+  base.title = settings.title;
+  base.splat_half_width_dx = settings.splat_half_width_dx;
+  vtkSmartPointer<vtkPolyData> particles = input;
+  if (settings.mirror_full_model && !isMirrored(particles)) particles = mirrorAboutYAxis(particles);
+  std::vector<fs::path> written;
+  for (const auto& f : settings.field_frames) {
+    FrameOptions options = base;
+    options.region = f.region;
+    options.height_px = frameHeight(settings, f.region);
+    const fs::path png = frames_dir / fmt::format("{}_{:05d}.png", f.file_stem, index);
+    FrameRenderer(options).writeField(particles, f.style, png);
+    written.push_back(png);
+  }
+  if (settings.material_map) {
+    FrameOptions options = base;
+    options.region = settings.material_region;
+    options.height_px = frameHeight(settings, settings.material_region);
+    const fs::path png = frames_dir / fmt::format("material_{:05d}.png", index);
+    FrameRenderer(options).writeMaterials(particles, png);
+    written.push_back(png);
+  }
+  return written;
+}
+
+RenderSeriesResult renderSeries(const fs::path& case_output_dir, const RenderSettings& settings,
+                                bool frames_exist) {
   const std::vector<SeriesFile> files = listSeries(case_output_dir);
   if (files.empty()) {
     throw std::runtime_error("no particle series (particles.pvd or vtp/*.vtp) in " +
@@ -114,12 +146,6 @@ RenderSeriesResult renderSeries(const fs::path& case_output_dir, const RenderSet
   }
   const fs::path frames_dir = case_output_dir / "frames";
   ensureDirectory(frames_dir);
-
-  FrameOptions base;
-  base.width_px = settings.width_px;
-  base.height_px = settings.height_px;
-  base.title = settings.title;
-  base.splat_half_width_dx = settings.splat_half_width_dx;
 
   // Frame paths per kind (field stems, then "material"), indexed like `files`.
   std::vector<std::string> kinds;
@@ -130,29 +156,21 @@ RenderSeriesResult renderSeries(const fs::path& case_output_dir, const RenderSet
 
   RenderSeriesResult result;
   for (std::size_t i = 0; i < files.size(); ++i) {
-    vtkSmartPointer<vtkPolyData> particles = readVtp(files[i].path);
-    times.push_back(std::isnan(files[i].time_s) ? timeOf(particles) : files[i].time_s);
-    if (settings.mirror_full_model && !isMirrored(particles)) {
-      particles = mirrorAboutYAxis(particles);
+    std::vector<fs::path> written;
+    if (frames_exist && !std::isnan(files[i].time_s)) {
+      // Frames rendered while the run went: only collect their names (for the montages).
+      times.push_back(files[i].time_s);
+      for (const auto& f : settings.field_frames)
+        written.push_back(frames_dir / fmt::format("{}_{:05d}.png", f.file_stem, i));
+      if (settings.material_map) written.push_back(frames_dir / fmt::format("material_{:05d}.png", i));
+    } else {
+      vtkSmartPointer<vtkPolyData> particles = readVtp(files[i].path);
+      times.push_back(std::isnan(files[i].time_s) ? timeOf(particles) : files[i].time_s);
+      written = renderFrame(particles, i, frames_dir, settings);
     }
-    std::size_t k = 0;
-    for (const auto& f : settings.field_frames) {
-      FrameOptions options = base;
-      options.region = f.region;
-      options.height_px = frameHeight(settings, f.region);
-      const fs::path png = frames_dir / fmt::format("{}_{:05d}.png", f.file_stem, i);
-      FrameRenderer(options).writeField(particles, f.style, png);
-      paths[k++].push_back(png);
-      result.frames.push_back(png);
-    }
-    if (settings.material_map) {
-      FrameOptions options = base;
-      options.region = settings.material_region;
-      options.height_px = frameHeight(settings, settings.material_region);
-      const fs::path png = frames_dir / fmt::format("material_{:05d}.png", i);
-      FrameRenderer(options).writeMaterials(particles, png);
-      paths[k++].push_back(png);
-      result.frames.push_back(png);
+    for (std::size_t k = 0; k < written.size(); ++k) {
+      paths[k].push_back(written[k]);
+      result.frames.push_back(written[k]);
     }
   }
 

@@ -6,6 +6,8 @@
 
 #include "render/frame_renderer.hpp"
 
+class vtkPolyData;
+
 namespace undex::render {
 
 // One kind of field frame, e.g. pressure in the circle around the contact point.
@@ -50,8 +52,15 @@ struct RenderSeriesResult {
 // <case_output_dir>/frames/: <stem>_NNNNN.png per field frame kind, material_NNNNN.png, and
 // montage_<stem>.png / montage_material.png. NNNNN is the series index. Throws
 // std::runtime_error if there is no series or a file cannot be read.
+// `frames_exist`: the frames were rendered during the run (renderFrame); only make montages.
 RenderSeriesResult renderSeries(const std::filesystem::path& case_output_dir,
-                                const RenderSettings& settings = {});
+                                const RenderSettings& settings = {}, bool frames_exist = false);
+
+// Renders the frames of one particle state (series index `index`) into `frames_dir`: what
+// `undex run` calls at each output time. Returns the PNG paths (field frames, then material).
+std::vector<std::filesystem::path> renderFrame(vtkPolyData* particles, std::size_t index,
+                                               const std::filesystem::path& frames_dir,
+                                               const RenderSettings& settings);
 
 // Picks, for each wanted time, the index of the nearest entry of `times_s` (sorted unique
 // result). With no wanted times: up to `count` indices evenly spread, first and last included.

@@ -17,6 +17,8 @@
 #include "geometry/lattice.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/line_plot.hpp"
+#include "render/poly_data.hpp"
+#include <vtkPolyData.h>
 #include "render/render_series.hpp"
 #include "render/vtp_series_writer.hpp"
 #include "sph/simulation.hpp"
@@ -185,8 +187,18 @@ int runCase(const Scene& scene, const RunOptions& options) {
   energy_csv << "time_s,step,kinetic_J_per_m,internal_J_per_m,total_J_per_m\n";
   const double E0 = sim.energy().total();
 
+  const bool frames = options.frames && scene.outputs.frames;
+  const render::RenderSettings render_settings = renderSettingsFor(scene);
+  std::size_t frame_index = 0;
   auto observe = [&]() {
-    if (scene.outputs.vtp) series.write(sim.view(scene.name, names));
+    const ParticleView view = sim.view(scene.name, names);
+    if (scene.outputs.vtp || frames) {
+      // One VTK pipeline per output: the view becomes vtkPolyData once, for the file and frames.
+      auto poly = render::toPolyData(view, false);
+      if (scene.outputs.vtp) series.write(poly);
+      if (frames) render::renderFrame(poly, frame_index, out / "frames", render_settings);
+      ++frame_index;
+    }
     const auto& P = sim.particles();
     for (ProbeTrack& t : probes) {
       double v = NAN;
@@ -252,7 +264,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
         csv << fmt::format("{},{},{:.9e},{:.9e}\n", t.name, t.quantity, t.t_s[k], t.value[k]);
     writeAtomically(out / "probes.csv", csv.str());
   }
-  if (options.frames && scene.outputs.frames && scene.outputs.vtp) {
+  if (frames && scene.outputs.vtp) {
     for (const std::string q : {"pressure", "displacement"}) {
       const bool pressure = q == "pressure";
       render::LinePlot plot({.title = scene.name + (pressure ? ": pressure at probes"
@@ -274,7 +286,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
       }
       if (n > 0) plot.write(out / (q + "_probes.png"));
     }
-    const auto result = render::renderSeries(out, renderSettingsFor(scene));
+    const auto result = render::renderSeries(out, render_settings, /*frames_exist=*/true);
     fmt::print("undex: {} frames and {} montages in {}\n", result.frames.size(),
                result.montages.size(), (out / "frames").string());
   }

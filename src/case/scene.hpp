@@ -81,6 +81,7 @@ struct Numerics {
   double end_time_s = 1e-4;
   long max_steps = 100000000;
   double adaptive_h_max_ratio = 2.0;     // h ≤ ratio · h0
+  double min_density_ratio = 1e-3;       // ρ ≥ ratio · ρ0 of the material (expanding products)
   double dt_floor_s = 1e-13;             // below this the run is stopped as a blow-up
   std::vector<SymmetryPlane> symmetry;
   int sort_interval = 20;                // steps between cell re-sorts of the particle arrays

@@ -419,6 +419,10 @@ void Simulation<Dim>::step() {
     P_.rho[i] = rho_n_[i] + dt * P_.drho[i];
     P_.e[i] = e_n_[i] + dt * P_.de[i];
     const Material& mat = mats_[P_.mat[i]];
+    // Density floor (AUTODYN-style minimum density): an isolated particle far out in expanding
+    // products has too few neighbours for the continuity equation; mass stays on the particle,
+    // only its EOS state is held at the floor.
+    P_.rho[i] = std::max(P_.rho[i], num_.min_density_ratio * mat.density0_kg_m3);
     if (!mat.hasStrength() || P_.failed[i]) {
       P_.S[i].setZero();
       continue;
