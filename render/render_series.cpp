@@ -162,7 +162,8 @@ RenderSeriesResult renderSeries(const fs::path& case_output_dir, const RenderSet
       times.push_back(files[i].time_s);
       for (const auto& f : settings.field_frames)
         written.push_back(frames_dir / fmt::format("{}_{:05d}.png", f.file_stem, i));
-      if (settings.material_map) written.push_back(frames_dir / fmt::format("material_{:05d}.png", i));
+      if (settings.material_map)
+        written.push_back(frames_dir / fmt::format("material_{:05d}.png", i));
     } else {
       vtkSmartPointer<vtkPolyData> particles = readVtp(files[i].path);
       times.push_back(std::isnan(files[i].time_s) ? timeOf(particles) : files[i].time_s);

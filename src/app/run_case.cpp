@@ -11,6 +11,7 @@
 
 #include <fmt/core.h>
 
+#include <vtkPolyData.h>
 #include "case/case_file.hpp"
 #include "case/default_case.hpp"
 #include "core/error.hpp"
@@ -18,7 +19,6 @@
 #include "render/frame_renderer.hpp"
 #include "render/line_plot.hpp"
 #include "render/poly_data.hpp"
-#include <vtkPolyData.h>
 #include "render/render_series.hpp"
 #include "render/vtp_series_writer.hpp"
 #include "sph/simulation.hpp"
@@ -107,8 +107,8 @@ std::string fmtDuration(double s) {
 }  // namespace
 
 Scene loadScene(const std::string& case_path, const RunOptions& options) {
-  Scene scene = case_path.empty() ? parseCase(kDefaultCaseToml, "<built-in default>")
-                                  : loadCase(case_path);
+  Scene scene =
+      case_path.empty() ? parseCase(kDefaultCaseToml, "<built-in default>") : loadCase(case_path);
   if (options.resolution_factor != 1.0) scene.numerics.dx_m *= options.resolution_factor;
   if (options.threads > 0) scene.numerics.threads = options.threads;
   return scene;
@@ -138,9 +138,10 @@ int checkCase(const Scene& scene, const RunOptions& options) {
   const double steps = scene.numerics.end_time_s / std::max(sim.dt(), 1e-30);
   fmt::print("particles built: {}; first time step {:.3e} s; ~{:.0f} steps to end time\n",
              lat.size(), sim.dt(), steps);
-  fmt::print("one step took {:.3f} s here: estimated run time {} (dt grows or shrinks as waves "
-             "develop)\n",
-             wall, fmtDuration(wall * steps));
+  fmt::print(
+      "one step took {:.3f} s here: estimated run time {} (dt grows or shrinks as waves "
+      "develop)\n",
+      wall, fmtDuration(wall * steps));
   return 0;
 }
 
@@ -162,8 +163,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
   fs::create_directories(out);
   writeAtomically(out / "case.toml", scene.source_text);
   fmt::print("undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, output {}\n",
-             scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s,
-             out.string());
+             scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, out.string());
 
   Simulation<2> sim(scene.materials, scene.numerics, toInitial(lat),
                     toDetonation(scene.detonation));
@@ -235,9 +235,10 @@ int runCase(const Scene& scene, const RunOptions& options) {
         const double wall = std::chrono::duration<double>(now - wall0).count();
         const double rate = double(sim.particles().n_real) * sim.stepCount() / wall;
         const double eta = wall * (t_end - sim.time()) / std::max(sim.time(), 1e-30);
-        fmt::print("  t = {:8.2f} us  step {:7d}  dt = {:.3e} s  {:.3g} particle-steps/s  "
-                   "ETA {}\n",
-                   sim.time() * 1e6, sim.stepCount(), sim.dt(), rate, fmtDuration(eta));
+        fmt::print(
+            "  t = {:8.2f} us  step {:7d}  dt = {:.3e} s  {:.3g} particle-steps/s  "
+            "ETA {}\n",
+            sim.time() * 1e6, sim.stepCount(), sim.dt(), rate, fmtDuration(eta));
         std::fflush(stdout);
       }
     }
@@ -246,13 +247,15 @@ int runCase(const Scene& scene, const RunOptions& options) {
                e.what(), sim.time(), out.string());
     code = 3;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double E1 = sim.energy().total();
-  fmt::print("undex: {} steps to t = {:.4g} s in {:.1f} s wall ({:.3g} particle-steps/s); energy "
-             "drift {:.3e}\n",
-             sim.stepCount(), sim.time(), wall,
-             double(sim.particles().n_real) * sim.stepCount() / std::max(wall, 1e-9),
-             (E1 - E0) / std::abs(E0));
+  fmt::print(
+      "undex: {} steps to t = {:.4g} s in {:.1f} s wall ({:.3g} particle-steps/s); energy "
+      "drift {:.3e}\n",
+      sim.stepCount(), sim.time(), wall,
+      double(sim.particles().n_real) * sim.stepCount() / std::max(wall, 1e-9),
+      (E1 - E0) / std::abs(E0));
   writeAtomically(out / "energy.csv", energy_csv.str());
 
   // Probe CSV and plots.
@@ -267,12 +270,12 @@ int runCase(const Scene& scene, const RunOptions& options) {
   if (frames && scene.outputs.vtp) {
     for (const std::string q : {"pressure", "displacement"}) {
       const bool pressure = q == "pressure";
-      render::LinePlot plot({.title = scene.name + (pressure ? ": pressure at probes"
-                                                             : ": deflection at probes"),
-                             .x_title = "Time",
-                             .x_unit = "us",
-                             .y_title = pressure ? "Pressure" : "Deflection N = d/R",
-                             .y_unit = pressure ? "MPa" : "-"});
+      render::LinePlot plot(
+          {.title = scene.name + (pressure ? ": pressure at probes" : ": deflection at probes"),
+           .x_title = "Time",
+           .x_unit = "us",
+           .y_title = pressure ? "Pressure" : "Deflection N = d/R",
+           .y_unit = pressure ? "MPa" : "-"});
       int n = 0;
       for (const auto& t : probes) {
         if (t.quantity != q) continue;

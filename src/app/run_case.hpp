@@ -13,7 +13,7 @@ struct RunOptions {
   bool frames = true;
   double resolution_factor = 1.0;  // dx multiplied by this (2 = twice as coarse)
   int threads = 0;
-  bool force = false;              // allow particle counts above the safety limit
+  bool force = false;  // allow particle counts above the safety limit
 };
 
 // Loads `case_path` (empty: the built-in default scene) and applies the command-line overrides.

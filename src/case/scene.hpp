@@ -14,9 +14,9 @@ namespace undex {
 struct Shape {
   enum class Kind { Disk, Annulus, Rectangle };
   Kind kind = Kind::Disk;
-  Vec2 center_m = Vec2::Zero();      // disk, annulus
-  double radius_m = 0.0;             // disk; annulus outer radius
-  double inner_radius_m = 0.0;       // annulus
+  Vec2 center_m = Vec2::Zero();                     // disk, annulus
+  double radius_m = 0.0;                            // disk; annulus outer radius
+  double inner_radius_m = 0.0;                      // annulus
   Vec2 min_m = Vec2::Zero(), max_m = Vec2::Zero();  // rectangle
   bool contains(const Vec2& p) const;
   // Axis-aligned bounds, for domain checks.
@@ -25,9 +25,9 @@ struct Shape {
 
 struct Body {
   std::string name;
-  int material = 0;                  // index into Scene::materials
-  std::vector<Shape> add;            // union of these...
-  std::vector<Shape> subtract;       // ...minus these
+  int material = 0;             // index into Scene::materials
+  std::vector<Shape> add;       // union of these...
+  std::vector<Shape> subtract;  // ...minus these
   // "Fill to level" (paper Fig. 2, interlayer water): keep only the part below y = fill_level_y.
   std::optional<double> fill_below_y_m;
   Vec2 initial_velocity_m_s = Vec2::Zero();
@@ -35,7 +35,7 @@ struct Body {
   // disk/annulus in `add` (smooth shells; src/geometry/lattice).
   enum class Lattice { Square, Polar };
   Lattice lattice = Lattice::Square;
-  int case_line = 0;                 // where it was defined, for messages
+  int case_line = 0;  // where it was defined, for messages
   bool contains(const Vec2& p) const;
 };
 
@@ -63,7 +63,7 @@ enum class KernelKind { CubicSpline, WendlandC2 };
 enum class DensityForm { PaperOwnMass, PaperVolume, StandardSumMj };
 
 struct SymmetryPlane {
-  int axis = 0;          // 0: plane x = offset (normal along x); 1: plane y = offset
+  int axis = 0;  // 0: plane x = offset (normal along x); 1: plane y = offset
   double offset_m = 0.0;
 };
 
@@ -80,12 +80,12 @@ struct Numerics {
   double cfl = 0.3;
   double end_time_s = 1e-4;
   long max_steps = 100000000;
-  double adaptive_h_max_ratio = 2.0;     // h ≤ ratio · h0
-  double min_density_ratio = 1e-3;       // ρ ≥ ratio · ρ0 of the material (expanding products)
-  double dt_floor_s = 1e-13;             // below this the run is stopped as a blow-up
+  double adaptive_h_max_ratio = 2.0;  // h ≤ ratio · h0
+  double min_density_ratio = 1e-3;    // ρ ≥ ratio · ρ0 of the material (expanding products)
+  double dt_floor_s = 1e-13;          // below this the run is stopped as a blow-up
   std::vector<SymmetryPlane> symmetry;
-  int sort_interval = 20;                // steps between cell re-sorts of the particle arrays
-  int threads = 0;                       // 0: OpenMP default
+  int sort_interval = 20;  // steps between cell re-sorts of the particle arrays
+  int threads = 0;         // 0: OpenMP default
 };
 
 struct RenderRegion {

@@ -39,7 +39,8 @@ class CellGrid {
     for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
     order_.resize(n);
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i)
+      order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
 
   // Visit each unordered pair (i, j) of particles in the same or adjacent cells once.

@@ -9,8 +9,8 @@
 namespace undex {
 
 struct FieldRef {
-  std::string name;   // array name with unit, e.g. "pressure_Pa", "velocity_m_s"
-  int components = 1; // 1 scalar, 3 vector (z = 0 in 2D), 6 symmetric tensor (xx yy zz xy yz xz)
+  std::string name;    // array name with unit, e.g. "pressure_Pa", "velocity_m_s"
+  int components = 1;  // 1 scalar, 3 vector (z = 0 in 2D), 6 symmetric tensor (xx yy zz xy yz xz)
   const double* data = nullptr;
 };
 

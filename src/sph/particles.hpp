@@ -16,20 +16,20 @@ struct Particles {
   std::size_t n_real = 0;
 
   // --- evolved state ---
-  std::vector<V> x;          // position [m]
-  std::vector<V> v;          // velocity [m/s]
-  std::vector<double> rho;   // density [kg/m³]
-  std::vector<double> e;     // specific internal energy [J/kg]
-  std::vector<M> S;          // in-plane deviatoric stress [Pa] (out-of-plane from tr S = 0)
-  std::vector<double> eps_p; // equivalent plastic strain
+  std::vector<V> x;            // position [m]
+  std::vector<V> v;            // velocity [m/s]
+  std::vector<double> rho;     // density [kg/m³]
+  std::vector<double> e;       // specific internal energy [J/kg]
+  std::vector<M> S;            // in-plane deviatoric stress [Pa] (out-of-plane from tr S = 0)
+  std::vector<double> eps_p;   // equivalent plastic strain
   std::vector<double> damage;  // failure measure, fails at 1
   // --- fixed per particle ---
-  std::vector<V> x0;         // initial position, for displacement [m]
-  std::vector<double> m;     // mass [kg per unit depth^(3−Dim)]
-  std::vector<double> h0;    // initial smoothing length [m]
+  std::vector<V> x0;       // initial position, for displacement [m]
+  std::vector<double> m;   // mass [kg per unit depth^(3−Dim)]
+  std::vector<double> h0;  // initial smoothing length [m]
   std::vector<int> mat, body;
   std::vector<double> light_time;  // detonation lighting time [s] (+inf: never; explosive only)
-  std::vector<int> id;       // original index, stable across re-sorts
+  std::vector<int> id;             // original index, stable across re-sorts
   // --- per-evaluation derived values ---
   std::vector<double> h;     // current smoothing length [m]
   std::vector<double> p;     // pressure [Pa]
@@ -41,8 +41,8 @@ struct Particles {
   // --- rates ---
   std::vector<V> dv;
   std::vector<double> drho, de;
-  std::vector<M> L;          // velocity gradient ∂v_a/∂x_b
-  std::vector<M> dS;         // Jaumann rate of S
+  std::vector<M> L;            // velocity gradient ∂v_a/∂x_b
+  std::vector<M> dS;           // Jaumann rate of S
   std::vector<double> mu_max;  // max viscous μ over neighbours (time step)
 
   std::size_t size() const { return x.size(); }

@@ -18,8 +18,8 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-constexpr unsigned char kStrength = 1;  // particle carries deviatoric stress
-constexpr unsigned char kArtStress = 2; // particle has a non-zero artificial stress
+constexpr unsigned char kStrength = 1;   // particle carries deviatoric stress
+constexpr unsigned char kArtStress = 2;  // particle has a non-zero artificial stress
 
 // Artificial stress of Monaghan (2000) / Gray, Monaghan & Swift (2001): in the principal frame
 // R'_a = −ε σ'_a where σ'_a > 0 (tension), else 0; rotated back. Returns the zero matrix in
@@ -432,7 +432,8 @@ void Simulation<Dim>::step() {
     const double rate = strength::equivalentStrainRate<Dim>(P_.L[i]);
     double Y = mat.yield_pa;
     if (mat.strength == StrengthModel::JohnsonCook) {
-      const double T = mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK;
+      const double T =
+          mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK;
       Y = mat.jc.yield(P_.eps_p[i], rate, T);
     }
     const double svm = strength::vonMises<Dim>(P_.S[i]);
@@ -442,9 +443,11 @@ void Simulation<Dim>::step() {
       const double Tstar =
           mat.strength == StrengthModel::JohnsonCook
               ? (mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK -
-                 mat.jc.T_room_K) / (mat.jc.T_melt_K - mat.jc.T_room_K)
+                 mat.jc.T_room_K) /
+                    (mat.jc.T_melt_K - mat.jc.T_room_K)
               : 0.0;
-      P_.damage[i] += failure::damageIncrement(mat.failure, dep, P_.eps_p[i], P_.p[i], svm, rate, Tstar);
+      P_.damage[i] +=
+          failure::damageIncrement(mat.failure, dep, P_.eps_p[i], P_.p[i], svm, rate, Tstar);
       if (P_.damage[i] >= 1.0) {
         P_.damage[i] = 1.0;
         P_.failed[i] = 1;
@@ -545,7 +548,7 @@ double Simulation<Dim>::samplePressure(const Vec<Dim>& point) const {
     const double h = P_.h[j];
     if (r >= 2.0 * h) continue;
     const double w = (num_.kernel == KernelKind::WendlandC2 ? WendlandC2<Dim>::value(r, h)
-                                                              : CubicSpline<Dim>::value(r, h)) *
+                                                            : CubicSpline<Dim>::value(r, h)) *
                      P_.m[j] / P_.rho[j];
     num += w * P_.p[j];
     den += w;
@@ -604,9 +607,8 @@ ParticleView Simulation<Dim>::view(const std::string& case_name,
                {"stress_Pa", 6, vb_sig_.data()},
                {"damage", 1, vb_dmg_.data()},
                {"smoothing_length_m", 1, vb_h_.data()}};
-  pv.int_fields = {{"material_id", vb_mat_.data()},
-                   {"body_id", vb_body_.data()},
-                   {"failed", vb_failed_.data()}};
+  pv.int_fields = {
+      {"material_id", vb_mat_.data()}, {"body_id", vb_body_.data()}, {"failed", vb_failed_.data()}};
   for (const auto& m : mats_) pv.material_names.push_back(m.name);
   pv.body_names = body_names;
   pv.particle_spacing_m = num_.dx_m;

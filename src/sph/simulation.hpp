@@ -86,7 +86,7 @@ class Simulation {
   void initialize(const InitialParticles<Dim>& init);
   void computeDerived(std::size_t n);  // p, c, σ, R, h for real particles
   void buildGhosts();
-  void computeRates();                 // fills dv, drho, de, L and the next dt
+  void computeRates();  // fills dv, drho, de, L and the next dt
   template <class Kernel>
   void pairLoop();
   void finishRates();

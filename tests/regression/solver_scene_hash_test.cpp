@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <iostream>
 
-#include "case/case_file.hpp"
-#include "geometry/lattice.hpp"
 #include <vtkImageData.h>
 #include <vtkPolyData.h>
+#include "case/case_file.hpp"
+#include "geometry/lattice.hpp"
 
 #include "render/frame_renderer.hpp"
 #include "render/image_hash.hpp"
@@ -65,8 +65,8 @@ TEST(SolverScene, FramesMatchStoredHashesAndShowTheBlast) {
   unsetenv("DISPLAY");
   const Scene scene = parseCase(kScene, "<hash scene>");
   const ParticleLattice lat = buildParticles(scene);
-  InitialParticles<2> init{lat.position_m, lat.velocity_m_s, lat.area_m2, lat.material, lat.body,
-                           {}, {}};
+  InitialParticles<2> init{
+      lat.position_m, lat.velocity_m_s, lat.area_m2, lat.material, lat.body, {}, {}};
   DetonationSetup<2> det{scene.detonation.mode, scene.detonation.point_m, 1.5};
   Simulation<2> sim(scene.materials, scene.numerics, init, det);
   sim.advanceTo(scene.numerics.end_time_s);

@@ -11,8 +11,10 @@ using namespace undex::eos;
 template <class E>
 double fdSoundSpeed2(const E& eos, double rho, double e) {
   const double dr = 1e-6 * rho, de = 1e-6 * std::max(std::abs(e), 1e3);
-  const double dpdr = (eos.evaluate(rho + dr, e).pressure_pa - eos.evaluate(rho - dr, e).pressure_pa) / (2 * dr);
-  const double dpde = (eos.evaluate(rho, e + de).pressure_pa - eos.evaluate(rho, e - de).pressure_pa) / (2 * de);
+  const double dpdr =
+      (eos.evaluate(rho + dr, e).pressure_pa - eos.evaluate(rho - dr, e).pressure_pa) / (2 * dr);
+  const double dpde =
+      (eos.evaluate(rho, e + de).pressure_pa - eos.evaluate(rho, e - de).pressure_pa) / (2 * de);
   const double p = eos.evaluate(rho, e).pressure_pa;
   return dpdr + p / (rho * rho) * dpde;
 }
@@ -28,7 +30,8 @@ TEST(Eos, StiffenedGasSoundSpeed) {
   StiffenedGas w{4.4, 6e8};
   const double rho = 1000, e = (1e5 + 4.4 * 6e8) / (3.4 * rho);  // p = 1 bar
   EXPECT_NEAR(w.evaluate(rho, e).pressure_pa, 1e5, 1e-3);
-  EXPECT_NEAR(w.evaluate(rho, e).sound_speed2, fdSoundSpeed2(w, rho, e), 1e-5 * w.evaluate(rho, e).sound_speed2);
+  EXPECT_NEAR(w.evaluate(rho, e).sound_speed2, fdSoundSpeed2(w, rho, e),
+              1e-5 * w.evaluate(rho, e).sound_speed2);
 }
 
 TEST(Eos, MieGruneisenReferenceAndHugoniot) {
@@ -42,13 +45,17 @@ TEST(Eos, MieGruneisenReferenceAndHugoniot) {
   const double eH = 0.5 * up * up;
   EXPECT_NEAR(w.evaluate(rho, eH).pressure_pa, pH, 1e-8 * pH);
   for (double r : {980.0, 1000.0, 1200.0, 1500.0})
-    EXPECT_NEAR(w.evaluate(r, 1e4).sound_speed2, fdSoundSpeed2(w, r, 1e4), 1e-5 * w.evaluate(r, 1e4).sound_speed2) << r;
+    EXPECT_NEAR(w.evaluate(r, 1e4).sound_speed2, fdSoundSpeed2(w, r, 1e4),
+                1e-5 * w.evaluate(r, 1e4).sound_speed2)
+        << r;
 }
 
 TEST(Eos, JwlTntSoundSpeedAndExpansion) {
   Jwl t;
   for (double r : {2200.0, 1630.0, 800.0, 100.0})
-    EXPECT_NEAR(t.evaluate(r, t.e0).sound_speed2, fdSoundSpeed2(t, r, t.e0), 1e-5 * t.evaluate(r, t.e0).sound_speed2) << r;
+    EXPECT_NEAR(t.evaluate(r, t.e0).sound_speed2, fdSoundSpeed2(t, r, t.e0),
+                1e-5 * t.evaluate(r, t.e0).sound_speed2)
+        << r;
   // Far expansion: the ideal-gas tail p → ω ρ e.
   const double rho = 1.0;
   EXPECT_NEAR(t.evaluate(rho, 1e6).pressure_pa, 0.3 * rho * 1e6, 1e-3 * 0.3e6);

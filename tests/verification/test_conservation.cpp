@@ -39,10 +39,11 @@ TEST(Verification, FreeFieldConservesMassMomentumEnergy) {
     p_scale += sim.particles().m[i] * sim.particles().v[i].norm();
   const double drift = (sim.energy().total() - E0) / E0;
   const double dp = sim.momentum().norm() / p_scale;
-  std::printf("conservation: %zu particles, %ld steps; mass change %.3e, |P|/sum(m|v|) %.3e, "
-              "energy drift %.3e (KE now %.3e of E0)\n",
-              sim.particles().n_real, sim.stepCount(), sim.totalMass() - m0, dp, drift,
-              sim.energy().kinetic_J / E0);
+  std::printf(
+      "conservation: %zu particles, %ld steps; mass change %.3e, |P|/sum(m|v|) %.3e, "
+      "energy drift %.3e (KE now %.3e of E0)\n",
+      sim.particles().n_real, sim.stepCount(), sim.totalMass() - m0, dp, drift,
+      sim.energy().kinetic_J / E0);
   RecordProperty("energy_drift", std::to_string(drift));
   RecordProperty("momentum_relative", std::to_string(dp));
   // Particle masses never change; the sum is re-ordered by the cell sort, so only its round-off
@@ -50,6 +51,6 @@ TEST(Verification, FreeFieldConservesMassMomentumEnergy) {
   EXPECT_NEAR(sim.totalMass(), m0, 1e-12 * m0);
   // Pair-antisymmetric forces: round-off only, ~1e-16 per pair term over ~1e6 pair-steps.
   EXPECT_LT(dp, 1e-10);
-  EXPECT_LT(std::abs(drift), 1e-3);  // issue: 0.1 %
+  EXPECT_LT(std::abs(drift), 1e-3);              // issue: 0.1 %
   EXPECT_GT(sim.energy().kinetic_J / E0, 0.01);  // the charge really did work on the water
 }

@@ -1,5 +1,6 @@
 // Verification 3 and 4: 1D TNT slab detonation (Liu et al. 2003 style) and a TNT slab against
-// water, against the CJ state and the impedance-matching value computed by tests/verification/exact.
+// water, against the CJ state and the impedance-matching value computed by
+// tests/verification/exact.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -68,10 +68,11 @@ ContactRun runContact(const Material& A, const Material& B, double p_incident) {
 
 TEST(Verification, WaterShockIntoSteelReflectsCompression) {
   const ContactRun r = runContact(materialPreset("water"), hydroSteel(), 1.0e9);
-  std::printf("water->steel: transmitted %.3f GPa (exact %.3f), water side %.3f GPa, incident %.3f;"
-              " exact reflected wave: %s\n",
-              r.p_transmitted * 1e-9, r.p_exact * 1e-9, r.p_reflected_side * 1e-9,
-              r.p_incident * 1e-9, r.wave_exact.c_str());
+  std::printf(
+      "water->steel: transmitted %.3f GPa (exact %.3f), water side %.3f GPa, incident %.3f;"
+      " exact reflected wave: %s\n",
+      r.p_transmitted * 1e-9, r.p_exact * 1e-9, r.p_reflected_side * 1e-9, r.p_incident * 1e-9,
+      r.wave_exact.c_str());
   RecordProperty("transmitted_relative_error",
                  std::to_string((r.p_transmitted - r.p_exact) / r.p_exact));
   // Plateau pressures behind planar shocks: 5 % (issue), the SPH plateaus are flat to ~1 %.
@@ -82,10 +83,11 @@ TEST(Verification, WaterShockIntoSteelReflectsCompression) {
 
 TEST(Verification, SteelShockIntoWaterReflectsRarefaction) {
   const ContactRun r = runContact(hydroSteel(), materialPreset("water"), 5.0e9);
-  std::printf("steel->water: transmitted %.3f GPa (exact %.3f), steel side %.3f GPa, incident "
-              "%.3f; exact reflected wave: %s\n",
-              r.p_transmitted * 1e-9, r.p_exact * 1e-9, r.p_reflected_side * 1e-9,
-              r.p_incident * 1e-9, r.wave_exact.c_str());
+  std::printf(
+      "steel->water: transmitted %.3f GPa (exact %.3f), steel side %.3f GPa, incident "
+      "%.3f; exact reflected wave: %s\n",
+      r.p_transmitted * 1e-9, r.p_exact * 1e-9, r.p_reflected_side * 1e-9, r.p_incident * 1e-9,
+      r.wave_exact.c_str());
   EXPECT_NEAR(r.p_transmitted, r.p_exact, 0.05 * r.p_exact);
   EXPECT_EQ(r.wave_exact, "rarefaction");
   EXPECT_LT(r.p_reflected_side, 0.8 * r.p_incident);  // pressure relieved behind the interface

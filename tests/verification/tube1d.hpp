@@ -12,9 +12,9 @@
 namespace undex::verification {
 
 struct Slab {
-  double x0, x1;          // extent [m]
-  int material;           // index into the material list
-  double rho, e, u;       // initial density, specific internal energy, velocity
+  double x0, x1;     // extent [m]
+  int material;      // index into the material list
+  double rho, e, u;  // initial density, specific internal energy, velocity
 };
 
 inline InitialParticles<1> layTube(const std::vector<Slab>& slabs, double dx) {

@@ -101,10 +101,14 @@ using Eos = std::variant<IdealGas, StiffenedGas, MieGruneisen, Jwl>;
 
 inline State evaluate(const Eos& eos, double rho, double e) {
   switch (eos.index()) {
-    case 0: return std::get<0>(eos).evaluate(rho, e);
-    case 1: return std::get<1>(eos).evaluate(rho, e);
-    case 2: return std::get<2>(eos).evaluate(rho, e);
-    default: return std::get<3>(eos).evaluate(rho, e);
+    case 0:
+      return std::get<0>(eos).evaluate(rho, e);
+    case 1:
+      return std::get<1>(eos).evaluate(rho, e);
+    case 2:
+      return std::get<2>(eos).evaluate(rho, e);
+    default:
+      return std::get<3>(eos).evaluate(rho, e);
   }
 }
 

@@ -14,9 +14,9 @@ enum class Model { None, PlasticStrain, JohnsonCookDamage };
 
 struct Params {
   Model model = Model::None;
-  double plastic_strain_limit = 0.3;               // εf for Model::PlasticStrain
+  double plastic_strain_limit = 0.3;                               // εf for Model::PlasticStrain
   double D1 = 0.05, D2 = 3.44, D3 = -2.12, D4 = 0.002, D5 = 0.61;  // 4340 steel, JC 1985
-  double strain_rate0 = 1.0;                        // s⁻¹
+  double strain_rate0 = 1.0;                                       // s⁻¹
 };
 
 // Strain to fracture of Johnson & Cook (1985), floored at 1e-3 to keep D finite.

@@ -19,7 +19,7 @@ struct JohnsonCook {
   double n = 0.36;
   double C = 0.014;
   double m = 1.0;
-  double strain_rate0 = 1.0;    // s⁻¹
+  double strain_rate0 = 1.0;  // s⁻¹
   double T_room_K = 293.0;
   double T_melt_K = 1793.0;
   bool thermal_softening = true;
