@@ -16,6 +16,7 @@
 #include "case/default_case.hpp"
 #include "core/error.hpp"
 #include "geometry/lattice.hpp"
+#include "render/atomic_file.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/line_plot.hpp"
 #include "render/poly_data.hpp"
@@ -51,18 +52,6 @@ std::vector<std::string> bodyNames(const Scene& scene) {
   std::vector<std::string> names;
   for (const auto& b : scene.bodies) names.push_back(b.name);
   return names;
-}
-
-// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
-void writeAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
 }
 
 render::Region toRegion(const RenderRegion& r) {
@@ -161,7 +150,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
   const ParticleLattice lat = buildParticles(scene);
   if (fs::exists(out) && options.overwrite) fs::remove_all(out);
   fs::create_directories(out);
-  writeAtomically(out / "case.toml", scene.source_text);
+  render::writeTextAtomically(out / "case.toml", scene.source_text);
   fmt::print("undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, output {}\n",
              scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, out.string());
 
@@ -256,7 +245,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
       sim.stepCount(), sim.time(), wall,
       double(sim.particles().n_real) * sim.stepCount() / std::max(wall, 1e-9),
       (E1 - E0) / std::abs(E0));
-  writeAtomically(out / "energy.csv", energy_csv.str());
+  render::writeTextAtomically(out / "energy.csv", energy_csv.str());
 
   // Probe CSV and plots.
   if (!probes.empty()) {
@@ -265,7 +254,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
     for (const auto& t : probes)
       for (std::size_t k = 0; k < t.t_s.size(); ++k)
         csv << fmt::format("{},{},{:.9e},{:.9e}\n", t.name, t.quantity, t.t_s[k], t.value[k]);
-    writeAtomically(out / "probes.csv", csv.str());
+    render::writeTextAtomically(out / "probes.csv", csv.str());
   }
   if (frames && scene.outputs.vtp) {
     for (const std::string q : {"pressure", "displacement"}) {

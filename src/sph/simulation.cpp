@@ -430,22 +430,16 @@ void Simulation<Dim>::step() {
     P_.S[i] = S_n_[i] + dt * P_.dS[i];
     if (mat.strength == StrengthModel::Elastic) continue;
     const double rate = strength::equivalentStrainRate<Dim>(P_.L[i]);
-    double Y = mat.yield_pa;
-    if (mat.strength == StrengthModel::JohnsonCook) {
-      const double T =
-          mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK;
-      Y = mat.jc.yield(P_.eps_p[i], rate, T);
-    }
+    // Temperature from the heat above the reference state (JC thermal softening and damage).
+    const double T =
+        mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK;
+    const bool jc = mat.strength == StrengthModel::JohnsonCook;
+    const double Y = jc ? mat.jc.yield(P_.eps_p[i], rate, T) : mat.yield_pa;
     const double svm = strength::vonMises<Dim>(P_.S[i]);
     const double dep = strength::radialReturn<Dim>(mat.shear_modulus_pa, Y, P_.S[i]);
     if (dep > 0.0) {
       P_.eps_p[i] += dep;
-      const double Tstar =
-          mat.strength == StrengthModel::JohnsonCook
-              ? (mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK -
-                 mat.jc.T_room_K) /
-                    (mat.jc.T_melt_K - mat.jc.T_room_K)
-              : 0.0;
+      const double Tstar = jc ? (T - mat.jc.T_room_K) / (mat.jc.T_melt_K - mat.jc.T_room_K) : 0.0;
       P_.damage[i] +=
           failure::damageIncrement(mat.failure, dep, P_.eps_p[i], P_.p[i], svm, rate, Tstar);
       if (P_.damage[i] >= 1.0) {
@@ -509,11 +503,6 @@ void Simulation<Dim>::sortParticles() {
     for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
     a.swap(tmp);
   });
-}
-
-template <int Dim>
-void Simulation<Dim>::refreshDerived() {
-  have_rates_ = false;
 }
 
 template <int Dim>

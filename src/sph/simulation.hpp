@@ -78,10 +78,6 @@ class Simulation {
   // Fill a read-only view for observers (buffers live in this object until the next call).
   ParticleView view(const std::string& case_name, const std::vector<std::string>& body_names);
 
-  // Restart support: state arrays are restored by the caller, then this recomputes derived data.
-  void restoreClock(double time, long step, double dt) { time_ = time, step_ = step, dt_ = dt; }
-  void refreshDerived();
-
  private:
   void initialize(const InitialParticles<Dim>& init);
   void computeDerived(std::size_t n);  // p, c, σ, R, h for real particles

@@ -93,14 +93,6 @@ TEST(Verification, SteelShockIntoWaterReflectsRarefaction) {
   EXPECT_LT(r.p_reflected_side, 0.8 * r.p_incident);  // pressure relieved behind the interface
 }
 
-namespace {
-
-struct WaveRun {
-  double front_speed, plateau_stress;
-};
-
-}  // namespace
-
 // DISABLED (open, issue 2): measured 6012 m/s against 5881 m/s (+2.2 %, tolerance 2 %).
 TEST(Verification, DISABLED_ElasticLongitudinalWaveSpeedInSteel) {
   Material steel = materialPreset("steel");
