@@ -672,7 +672,8 @@ void parseBodies(const Reader& top, Scene& scene) {
     const std::string path = "bodies[" + std::to_string(i) + "]";
     std::vector<std::string> keys = kShapeKeys;
     keys.insert(keys.begin(), {"name", "material"});
-    keys.insert(keys.end(), {"subtract", "subtract_bodies", "fill_below_y", "velocity", "lattice"});
+    keys.insert(keys.end(),
+                {"subtract", "subtract_bodies", "within", "fill_below_y", "velocity", "lattice"});
     Reader r(top.file(), t, path, keys);
     Body b;
     b.case_line = r.line();
@@ -692,16 +693,19 @@ void parseBodies(const Reader& top, Scene& scene) {
                     : Body::Lattice::Square;
     if (b.lattice == Body::Lattice::Polar && b.add[0].kind == Shape::Kind::Rectangle)
       r.fail("lattice", "a polar lattice needs shape 'disk' or 'annulus'");
-    if (const toml::array* sub = r.optArray("subtract")) {
-      for (std::size_t k = 0; k < sub->size(); ++k) {
-        const std::string sk = r.keyPath("subtract") + "[" + std::to_string(k) + "]";
-        auto st = sub->get(k)->as_table();
+    // Inline-table shape lists: holes (`subtract`) and the trim region (`within`).
+    for (auto [key, list] : {std::pair{"subtract", &b.subtract}, std::pair{"within", &b.within}}) {
+      const toml::array* arr = r.optArray(key);
+      if (!arr) continue;
+      for (std::size_t k = 0; k < arr->size(); ++k) {
+        const std::string sk = r.keyPath(key) + "[" + std::to_string(k) + "]";
+        auto st = arr->get(k)->as_table();
         if (!st)
           throw InputError(
-              top.file(), lineOf(*sub->get(k)), sk,
-              "expected an inline table {shape = ..., ...}, got " + typeName(*sub->get(k)));
+              top.file(), lineOf(*arr->get(k)), sk,
+              "expected an inline table {shape = ..., ...}, got " + typeName(*arr->get(k)));
         Reader sr(top.file(), *st, sk, kShapeKeys);
-        b.subtract.push_back(parseShape(sr));
+        list->push_back(parseShape(sr));
       }
     }
     if (const toml::array* sb = r.optArray("subtract_bodies")) {

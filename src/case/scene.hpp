@@ -28,6 +28,9 @@ struct Body {
   int material = 0;             // index into Scene::materials
   std::vector<Shape> add;       // union of these...
   std::vector<Shape> subtract;  // ...minus these
+  // ...and inside every one of these: the domain trimmed to what the waves reach in the simulated
+  // time ("model no more than a scene needs"; e.g. water within c·t_end of the charge).
+  std::vector<Shape> within;
   // "Fill to level" (paper Fig. 2, interlayer water): keep only the part below y = fill_level_y.
   std::optional<double> fill_below_y_m;
   Vec2 initial_velocity_m_s = Vec2::Zero();

@@ -29,6 +29,12 @@ Box bodyBox(const Body& b) {
     box.hi = box.hi.cwiseMax(hi);
   }
   if (b.fill_below_y_m) box.hi.y() = std::min(box.hi.y(), *b.fill_below_y_m);
+  for (const Shape& s : b.within) {
+    Vec2 lo, hi;
+    s.bounds(lo, hi);
+    box.lo = box.lo.cwiseMax(lo);
+    box.hi = box.hi.cwiseMin(hi);
+  }
   return box;
 }
 
@@ -243,7 +249,7 @@ ParticleLattice buildParticles(const Scene& scene, std::size_t max_particles) {
       throw InputError(scene.source_file, scene.bodies[b].case_line, bodyKey(b),
                        "body '" + scene.bodies[b].name +
                            "' has no particles: it lies on the discarded side of a symmetry "
-                           "plane, or subtract/fill_below_y removes all of it");
+                           "plane, or subtract/within/fill_below_y removes all of it");
   return out;
 }
 

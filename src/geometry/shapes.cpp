@@ -41,6 +41,8 @@ bool Body::contains(const Vec2& p) const {
   if (!in) return false;
   for (const Shape& s : subtract)
     if (s.contains(p)) return false;
+  for (const Shape& s : within)
+    if (!s.contains(p)) return false;
   return true;
 }
 

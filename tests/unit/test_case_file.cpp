@@ -455,7 +455,11 @@ TEST(CaseFile, PaperScenesAsSpecified) {
   ASSERT_EQ(sh.probes.size(), 4u);
   EXPECT_EQ(sh.probes[1].name, "B");
   EXPECT_EQ(sh.probes[1].position_m, Vec2(-0.3285, -3.504));
-  EXPECT_EQ(sh.probes[1].case_line, 67);
+  EXPECT_EQ(sh.probes[1].case_line, 70);
+  // The water is trimmed to 3 m around the charge (what the waves reach by 1.6 ms).
+  ASSERT_EQ(sh.bodies[2].within.size(), 1u);
+  EXPECT_EQ(sh.bodies[2].within[0].center_m, Vec2(0.0, -3.628));
+  EXPECT_DOUBLE_EQ(sh.bodies[2].within[0].radius_m, 3.0);
   EXPECT_EQ(sh.probes[0].quantity, "displacement");
   // Charge touches the shell: its top is at the shell's outer radius.
   EXPECT_NEAR(sh.bodies[1].add[0].center_m.y() + sh.bodies[1].add[0].radius_m, -3.528, 1e-12);

@@ -92,6 +92,21 @@ TEST(Shapes, BodySubtractAndFillLevel) {
   EXPECT_TRUE(b.contains(Vec2(-1.4, 0.4)));
 }
 
+// `within` keeps only the part inside every trim shape; the lattice area is the intersection's.
+TEST(Shapes, WithinTrimsToIntersection) {
+  Body b = bodyOf("w", disk(Vec2::Zero(), 1.0));
+  b.within.push_back(disk(Vec2(1.0, 0.0), 1.0));
+  EXPECT_TRUE(b.contains(Vec2(0.5, 0.0)));
+  EXPECT_FALSE(b.contains(Vec2(-0.5, 0.0)));  // in the body, outside the trim disk
+  EXPECT_FALSE(b.contains(Vec2(1.5, 0.0)));   // in the trim disk, outside the body
+  // Lens of two unit disks a distance 1 apart: 2π/3 − √3/2.
+  const double lens = 2.0 * kPi / 3.0 - std::sqrt(3.0) / 2.0, dx = 0.01;
+  const ParticleLattice p = buildParticles(sceneOf({b}, dx));
+  EXPECT_NEAR(totalArea(p), lens, 0.005 * lens);  // boundary staircase, ≥ 100 spacings across
+  EXPECT_NEAR(static_cast<double>(estimateParticleCount(sceneOf({b}, dx)).particles),
+              lens / (dx * dx), 0.01 * lens / (dx * dx));
+}
+
 // Square-lattice counts equal area / dx² within 0.5 % (boundary staircase; the shapes are ≥ 100
 // spacings across) for a disk, an annulus and a rectangle.
 TEST(Lattice, SquareCountsMatchArea) {
