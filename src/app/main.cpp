@@ -5,6 +5,7 @@
 
 #include <fmt/core.h>
 
+#include "app/bench.hpp"
 #include "app/run_case.hpp"
 #include "core/error.hpp"
 #include "render/render_series.hpp"
@@ -35,10 +36,20 @@ int main(int argc, char** argv) {
   auto* rend = app.add_subcommand("render", "render frames again from output/<case>");
   rend->add_option("folder", render_dir, "output folder of a run")->required();
 
+  undex::app::BenchOptions bench_opts;
+  auto* bench = app.add_subcommand("bench", "solver throughput, memory and thread speed-up");
+  bench->add_option("--case", bench_opts.case_path,
+                    "case to scale (default cases/single_hull.toml)");
+  bench->add_option("--sizes", bench_opts.sizes, "particle counts")->capture_default_str();
+  bench->add_option("--threads", bench_opts.threads, "thread counts")->capture_default_str();
+  bench->add_option("--steps", bench_opts.steps, "steps per run")->capture_default_str();
+  bench->add_option("--output", bench_opts.output, "output folder")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   opts.frames = !no_frames;
   try {
     if (*check) return undex::app::checkCase(undex::app::loadScene(case_path, opts), opts);
+    if (*bench) return undex::app::runBench(bench_opts);
     if (*rend) {
       const auto r = undex::render::renderSeries(render_dir);
       fmt::print("undex: {} frames, {} montages\n", r.frames.size(), r.montages.size());

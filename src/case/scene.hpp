@@ -88,6 +88,9 @@ struct Numerics {
   double dt_floor_s = 1e-13;          // below this the run is stopped as a blow-up
   std::vector<SymmetryPlane> symmetry;
   int sort_interval = 20;  // steps between cell re-sorts of the particle arrays
+  // Skip cell pairs whose particles are all at rest and stress-free (water no wave has reached):
+  // every term of such a pair is exactly zero, so results are unchanged (bit for bit).
+  bool skip_quiescent = true;
   int threads = 0;         // 0: OpenMP default
 };
 

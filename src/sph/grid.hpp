@@ -1,6 +1,6 @@
 // Uniform cell grid for neighbour search: cell edge = kernel support (2 h_max), particles binned
 // by a counting sort into `order` with `cell_start` offsets. Pairs are visited once each through a
-// half stencil, so the pair loop can be pair-symmetric.
+// half stencil, so the pair loop can be pair-symmetric (no atomics: rows two apart are disjoint).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -43,29 +43,47 @@ class CellGrid {
       order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  // Visit each unordered pair (i, j) of particles in the same or adjacent cells once.
+  // Visit each unordered pair of slots (k, l) — positions in `order()`, i.e. particles
+  // order()[k], order()[l] — in the same or adjacent cells once, for the cell rows [row0, row1)
+  // (2D; in 1D the whole line). The half stencil of a row reaches the next row only, so stripes of
+  // rows two apart never touch the same particles: that is what lets stripes run in parallel.
+  // `cell_active` (optional, one entry per cell): a cell pair with both cells inactive is skipped.
   template <class F>
-  void forEachPair(F&& f) const {
+  void forEachSlotPair(std::int64_t row0, std::int64_t row1, const unsigned char* cell_active,
+                       F&& f) const {
+    auto visit = [&](std::int64_t a, std::int64_t b, bool same) {
+      if (cell_active && !cell_active[a] && !cell_active[b]) return;
+      const std::uint32_t a0 = cell_start_[a], a1 = cell_start_[a + 1];
+      const std::uint32_t b1 = cell_start_[b + 1];
+      for (std::uint32_t k = a0; k < a1; ++k)
+        for (std::uint32_t l = same ? k + 1 : cell_start_[b]; l < b1; ++l) f(k, l);
+    };
     if constexpr (Dim == 1) {
       for (std::int64_t cx = 0; cx < dims_[0]; ++cx) {
-        visitCellPairs(cx, cx, f, true);
-        if (cx + 1 < dims_[0]) visitCellPairs(cx, cx + 1, f, false);
+        visit(cx, cx, true);
+        if (cx + 1 < dims_[0]) visit(cx, cx + 1, false);
       }
     } else {
       const std::int64_t nx = dims_[0], ny = dims_[1];
-      for (std::int64_t cy = 0; cy < ny; ++cy)
+      for (std::int64_t cy = row0; cy < std::min(row1, ny); ++cy)
         for (std::int64_t cx = 0; cx < nx; ++cx) {
           const std::int64_t c = cy * nx + cx;
-          visitCellPairs(c, c, f, true);
-          if (cx + 1 < nx) visitCellPairs(c, c + 1, f, false);
+          visit(c, c, true);
+          if (cx + 1 < nx) visit(c, c + 1, false);
           if (cy + 1 < ny) {
-            if (cx > 0) visitCellPairs(c, c + nx - 1, f, false);
-            visitCellPairs(c, c + nx, f, false);
-            if (cx + 1 < nx) visitCellPairs(c, c + nx + 1, f, false);
+            if (cx > 0) visit(c, c + nx - 1, false);
+            visit(c, c + nx, false);
+            if (cx + 1 < nx) visit(c, c + nx + 1, false);
           }
         }
     }
   }
+
+  // Cell rows (2D: dims in y; 1D: 1) and cells.
+  std::int64_t rows() const { return Dim == 2 ? dims_[1] : 1; }
+  std::size_t cellCount() const { return cell_start_.size() - 1; }
+  // Slots [cellBegin(c), cellBegin(c + 1)) of `order()` hold the particles of cell c.
+  std::uint32_t cellBegin(std::size_t c) const { return cell_start_[c]; }
 
   // Particle indices in cell order (for physical re-sorting).
   const std::vector<std::uint32_t>& order() const { return order_; }
@@ -97,16 +115,6 @@ class CellGrid {
     }
     return c;
   }
-  template <class F>
-  void visitCellPairs(std::int64_t a, std::int64_t b, F& f, bool same) const {
-    const std::uint32_t a0 = cell_start_[a], a1 = cell_start_[a + 1];
-    const std::uint32_t b0 = cell_start_[b], b1 = cell_start_[b + 1];
-    for (std::uint32_t ka = a0; ka < a1; ++ka) {
-      const std::uint32_t i = order_[ka];
-      for (std::uint32_t kb = same ? ka + 1 : b0; kb < b1; ++kb) f(i, order_[kb]);
-    }
-  }
-
   double cell_size_ = 1.0;
   Vec<Dim> lo_;
   std::int64_t dims_[2] = {1, 1};

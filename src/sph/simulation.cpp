@@ -20,6 +20,8 @@ double secondsSince(Clock::time_point t0) {
 
 constexpr unsigned char kStrength = 1;   // particle carries deviatoric stress
 constexpr unsigned char kArtStress = 2;  // particle has a non-zero artificial stress
+constexpr unsigned char kGhost = 4;      // mirror ghost (rates discarded)
+constexpr unsigned char kActive = 8;     // moving or stressed (not quiescent)
 
 // Artificial stress of Monaghan (2000) / Gray, Monaghan & Swift (2001): in the principal frame
 // R'_a = −ε σ'_a where σ'_a > 0 (tension), else 0; rotated back. Returns the zero matrix in
@@ -222,17 +224,6 @@ void Simulation<Dim>::computeRates() {
   buildGhosts();
   timings_.ghosts += secondsSince(t0);
   const std::size_t n = P_.size();
-  flags_.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Material& mat = mats_[P_.mat[i]];
-    if (mat.hasStrength() && !P_.failed[i]) flags_[i] |= kStrength;
-    if (P_.art[i].squaredNorm() > 0.0) flags_[i] |= kArtStress;
-    P_.dv[i].setZero();
-    P_.drho[i] = 0.0;
-    P_.de[i] = 0.0;
-    P_.L[i].setZero();
-    P_.mu_max[i] = 0.0;
-  }
   t0 = Clock::now();
   double hmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) hmax = std::max(hmax, P_.h[i]);
@@ -249,46 +240,90 @@ void Simulation<Dim>::computeRates() {
 }
 
 template <int Dim>
+void Simulation<Dim>::gatherSlots() {
+  const std::size_t n = P_.size(), nr = P_.n_real;
+  const auto& order = grid_.order();
+  slot_x_.resize(n);
+  slot_h_.resize(n);
+  slot_in_.resize(n);
+  slot_out_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = order[k];
+    slot_x_[k] = P_.x[i];
+    slot_h_[k] = P_.h[i];
+    SlotIn& s = slot_in_[k];
+    s.v = P_.v[i];
+    s.m = P_.m[i];
+    s.rho = P_.rho[i];
+    s.V = s.m / s.rho;
+    s.c = P_.c[i];
+    s.sigma = P_.sigma[i];
+    s.art = P_.art[i];
+    unsigned char f = 0;
+    if (mats_[P_.mat[i]].hasStrength() && !P_.failed[i]) f |= kStrength;
+    if (s.art.squaredNorm() > 0.0) f |= kArtStress;
+    if (i >= nr) f |= kGhost;
+    // Quiescent: at rest and stress-free (exact zeros), so every term of a pair of two such
+    // particles vanishes: v_ij = 0 (no continuity, viscosity or L term) and σ = R = 0 (no force).
+    const bool quiet = (s.v.array() == 0.0).all() && (s.sigma.array() == 0.0).all();
+    if (!quiet) f |= kActive;
+    s.flags = f;
+    slot_out_[k] = SlotOut{};
+  }
+  const std::size_t ncell = grid_.cellCount();
+  cell_active_.assign(ncell, 0);
+  if (!num_.skip_quiescent) {
+    std::fill(cell_active_.begin(), cell_active_.end(), 1);
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < ncell; ++c)
+    for (std::uint32_t k = grid_.cellBegin(c); k < grid_.cellBegin(c + 1); ++k)
+      if (slot_in_[k].flags & kActive) {
+        cell_active_[c] = 1;
+        break;
+      }
+}
+
+template <int Dim>
 template <class Kernel>
 void Simulation<Dim>::pairLoop() {
-  const std::size_t nr = P_.n_real;
+  gatherSlots();
   const DensityForm form = num_.density;
   const bool density_weighted = num_.density_weighted_stress;
   const double alpha = num_.av_alpha, beta = num_.av_beta;
   const double an = num_.artificial_stress_n;
   const double inv_hdx = 1.0 / num_.h_over_dx;
-  std::size_t pairs = 0;
-  auto& x = P_.x;
-  auto& v = P_.v;
-  grid_.forEachPair([&](std::uint32_t i, std::uint32_t j) {
-    if (i >= nr && j >= nr) return;
-    const Vec<Dim> dx = x[i] - x[j];
-    const double r2 = dx.squaredNorm();
-    const double hij = 0.5 * (P_.h[i] + P_.h[j]);
-    const double supp = Kernel::kSupport * hij;
-    if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
-    ++pairs;
+  // One pair (slots k, l) within the kernel support: returns whether it interacted.
+  auto interact = [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2,
+                      double hij) -> bool {
+    const SlotIn& A = slot_in_[k];
+    const SlotIn& B = slot_in_[l];
+    if (A.flags & B.flags & kGhost) return false;  // ghost–ghost pairs act on no real particle
+    SlotOut& oa = slot_out_[k];
+    SlotOut& ob = slot_out_[l];
     const double r = std::sqrt(r2);
     const Vec<Dim> gradW = dx * (Kernel::derivative(r, hij) / r);
-    const Vec<Dim> vij = v[i] - v[j];
+    const Vec<Dim> vij = A.v - B.v;
     const double vdot = vij.dot(gradW);
-    const double mi = P_.m[i], mj = P_.m[j];
-    const double Vi = mi / P_.rho[i], Vj = mj / P_.rho[j];
+    const double mi = A.m, mj = B.m;
+    const double Vi = A.V, Vj = B.V;
     // Continuity: paper Eq. 6 (own mass m_i Σ v_ij·∇W), paper Eq. 3 (ρ_i Σ V_j v_ij·∇W, no
     // neighbour mass either) or the standard Σ m_j v_ij·∇W.
     double wi, wj;  // own-stress weights of the momentum/energy pair, see below
     if (form == DensityForm::PaperOwnMass) {
-      P_.drho[i] += mi * vdot;
-      P_.drho[j] += mj * vdot;
+      oa.drho += mi * vdot;
+      ob.drho += mj * vdot;
       wi = Vi * Vi, wj = Vj * Vj;
     } else if (form == DensityForm::PaperVolume) {
-      P_.drho[i] += P_.rho[i] * Vj * vdot;
-      P_.drho[j] += P_.rho[j] * Vi * vdot;
+      oa.drho += A.rho * Vj * vdot;
+      ob.drho += B.rho * Vi * vdot;
       wi = wj = Vi * Vj;
     } else {
-      P_.drho[i] += mj * vdot;
-      P_.drho[j] += mi * vdot;
-      wi = mi * mj / (P_.rho[i] * P_.rho[i]), wj = mi * mj / (P_.rho[j] * P_.rho[j]);
+      oa.drho += mj * vdot;
+      ob.drho += mi * vdot;
+      wi = mi * mj / (A.rho * A.rho), wj = mi * mj / (B.rho * B.rho);
     }
     // Monaghan artificial viscosity as a viscous pressure q_ij = ρ̄(−α c̄ μ + β μ²) [Pa], so that
     // it enters the volume form exactly like p (V_i V_j q ≈ m_i m_j Π_ij of Monaghan 1992).
@@ -296,19 +331,19 @@ void Simulation<Dim>::pairLoop() {
     const double xv = vij.dot(dx);
     if (xv < 0.0) {
       const double mu = hij * xv / (r2 + 0.01 * hij * hij);
-      const double cbar = 0.5 * (P_.c[i] + P_.c[j]);
-      const double rhobar = 0.5 * (P_.rho[i] + P_.rho[j]);
+      const double cbar = 0.5 * (A.c + B.c);
+      const double rhobar = 0.5 * (A.rho + B.rho);
       q = rhobar * (-alpha * cbar * mu + beta * mu * mu);
       const double amu = -mu;
-      P_.mu_max[i] = std::max(P_.mu_max[i], amu);
-      P_.mu_max[j] = std::max(P_.mu_max[j], amu);
+      oa.mu_max = std::max(oa.mu_max, amu);
+      ob.mu_max = std::max(ob.mu_max, amu);
     }
-    Mat<Dim> si = P_.sigma[i], sj = P_.sigma[j];
-    if ((flags_[i] | flags_[j]) & kArtStress) {
+    Mat<Dim> si = A.sigma, sj = B.sigma;
+    if ((A.flags | B.flags) & kArtStress) {
       const double f = Kernel::value(r, hij) / Kernel::value(hij * inv_hdx, hij);
       const double fn = std::pow(f, an);
-      si += fn * P_.art[i];
-      sj += fn * P_.art[j];
+      si += fn * A.art;
+      sj += fn * B.art;
     }
     // Momentum and energy consistent with the chosen continuity equation: own-term weights
     // w_i = V_i² for Eq. 6 (ρ_i = m_i Σ W, volume element 1/Σ W: the variational pair of Saitoh &
@@ -321,26 +356,65 @@ void Simulation<Dim>::pairLoop() {
     if (density_weighted) {
       // Hu & Adams (2006) inter-particle average σ̃ = (ρ_j σ_i + ρ_i σ_j)/(ρ_i + ρ_j), weights
       // (V_i² + V_j²): the pair sees the contact stress, not the sum, across a density jump.
-      const double inv = 1.0 / (P_.rho[i] + P_.rho[j]);
-      const Mat<Dim> sbar = (P_.rho[j] * inv) * si + (P_.rho[i] * inv) * sj;
+      const double inv = 1.0 / (A.rho + B.rho);
+      const Mat<Dim> sbar = (B.rho * inv) * si + (A.rho * inv) * sj;
       const double wsum = Vi * Vi + Vj * Vj;
       wi = wj = 0.5 * wsum;
       si = sbar, sj = sbar;
     }
     const Vec<Dim> si_g = si * gradW, sj_g = sj * gradW;
     const Vec<Dim> F = wi * si_g + wj * sj_g - (vv * q) * gradW;
-    P_.dv[i] += F;
-    P_.dv[j] -= F;
+    oa.dv += F;
+    ob.dv -= F;
     const double visc = 0.5 * vv * q * vdot;
-    P_.de[i] += -wi * vij.dot(si_g) + visc;
-    P_.de[j] += -wj * vij.dot(sj_g) + visc;
-    if ((flags_[i] | flags_[j]) & kStrength) {
+    oa.de += -wi * vij.dot(si_g) + visc;
+    ob.de += -wj * vij.dot(sj_g) + visc;
+    if ((A.flags | B.flags) & kStrength) {
       const Mat<Dim> vg = vij * gradW.transpose();
-      P_.L[i] -= (wi / Vi) * vg;
-      P_.L[j] -= (wj / Vj) * vg;
+      oa.L -= (wi / Vi) * vg;
+      ob.L -= (wj / Vj) * vg;
     }
-  });
+    return true;
+  };
+  // Stripes of kStripeRows cell rows; a stripe writes to its rows and the first row of the next,
+  // so the even stripes are disjoint and run in parallel, then the odd ones. The partition does
+  // not depend on the thread count: results are identical for any number of threads.
+  constexpr std::int64_t kStripeRows = 2;
+  const std::int64_t stripes = (grid_.rows() + kStripeRows - 1) / kStripeRows;
+  const unsigned char* active = cell_active_.data();
+  std::size_t pairs = 0;
+  for (std::int64_t phase = 0; phase < 2; ++phase) {
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : pairs)
+    for (std::int64_t s = phase; s < stripes; s += 2) {
+      std::size_t local = 0;
+      // The support test inline (about 3 candidates per interacting pair), the pair out of line.
+      grid_.forEachSlotPair(s * kStripeRows, (s + 1) * kStripeRows, active,
+                            [&](std::uint32_t k, std::uint32_t l) {
+                              const Vec<Dim> dx = slot_x_[k] - slot_x_[l];
+                              const double r2 = dx.squaredNorm();
+                              const double hij = 0.5 * (slot_h_[k] + slot_h_[l]);
+                              const double supp = Kernel::kSupport * hij;
+                              if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
+                              local += interact(k, l, dx, r2, hij);
+                            });
+      pairs += local;
+    }
+  }
   pairs_ = pairs;
+  // Scatter the rates of the real particles back (ghost slots are dropped).
+  const auto& order = grid_.order();
+  const std::size_t n = P_.size(), nr = P_.n_real;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = order[k];
+    if (i >= nr) continue;
+    const SlotOut& o = slot_out_[k];
+    P_.dv[i] = o.dv;
+    P_.drho[i] = o.drho;
+    P_.de[i] = o.de;
+    P_.L[i] = o.L;
+    P_.mu_max[i] = o.mu_max;
+  }
 }
 
 template <int Dim>

@@ -83,6 +83,7 @@ class Simulation {
   void computeDerived(std::size_t n);  // p, c, σ, R, h for real particles
   void buildGhosts();
   void computeRates();  // fills dv, drho, de, L and the next dt
+  void gatherSlots();   // pair-loop working set in cell order, and the active cells
   template <class Kernel>
   void pairLoop();
   void finishRates();
@@ -97,7 +98,24 @@ class Simulation {
   CellGrid<Dim> grid_;
   std::vector<std::size_t> ghost_src_;  // source particle of each ghost
   std::vector<int> ghost_mask_;         // which symmetry planes reflect each ghost (bits)
-  std::vector<unsigned char> flags_;    // per-particle physics flags for the pair loop
+  // Pair-loop working set, gathered in cell order (slot k holds particle grid_.order()[k]) at each
+  // evaluation: the neighbour test streams through positions and h, the pair through one record.
+  struct SlotIn {
+    Vec<Dim> v;
+    double m, rho, V, c;  // mass, density, volume m/ρ, signal speed
+    Mat<Dim> sigma, art;  // total stress, artificial stress
+    unsigned char flags;
+  };
+  struct SlotOut {  // accumulated rates
+    Vec<Dim> dv = Vec<Dim>::Zero();
+    double drho = 0.0, de = 0.0, mu_max = 0.0;
+    Mat<Dim> L = Mat<Dim>::Zero();
+  };
+  std::vector<Vec<Dim>> slot_x_;
+  std::vector<double> slot_h_;
+  std::vector<SlotIn> slot_in_;
+  std::vector<SlotOut> slot_out_;
+  std::vector<unsigned char> cell_active_;  // cell holds a non-quiescent particle
   double time_ = 0.0, dt_ = 0.0;
   long step_ = 0;
   bool have_rates_ = false;

@@ -1,0 +1,256 @@
+// `undex bench`, see bench.hpp. The case's water is scaled by its `within` trim radius (dx stays,
+// so the shell keeps its particles across); each size runs `steps` steps from t = 0 for every
+// thread count, once with every pair evaluated (the kernel's full cost) and once with quiescent
+// cell pairs skipped (the default: what a run of the scene costs in its first steps).
+#include "app/bench.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <vtkPolyData.h>
+
+#include "case/case_file.hpp"
+#include "core/error.hpp"
+#include "geometry/lattice.hpp"
+#include "render/atomic_file.hpp"
+#include "render/poly_data.hpp"
+#include "render/vtp_series_writer.hpp"
+#include "sph/simulation.hpp"
+
+namespace undex::app {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Resident set (VmRSS) or its peak (VmHWM) of this process [bytes], from /proc/self/status.
+double procStatusBytes(const char* key) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(std::string(key).size())) * 1024.0;
+  return NAN;
+}
+// Resets VmHWM to the current RSS (Linux ≥ 4.0, proc(5) clear_refs "5").
+void resetPeakRss() {
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
+
+// Sets the trim radius of every body with a `within` disk to R; returns the estimated count.
+long long scaleTrim(Scene& scene, double R) {
+  for (Body& b : scene.bodies)
+    for (Shape& s : b.within)
+      if (s.kind == Shape::Kind::Disk) s.radius_m = R;
+  return estimateParticleCount(scene).particles;
+}
+
+// Trim radius giving about `target` particles (bisection; the count grows with R).
+double trimRadiusFor(Scene scene, long target) {
+  double lo = 0.3, hi = 12.0;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (scaleTrim(scene, mid) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Machine floor: STREAM-like triad bandwidth [B/s] and a scalar multiply–add rate [flop/s].
+double measureBandwidth() {
+  const std::size_t n = std::size_t(1) << 24;  // 3 × 128 MiB: well beyond the caches
+  std::vector<double> a(n, 1.0), b(n, 2.0), c(n, 0.5);
+  double best = 0.0;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto t0 = Clock::now();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 1.0000001 * c[i];
+    best = std::max(best, 3.0 * 8.0 * double(n) / since(t0));
+  }
+  if (a[n / 2] < 0) fmt::print("");  // keep the loop
+  return best;
+}
+double measureFlops() {
+  // 8 independent multiply–add chains (what the scalar pair arithmetic can at best overlap).
+  double s[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+  const long n = 50'000'000;
+  const auto t0 = Clock::now();
+  for (long i = 0; i < n; ++i)
+    for (double& x : s) x = x * 0.999999999 + 1e-9;
+  const double rate = 2.0 * 8.0 * double(n) / since(t0);
+  if (s[0] + s[7] < 0) fmt::print("");
+  return rate;
+}
+
+struct Row {
+  long target = 0;
+  std::size_t particles = 0;
+  int threads = 1;
+  bool skip = true;
+  double wall_s = 0, steps_per_s = 0, particle_steps_per_s = 0, pairs_per_s = 0;
+  double pairs_per_particle = 0, bytes_per_particle = 0, output_s = 0;
+  StepTimings per_step;
+};
+
+}  // namespace
+
+int runBench(const BenchOptions& options) {
+  const std::string case_path = options.case_path.empty()
+                                    ? std::string(UNDEX_SOURCE_DIR) + "/cases/single_hull.toml"
+                                    : options.case_path;
+  const Scene base = loadCase(case_path);
+  bool trimmable = false;
+  for (const Body& b : base.bodies) trimmable |= !b.within.empty();
+  if (!trimmable)
+    throw InputError(case_path, 0, "bodies",
+                     "the bench scales a case by its bodies' `within` trim disks; this case has "
+                     "none");
+  fs::create_directories(options.output);
+  fmt::print("undex bench: case '{}', {} steps per run, sizes {}, threads {}\n", base.name,
+             options.steps, fmt::join(options.sizes, "/"), fmt::join(options.threads, "/"));
+  const double bandwidth = measureBandwidth(), flops = measureFlops();
+  fmt::print("machine: triad bandwidth {:.2f} GB/s, scalar multiply-add rate {:.2f} Gflop/s\n",
+             bandwidth / 1e9, flops / 1e9);
+
+  std::vector<Row> rows;
+  for (long target : options.sizes) {
+    Scene scene = base;
+    const double R = trimRadiusFor(scene, target);
+    scaleTrim(scene, R);
+    for (int threads : options.threads) {
+      for (bool skip : {false, true}) {
+        omp_set_num_threads(threads);
+        scene.numerics.skip_quiescent = skip;
+        const double rss0 = procStatusBytes("VmRSS:");
+        resetPeakRss();
+        std::unique_ptr<Simulation<2>> sim;
+        {
+          const ParticleLattice lat = buildParticles(scene);
+          InitialParticles<2> init;
+          init.x = lat.position_m;
+          init.v = lat.velocity_m_s;
+          init.volume = lat.area_m2;
+          init.mat = lat.material;
+          init.body = lat.body;
+          DetonationSetup<2> det;
+          det.mode = scene.detonation.mode;
+          det.point = scene.detonation.point_m;
+          det.burn_width_h = scene.detonation.burn_width_h;
+          sim = std::make_unique<Simulation<2>>(scene.materials, scene.numerics, init, det);
+        }
+        sim->step();  // first evaluation (set-up) outside the timing
+        const StepTimings t_before = sim->timings();
+        std::size_t pair_sum = 0;
+        const auto t0 = Clock::now();
+        for (int s = 0; s < options.steps; ++s) {
+          sim->step();
+          pair_sum += sim->pairCount();
+        }
+        Row row;
+        row.wall_s = since(t0);
+        row.target = target;
+        row.particles = sim->particles().n_real;
+        row.threads = threads;
+        row.skip = skip;
+        row.steps_per_s = options.steps / row.wall_s;
+        row.particle_steps_per_s = double(row.particles) * options.steps / row.wall_s;
+        row.pairs_per_s = double(pair_sum) / row.wall_s;
+        row.pairs_per_particle = double(pair_sum) / options.steps / double(row.particles);
+        const StepTimings& ta = sim->timings();
+        const double k = 1.0 / options.steps;
+        row.per_step = {(ta.eos - t_before.eos) * k,
+                        (ta.ghosts - t_before.ghosts) * k,
+                        (ta.grid - t_before.grid) * k,
+                        (ta.pairs - t_before.pairs) * k,
+                        (ta.integrate - t_before.integrate) * k,
+                        (ta.sort - t_before.sort) * k};
+        // Output: one .vtp frame of this state through the VTK pipeline.
+        const auto t1 = Clock::now();
+        {
+          const fs::path tmp = options.output / "vtp_probe";
+          fs::remove_all(tmp);
+          render::VtpSeriesWriter writer(tmp, {});
+          const ParticleView view = sim->view(scene.name, {});
+          writer.write(render::toPolyData(view, false));
+        }
+        row.output_s = since(t1);
+        fs::remove_all(options.output / "vtp_probe");
+        row.bytes_per_particle = (procStatusBytes("VmHWM:") - rss0) / double(row.particles);
+        fmt::print(
+            "{:>8} particles  {} thread(s)  {:<14} {:6.3f} s/step  {:6.3g} particle-steps/s  "
+            "{:6.3g} pairs/s  {:5.1f} pairs/particle  {:4.0f} B/particle  (pairs {:.0f} %)\n",
+            row.particles, threads, skip ? "skip quiescent" : "all pairs", 1.0 / row.steps_per_s,
+            row.particle_steps_per_s, row.pairs_per_s, row.pairs_per_particle,
+            row.bytes_per_particle, 100.0 * row.per_step.pairs * row.steps_per_s);
+        std::fflush(stdout);
+        rows.push_back(row);
+        sim.reset();
+      }
+    }
+  }
+
+  // Floor: a pair costs ~130 flops (counted by hand in Simulation::pairLoop, interacting pair with
+  // strength terms; the ~2 candidate tests per pair add ~16) and a step moves ~1 kB per particle
+  // (state read, slot gather/scatter, pair-loop streams, integration: counted from the arrays).
+  constexpr double kFlopsPerPair = 146.0, kBytesPerParticleStep = 1000.0;
+  std::ostringstream js;
+  js << "{\n  \"case\": \"" << base.name << "\",\n  \"steps\": " << options.steps << ",\n";
+  js << fmt::format(
+      "  \"machine\": {{\"triad_bandwidth_B_s\": {:.4g}, \"scalar_flops\": {:.4g}, "
+      "\"omp_max_threads\": {}}},\n",
+      bandwidth, flops, omp_get_num_procs());
+  js << fmt::format(
+      "  \"floor_model\": {{\"flops_per_pair\": {}, \"bytes_per_particle_step\": {}}},\n",
+      kFlopsPerPair, kBytesPerParticleStep);
+  js << "  \"runs\": [\n";
+  fmt::print(
+      "\nfloor (this machine, 1 thread): max(pairs x {} flop / {:.2g} flop/s, N x {} B / "
+      "{:.2g} B/s)\n",
+      kFlopsPerPair, flops, kBytesPerParticleStep, bandwidth);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const Row& w = rows[r];
+    const double pairs_per_step = w.pairs_per_particle * double(w.particles);
+    const double floor_s = std::max(pairs_per_step * kFlopsPerPair / (flops * w.threads),
+                                    double(w.particles) * kBytesPerParticleStep / bandwidth);
+    const double step_s = 1.0 / w.steps_per_s;
+    double speedup = NAN;
+    for (const Row& o : rows)
+      if (o.target == w.target && o.skip == w.skip && o.threads == 1)
+        speedup = w.steps_per_s / o.steps_per_s;
+    fmt::print(
+        "{:>8} particles  {} thread(s)  {:<14} floor {:.4f} s/step, measured/floor {:.1f}, "
+        "speed-up vs 1 thread {:.2f}\n",
+        w.particles, w.threads, w.skip ? "skip quiescent" : "all pairs", floor_s, step_s / floor_s,
+        speedup);
+    js << fmt::format(
+        "    {{\"target\": {}, \"particles\": {}, \"threads\": {}, \"skip_quiescent\": {}, "
+        "\"wall_s\": {:.4f}, \"s_per_step\": {:.6f}, \"particle_steps_per_s\": {:.4g}, "
+        "\"pairs_per_s\": {:.4g}, \"pairs_per_particle\": {:.3f}, \"bytes_per_particle_peak\": "
+        "{:.1f}, \"speedup_vs_1_thread\": {:.3f}, \"floor_s_per_step\": {:.6f}, "
+        "\"measured_over_floor\": {:.2f}, \"phase_s_per_step\": {{\"eos_strength_derived\": "
+        "{:.6f}, "
+        "\"ghosts\": {:.6f}, \"neighbour_grid\": {:.6f}, \"pair_forces\": {:.6f}, "
+        "\"integration_return\": {:.6f}, \"sort\": {:.6f}, \"output_vtp_frame\": {:.6f}}}}}{}\n",
+        w.target, w.particles, w.threads, w.skip ? "true" : "false", w.wall_s, step_s,
+        w.particle_steps_per_s, w.pairs_per_s, w.pairs_per_particle, w.bytes_per_particle, speedup,
+        floor_s, step_s / floor_s, w.per_step.eos, w.per_step.ghosts, w.per_step.grid,
+        w.per_step.pairs, w.per_step.integrate, w.per_step.sort, w.output_s,
+        r + 1 < rows.size() ? "," : "");
+  }
+  js << "  ]\n}\n";
+  render::writeTextAtomically(options.output / "bench.json", js.str());
+  fmt::print("undex bench: wrote {}\n", (options.output / "bench.json").string());
+  return 0;
+}
+
+}  // namespace undex::app

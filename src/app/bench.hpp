@@ -1,0 +1,21 @@
+// `undex bench`: solver throughput on a case scaled to chosen particle counts, on 1..n threads,
+// with and without quiescent-pair skipping; prints a table and writes output/bench/bench.json.
+// It measures, it never fails on speed.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace undex::app {
+
+struct BenchOptions {
+  std::string case_path;  // empty: cases/single_hull.toml of the source tree
+  std::vector<long> sizes = {50000, 200000, 700000};
+  std::vector<int> threads = {1, 2};
+  int steps = 100;
+  std::filesystem::path output = "output/bench";
+};
+
+int runBench(const BenchOptions& options);
+
+}  // namespace undex::app
