@@ -59,8 +59,64 @@ TEST(Verification, TntSlabDetonationSpeedAndCjPressure) {
   EXPECT_NEAR(p_peak, cj.p, 0.15 * cj.p);
 }
 
-// DISABLED (open, issue 2): measured 17.7 GPa against 15.21 GPa (+16 %, tolerance 15 %); the
-// peak is read on a noisy, decaying front, see the closing note.
+// The well-posed form of the initial water shock (issue 2): products in the exact CJ state
+// (ρ_CJ, e_CJ, moving at u_CJ) against water at rest, a Riemann problem whose contact pressure
+// is the impedance match of the CJ state with the water Hugoniot (15.21 GPa) and stays constant
+// (no Taylor wave behind it). Instantaneous burn: the products are fully reacted at t = 0.
+TEST(Verification, CjProductsIntoWaterContactPressure) {
+  const Material tnt = materialPreset("tnt");
+  const Material water = materialPreset("water");
+  const auto& jwl = std::get<eos::Jwl>(tnt.eos);
+  const auto exact = exact::detonationIntoMaterial(jwl, std::get<eos::MieGruneisen>(water.eos));
+  Numerics num;
+  num.dx_m = 0.25e-3;
+  num.h_over_dx = 2.0;  // lattice gradient sum M = 1 (see test_shock_tubes.cpp)
+  auto init = layTube({{-0.05, 0.0, 0, exact.cj.rho, exact.cj.e, exact.cj.u},
+                       {0.0, 0.05, 1, water.density0_kg_m3, water.e0_J_kg, 0.0}},
+                      num.dx_m);
+  DetonationSetup<1> det;
+  det.mode = Detonation::Mode::Instantaneous;
+  Simulation<1> sim({tnt, water}, num, init, det);
+  sim.advanceTo(4e-6);  // water shock ≈ 25 mm out, products' rarefaction ≈ 20 mm back
+  const Profile pr = profileOf(sim);
+  const double x_c = exact.contact.u * sim.time();
+  double sw = 0, sp = 0;
+  int nw = 0, np = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k) {
+    if (pr.mat[k] == 1 && pr.x[k] > x_c + 0.002 && pr.x[k] < x_c + 0.008) sw += pr.p[k], ++nw;
+    if (pr.mat[k] == 0 && pr.x[k] > x_c - 0.004 && pr.x[k] < x_c - 0.001) sp += pr.p[k], ++np;
+  }
+  ASSERT_GT(nw, 10);
+  ASSERT_GT(np, 5);
+  const double p_water = sw / nw, p_products = sp / np;
+  std::printf(
+      "CJ|water: water plateau %.3f GPa, products side %.3f GPa, impedance match %.3f GPa\n",
+      p_water * 1e-9, p_products * 1e-9, exact.contact.p * 1e-9);
+  RecordProperty("water_plateau_relative_error",
+                 std::to_string((p_water - exact.contact.p) / exact.contact.p));
+  // Measured −0.2 % (water) and +0.1 % (products); at h/dx = 1.3, +0.6 % and −1.4 % (the
+  // M = 1.022 stiffening). 2 %: plateaus behind planar shocks are flat to ~1 % here, as in the
+  // water/steel contact tests.
+  EXPECT_NEAR(p_water, exact.contact.p, 0.02 * exact.contact.p);
+  EXPECT_NEAR(p_products, exact.contact.p, 0.02 * exact.contact.p);
+}
+
+// DISABLED (open, issue 2, a genuine discrepancy): the detonation-driven water shock. Measured
+// 17.7 GPa against the 15.21 GPa impedance match (+16 %). Findings of this session:
+//  - The impedance match itself is right: the CJ-state tube above gives it to 0.2 %, and the
+//    independent 1D Lagrangian code (exact/lagrange1d, planar, programmed burn, 25 µm cells)
+//    gives front pressures 15.11, 14.98, 14.75, 14.37, 13.41, 12.19 GPa at 0.25, 1, 2, 3, 6,
+//    10 mm into the water, which extrapolate to 15.2 GPa at the interface.
+//  - The SPH particle maximum at the front overshoots that converged history: 16.2 GPa at 3 mm
+//    (h/dx = 2; +12 %), 16.6 GPa at h/dx = 1.3. The Shepard-interpolated pressure at fixed points
+//    (samplePressure) undershoots it instead (12.8 GPa at 3 mm, −11 %): neither reading is
+//    within the tolerance, so the front itself, not only its reading, differs.
+//  - Extrapolating the SPH front pressure back to the interface is ill-conditioned: linear and
+//    quadratic fits over windows from 2–10 mm to 4–20 mm give 15.7–21 GPa.
+// Left open: the arrival of the programmed-burn front at the water (the products' peak at the
+// interface reaches 21.8 GPa against P_CJ = 21.0 GPa and is passed to the first water particles)
+// needs its own study; a comparison of the SPH front history with the Lagrangian reference at
+// matched resolution is the well-posed test to write.
 TEST(Verification, DISABLED_TntSlabIntoWaterInitialShockPressure) {
   const Material tnt = materialPreset("tnt");
   const Material water = materialPreset("water");
