@@ -337,7 +337,8 @@ void parseNumerics(const Reader& top, Scene& scene) {
   Reader r(top.file(), *t, "numerics",
            {"dx", "h_over_dx", "kernel", "density", "density_weighted_stress", "cfl", "av_alpha",
             "av_beta", "artificial_stress", "artificial_stress_n", "adaptive_h_max_ratio",
-            "symmetry", "sort_interval", "skip_quiescent", "threads", "max_steps", "dt_floor"});
+            "symmetry", "sort_interval", "skip_quiescent", "quiescent_velocity",
+            "quiescent_stress", "threads", "max_steps", "dt_floor"});
   Numerics& nm = scene.numerics;
   nm.dx_m = r.positive("dx", Dimension::Length);
   nm.h_over_dx = r.quantity("h_over_dx", Dimension::Dimensionless, nm.h_over_dx);
@@ -371,6 +372,13 @@ void parseNumerics(const Reader& top, Scene& scene) {
             nm.adaptive_h_max_ratio);
   nm.sort_interval = static_cast<int>(r.integer("sort_interval", nm.sort_interval, 1, 1000000));
   nm.skip_quiescent = r.boolean("skip_quiescent", nm.skip_quiescent);
+  nm.quiescent_velocity_m_s =
+      r.quantity("quiescent_velocity", Dimension::Velocity, nm.quiescent_velocity_m_s);
+  r.require("quiescent_velocity", nm.quiescent_velocity_m_s >= 0.0, "non-negative",
+            nm.quiescent_velocity_m_s);
+  nm.quiescent_stress_pa = r.quantity("quiescent_stress", Dimension::Pressure, nm.quiescent_stress_pa);
+  r.require("quiescent_stress", nm.quiescent_stress_pa >= 0.0, "non-negative",
+            nm.quiescent_stress_pa);
   nm.threads = static_cast<int>(r.integer("threads", nm.threads, 0, 4096));
   nm.max_steps =
       static_cast<long>(r.integer("max_steps", nm.max_steps, 1, std::numeric_limits<long>::max()));

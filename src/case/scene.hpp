@@ -88,9 +88,14 @@ struct Numerics {
   double dt_floor_s = 1e-13;          // below this the run is stopped as a blow-up
   std::vector<SymmetryPlane> symmetry;
   int sort_interval = 20;  // steps between cell re-sorts of the particle arrays
-  // Skip cell pairs whose particles are all at rest and stress-free (water no wave has reached):
-  // every term of such a pair is exactly zero, so results are unchanged (bit for bit).
+  // Skip cell pairs whose particles are all quiescent: |v| components ≤ quiescent_velocity and
+  // |σ| components ≤ quiescent_stress (water no wave has reached). Exactly-zero pairs contribute
+  // nothing; the SPH stencil spreads a front's exponentially small precursor by 2h per evaluation,
+  // so without a threshold all water is "moving" after a few hundred steps. The dropped terms are
+  // of order quiescent_stress / the scene's stress scale (1 Pa against GPa shocks: 1e-9).
   bool skip_quiescent = true;
+  double quiescent_velocity_m_s = 1e-6;  // ≈ the particle velocity of a 1 Pa wave in water
+  double quiescent_stress_pa = 1.0;
   int threads = 0;         // 0: OpenMP default
 };
 

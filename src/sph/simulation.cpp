@@ -264,9 +264,10 @@ void Simulation<Dim>::gatherSlots() {
     if (mats_[P_.mat[i]].hasStrength() && !P_.failed[i]) f |= kStrength;
     if (s.art.squaredNorm() > 0.0) f |= kArtStress;
     if (i >= nr) f |= kGhost;
-    // Quiescent: at rest and stress-free (exact zeros), so every term of a pair of two such
-    // particles vanishes: v_ij = 0 (no continuity, viscosity or L term) and σ = R = 0 (no force).
-    const bool quiet = (s.v.array() == 0.0).all() && (s.sigma.array() == 0.0).all();
+    // Quiescent: (nearly) at rest and stress-free, so every term of a pair of two such particles
+    // vanishes or is negligible: v_ij ≈ 0 (continuity, viscosity, L) and σ ≈ R ≈ 0 (force).
+    const bool quiet = s.v.cwiseAbs().maxCoeff() <= num_.quiescent_velocity_m_s &&
+                       s.sigma.cwiseAbs().maxCoeff() <= num_.quiescent_stress_pa;
     if (!quiet) f |= kActive;
     s.flags = f;
     slot_out_[k] = SlotOut{};

@@ -1,0 +1,121 @@
+// The neighbour grid and the pair loop's shortcuts: the half-stencil enumeration visits exactly the
+// pairs a brute-force search finds; skipping exactly-quiescent cell pairs and running the row
+// stripes on any number of threads change no bit of the result; the default thresholds change it
+// by no more than their size.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "case/presets.hpp"
+#include "sph/grid.hpp"
+#include "sph/simulation.hpp"
+
+namespace undex {
+namespace {
+
+TEST(CellGrid, HalfStencilVisitsEveryPairWithinTheCellSizeOnce) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec2> x(600);
+  for (auto& p : x) p = Vec2(u(rng), 0.5 * u(rng));
+  const double cell = 0.13;
+  CellGrid<2> grid;
+  grid.build(x, x.size(), cell);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+  long duplicates = 0;
+  for (std::int64_t row = 0; row < grid.rows(); row += 3)  // any row partition covers all
+    grid.forEachSlotPair(row, row + 3, nullptr, [&](std::uint32_t k, std::uint32_t l) {
+      std::uint32_t i = grid.order()[k], j = grid.order()[l];
+      if (i > j) std::swap(i, j);
+      if ((x[i] - x[j]).norm() < cell && !seen.insert({i, j}).second) ++duplicates;
+    });
+  std::set<std::pair<std::uint32_t, std::uint32_t>> brute;
+  for (std::uint32_t i = 0; i < x.size(); ++i)
+    for (std::uint32_t j = i + 1; j < x.size(); ++j)
+      if ((x[i] - x[j]).norm() < cell) brute.insert({i, j});
+  EXPECT_EQ(duplicates, 0);
+  EXPECT_EQ(seen, brute);
+  EXPECT_GT(brute.size(), 1000u);  // the test sees real work
+}
+
+// A TNT disk off-centre in a water square with a symmetry plane, programmed burn: after 40 steps
+// the shock has crossed part of the water, so both quiescent and active cells exist throughout.
+Simulation<2> smallBlast(bool skip_quiescent, double v_tol = 0.0, double s_tol = 0.0) {
+  Numerics num;
+  num.dx_m = 2e-3;
+  num.skip_quiescent = skip_quiescent;
+  num.quiescent_velocity_m_s = v_tol;
+  num.quiescent_stress_pa = s_tol;
+  num.symmetry = {SymmetryPlane{0, 0.0}};
+  InitialParticles<2> init;
+  for (double x = -0.079; x < 0.0; x += num.dx_m)
+    for (double y = -0.079; y < 0.08; y += num.dx_m) {
+      const bool tnt = std::hypot(x + 0.01, y) < 0.012;
+      init.x.push_back(Vec2(x, y));
+      init.volume.push_back(num.dx_m * num.dx_m);
+      init.mat.push_back(tnt ? 0 : 1);
+      init.body.push_back(tnt ? 0 : 1);
+    }
+  DetonationSetup<2> det;
+  det.mode = Detonation::Mode::Programmed;
+  det.point = Vec2(-0.01, 0.0);
+  return Simulation<2>({materialPreset("tnt"), materialPreset("water")}, num, init, det);
+}
+
+void expectIdentical(const Particles<2>& a, const Particles<2>& b) {
+  ASSERT_EQ(a.n_real, b.n_real);
+  long differ = 0;
+  for (std::size_t i = 0; i < a.n_real; ++i)
+    differ += a.x[i] != b.x[i] || a.v[i] != b.v[i] || a.rho[i] != b.rho[i] || a.e[i] != b.e[i] ||
+              a.id[i] != b.id[i];
+  EXPECT_EQ(differ, 0);
+}
+
+TEST(PairLoop, SkippingExactlyQuiescentPairsAndThreadCountChangeNoBit) {
+  const int threads0 = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Simulation<2> all = smallBlast(false), skip = smallBlast(true);
+  for (int s = 0; s < 8; ++s) all.step(), skip.step();
+  omp_set_num_threads(2);
+  Simulation<2> two = smallBlast(true);
+  for (int s = 0; s < 8; ++s) two.step();
+  omp_set_num_threads(threads0);
+  expectIdentical(all.particles(), skip.particles());
+  expectIdentical(all.particles(), two.particles());
+  // Not vacuous: after 8 steps the stencil has carried the disturbance ~16 h, not everywhere.
+  EXPECT_LT(skip.pairCount(), all.pairCount());
+}
+
+// Default thresholds (1e-6 m/s, 1 Pa): the shock state differs from the all-pairs run by far less
+// than the resolution error; the bound 1e-6 of the peak is 1000× the dropped terms' relative size
+// (1 Pa against ~1 GPa), leaving room for their growth over 60 steps.
+TEST(PairLoop, DefaultQuiescentThresholdsChangeTheShockNegligibly) {
+  Numerics defaults;
+  Simulation<2> all = smallBlast(false),
+                skip = smallBlast(true, defaults.quiescent_velocity_m_s,
+                                  defaults.quiescent_stress_pa);
+  for (int s = 0; s < 60; ++s) all.step(), skip.step();
+  const auto &A = all.particles(), &B = skip.particles();
+  double p_peak = 0, dp = 0, v_peak = 0, dv = 0;
+  for (std::size_t i = 0; i < A.n_real; ++i) {
+    ASSERT_EQ(A.id[i], B.id[i]);
+    p_peak = std::max(p_peak, std::abs(A.p[i]));
+    dp = std::max(dp, std::abs(A.p[i] - B.p[i]));
+    v_peak = std::max(v_peak, A.v[i].norm());
+    dv = std::max(dv, (A.v[i] - B.v[i]).norm());
+  }
+  std::printf("60 steps: peak p %.4g Pa, max |dp| %.3g Pa; peak |v| %.4g m/s, max |dv| %.3g m/s; "
+              "pairs %zu of %zu\n",
+              p_peak, dp, v_peak, dv, skip.pairCount(), all.pairCount());
+  EXPECT_GT(p_peak, 1e9);
+  EXPECT_LT(dp, 1e-6 * p_peak);
+  EXPECT_LT(dv, 1e-6 * v_peak);
+  EXPECT_LT(skip.pairCount(), all.pairCount());  // water ahead of the front is skipped
+}
+
+}  // namespace
+}  // namespace undex
