@@ -337,8 +337,8 @@ void parseNumerics(const Reader& top, Scene& scene) {
   Reader r(top.file(), *t, "numerics",
            {"dx", "h_over_dx", "kernel", "density", "density_weighted_stress", "cfl", "av_alpha",
             "av_beta", "artificial_stress", "artificial_stress_n", "adaptive_h_max_ratio",
-            "symmetry", "sort_interval", "skip_quiescent", "quiescent_velocity",
-            "quiescent_stress", "threads", "max_steps", "dt_floor"});
+            "symmetry", "sort_interval", "skip_quiescent", "quiescent_velocity", "quiescent_stress",
+            "threads", "max_steps", "dt_floor"});
   Numerics& nm = scene.numerics;
   nm.dx_m = r.positive("dx", Dimension::Length);
   nm.h_over_dx = r.quantity("h_over_dx", Dimension::Dimensionless, nm.h_over_dx);
@@ -376,7 +376,8 @@ void parseNumerics(const Reader& top, Scene& scene) {
       r.quantity("quiescent_velocity", Dimension::Velocity, nm.quiescent_velocity_m_s);
   r.require("quiescent_velocity", nm.quiescent_velocity_m_s >= 0.0, "non-negative",
             nm.quiescent_velocity_m_s);
-  nm.quiescent_stress_pa = r.quantity("quiescent_stress", Dimension::Pressure, nm.quiescent_stress_pa);
+  nm.quiescent_stress_pa =
+      r.quantity("quiescent_stress", Dimension::Pressure, nm.quiescent_stress_pa);
   r.require("quiescent_stress", nm.quiescent_stress_pa >= 0.0, "non-negative",
             nm.quiescent_stress_pa);
   nm.threads = static_cast<int>(r.integer("threads", nm.threads, 0, 4096));

@@ -96,7 +96,7 @@ struct Numerics {
   bool skip_quiescent = true;
   double quiescent_velocity_m_s = 1e-6;  // ≈ the particle velocity of a 1 Pa wave in water
   double quiescent_stress_pa = 1.0;
-  int threads = 0;         // 0: OpenMP default
+  int threads = 0;  // 0: OpenMP default
 };
 
 struct RenderRegion {

@@ -36,8 +36,6 @@ struct Particles {
   std::vector<double> c;     // signal speed (bulk + shear) [m/s]
   std::vector<double> burn;  // burn fraction [0, 1] (1 for non-explosives)
   std::vector<int> failed;   // 1 once failed: no shear, no tension
-  std::vector<M> sigma;      // total stress −pI + S [Pa]
-  std::vector<M> art;        // artificial stress R (Monaghan 2000) [Pa]
   // --- rates ---
   std::vector<V> dv;
   std::vector<double> drho, de;
@@ -51,7 +49,7 @@ struct Particles {
   template <class F>
   void forEachArray(F&& f) {
     f(x), f(v), f(rho), f(e), f(S), f(eps_p), f(damage), f(x0), f(m), f(h0), f(mat), f(body);
-    f(light_time), f(id), f(h), f(p), f(c), f(burn), f(failed), f(sigma), f(art), f(dv), f(drho);
+    f(light_time), f(id), f(h), f(p), f(c), f(burn), f(failed), f(dv), f(drho);
     f(de), f(L), f(dS), f(mu_max);
   }
   void resize(std::size_t n) {

@@ -143,11 +143,6 @@ void Simulation<Dim>::computeDerived(std::size_t n) {
     if (strong) c2 += 4.0 * mat.shear_modulus_pa / (3.0 * P_.rho[i]);
     P_.c[i] = std::sqrt(c2);
     if (!strong) P_.S[i].setZero();
-    P_.sigma[i] = P_.S[i] - p * Mat<Dim>::Identity();
-    if (strong && mat.artificial_stress)
-      P_.art[i] = artificialStress<Dim>(P_.sigma[i], num_.artificial_stress_eps);
-    else
-      P_.art[i].setZero();
   }
 }
 
@@ -209,8 +204,6 @@ void Simulation<Dim>::buildGhosts() {
     P_.mat[j] = P_.mat[i];
     P_.failed[j] = P_.failed[i];
     P_.S[j] = P_.S[i].cwiseProduct(sign);
-    P_.sigma[j] = P_.sigma[i].cwiseProduct(sign);
-    P_.art[j] = P_.art[i].cwiseProduct(sign);
   }
 }
 
@@ -258,10 +251,17 @@ void Simulation<Dim>::gatherSlots() {
     s.rho = P_.rho[i];
     s.V = s.m / s.rho;
     s.c = P_.c[i];
-    s.sigma = P_.sigma[i];
-    s.art = P_.art[i];
+    // Total stress σ = S − pI and artificial stress R(σ) live only here (not per particle): for a
+    // ghost both follow from its mirrored S and copied p (R is covariant under reflection).
+    const Material& mat = mats_[P_.mat[i]];
+    const bool strong = mat.hasStrength() && !P_.failed[i];
+    s.sigma = P_.S[i] - P_.p[i] * Mat<Dim>::Identity();
+    if (strong && mat.artificial_stress)
+      s.art = artificialStress<Dim>(s.sigma, num_.artificial_stress_eps);
+    else
+      s.art.setZero();
     unsigned char f = 0;
-    if (mats_[P_.mat[i]].hasStrength() && !P_.failed[i]) f |= kStrength;
+    if (strong) f |= kStrength;
     if (s.art.squaredNorm() > 0.0) f |= kArtStress;
     if (i >= nr) f |= kGhost;
     // Quiescent: (nearly) at rest and stress-free, so every term of a pair of two such particles

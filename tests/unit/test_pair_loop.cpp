@@ -95,9 +95,8 @@ TEST(PairLoop, SkippingExactlyQuiescentPairsAndThreadCountChangeNoBit) {
 // (1 Pa against ~1 GPa), leaving room for their growth over 60 steps.
 TEST(PairLoop, DefaultQuiescentThresholdsChangeTheShockNegligibly) {
   Numerics defaults;
-  Simulation<2> all = smallBlast(false),
-                skip = smallBlast(true, defaults.quiescent_velocity_m_s,
-                                  defaults.quiescent_stress_pa);
+  Simulation<2> all = smallBlast(false), skip = smallBlast(true, defaults.quiescent_velocity_m_s,
+                                                           defaults.quiescent_stress_pa);
   for (int s = 0; s < 60; ++s) all.step(), skip.step();
   const auto &A = all.particles(), &B = skip.particles();
   double p_peak = 0, dp = 0, v_peak = 0, dv = 0;
@@ -108,9 +107,10 @@ TEST(PairLoop, DefaultQuiescentThresholdsChangeTheShockNegligibly) {
     v_peak = std::max(v_peak, A.v[i].norm());
     dv = std::max(dv, (A.v[i] - B.v[i]).norm());
   }
-  std::printf("60 steps: peak p %.4g Pa, max |dp| %.3g Pa; peak |v| %.4g m/s, max |dv| %.3g m/s; "
-              "pairs %zu of %zu\n",
-              p_peak, dp, v_peak, dv, skip.pairCount(), all.pairCount());
+  std::printf(
+      "60 steps: peak p %.4g Pa, max |dp| %.3g Pa; peak |v| %.4g m/s, max |dv| %.3g m/s; "
+      "pairs %zu of %zu\n",
+      p_peak, dp, v_peak, dv, skip.pairCount(), all.pairCount());
   EXPECT_GT(p_peak, 1e9);
   EXPECT_LT(dp, 1e-6 * p_peak);
   EXPECT_LT(dv, 1e-6 * v_peak);
