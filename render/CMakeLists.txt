@@ -26,7 +26,6 @@ target_include_directories(undex_render_glx_shim PRIVATE "${UNDEX_RENDER_ROOT}")
 target_link_libraries(undex_render_glx_shim PRIVATE PkgConfig::OSMESA)
 
 add_library(undex_render STATIC
-  atomic_file.cpp
   colour_maps.cpp
   frame_renderer.cpp
   image_hash.cpp
@@ -56,7 +55,7 @@ target_link_options(undex_render INTERFACE "LINKER:--no-as-needed" "-lOSMesa"
   "LINKER:--export-dynamic-symbol=glXGetClientString")
 target_link_libraries(undex_render
   INTERFACE $<TARGET_OBJECTS:undex_render_glx_shim>
-  PUBLIC PkgConfig::OSMESA ${VTK_LIBRARIES}
+  PUBLIC undex_solver PkgConfig::OSMESA ${VTK_LIBRARIES}
   PRIVATE fmt::fmt)
 add_dependencies(undex_render undex_render_glx_shim)
 # Registers VTK's object-factory overrides (OpenGL2 mappers, FreeType text, context 2D) in the

@@ -44,4 +44,11 @@ class SolverError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Output could not be written (disk full, file too large, unwritable folder). The message names
+// the file and the reason; the previous checkpoint and files are intact.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace undex

@@ -54,6 +54,15 @@ struct Particles {
     f(light_time), f(id), f(h), f(p), f(c), f(burn), f(failed), f(sigma), f(art), f(dv), f(drho);
     f(de), f(L), f(dS), f(mu_max);
   }
+  template <class F>
+  void forEachArray(F&& f) const {
+    const_cast<Particles*>(this)->forEachArray([&](const auto& a) { f(a); });
+  }
+  // Names of the arrays in forEachArray order (checkpoint dataset names): keep the two in step.
+  static constexpr const char* kArrayNames[] = {
+      "x",      "v",     "rho",  "e",          "S",    "eps_p", "damage", "x0", "m",
+      "h0",     "mat",   "body", "light_time", "id",   "h",     "p",      "c",  "burn",
+      "failed", "sigma", "art",  "dv",         "drho", "de",    "L",      "dS", "mu_max"};
   void resize(std::size_t n) {
     forEachArray([n](auto& a) { a.resize(n); });
   }

@@ -72,6 +72,20 @@ class Simulation {
   const StepTimings& timings() const { return timings_; }
   std::size_t pairCount() const { return pairs_; }
 
+  // --- checkpoint/restart (src/io/checkpoint) ---
+  // Besides the particle arrays (all of them, including the previous evaluation's rates that the
+  // predictor–corrector reuses), these scalars are the whole evolving state: restoring both
+  // continues a run bit for bit. Everything else (ghosts, grid, saved qⁿ) is rebuilt every step.
+  struct ClockState {
+    double time = 0.0, dt = 0.0;
+    long step = 0;
+    bool have_rates = false;
+  };
+  ClockState clock() const { return {time_, dt_, step_, have_rates_}; }
+  void restoreClock(const ClockState& c) {
+    time_ = c.time, dt_ = c.dt, step_ = c.step, have_rates_ = c.have_rates;
+  }
+
   // SPH interpolation (Shepard-normalised) of pressure at a point; NaN if no particle is near.
   double samplePressure(const Vec<Dim>& point) const;
 

@@ -1,4 +1,4 @@
-#include "render/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-namespace undex::render {
+namespace undex::io {
 
 namespace fs = std::filesystem;
 
@@ -89,4 +89,4 @@ void ensureDirectory(const fs::path& dir) {
   }
 }
 
-}  // namespace undex::render
+}  // namespace undex::io
