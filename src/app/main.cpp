@@ -18,7 +18,11 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a case (no argument: the built-in default scene)");
   run->add_option("case", case_path, "case file (TOML)");
   run->add_option("--output", opts.output_root, "output root folder")->capture_default_str();
-  run->add_flag("--overwrite", opts.overwrite, "replace an earlier run of the same case");
+  auto* overwrite =
+      run->add_flag("--overwrite", opts.overwrite, "replace an earlier run of the same case");
+  run->add_option("--resume", opts.resume_dir,
+                  "continue the run in this output folder (output/<case>) from its checkpoint")
+      ->excludes(overwrite);
   run->add_flag("--force", opts.force, "allow very large particle counts");
   run->add_option("--resolution", opts.resolution_factor,
                   "multiply dx by this factor (2: twice as coarse)")
@@ -44,8 +48,12 @@ int main(int argc, char** argv) {
       fmt::print("undex: {} frames, {} montages\n", r.frames.size(), r.montages.size());
       return 0;
     }
+    if (!opts.resume_dir.empty()) return undex::app::resumeCase(case_path, opts);
     // `undex` alone behaves as `undex run`.
     return undex::app::runCase(undex::app::loadScene(case_path, opts), opts);
+  } catch (const undex::OutputError& e) {
+    fmt::print(stderr, "undex: cannot write output: {}\n", e.what());
+    return undex::app::kExitOutputError;
   } catch (const undex::InputError& e) {
     fmt::print(stderr, "undex: error: {}\n", e.what());
     return 2;

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -16,19 +17,20 @@
 #include "case/default_case.hpp"
 #include "core/error.hpp"
 #include "geometry/lattice.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "render/atomic_file.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/line_plot.hpp"
 #include "render/poly_data.hpp"
 #include "render/render_series.hpp"
 #include "render/vtp_series_writer.hpp"
+#include "sph/blowup.hpp"
 #include "sph/simulation.hpp"
 
 namespace undex::app {
 namespace fs = std::filesystem;
 namespace {
-
-constexpr long long kParticleLimit = 5'000'000;  // refuse above this unless --force
 
 InitialParticles<2> toInitial(const ParticleLattice& lat) {
   InitialParticles<2> init;
@@ -134,35 +136,57 @@ int checkCase(const Scene& scene, const RunOptions& options) {
   return 0;
 }
 
-int runCase(const Scene& scene, const RunOptions& options) {
-  const fs::path out = options.output_root / scene.name;
-  if (fs::exists(out) && !fs::is_empty(out) && !options.overwrite)
-    throw InputError(out.string(), 0, "",
-                     "an earlier run is here; pass --overwrite to replace it (nothing was "
-                     "changed)");
-  const ParticleEstimate est = estimateParticleCount(scene);
-  if (est.particles > kParticleLimit && !options.force)
-    throw InputError(scene.source_file, 0, "numerics.dx",
-                     fmt::format("about {} particles (~{:.1f} GB): above the limit of {}; pass "
-                                 "--force to run anyway",
-                                 est.particles, est.bytes / 1e9, kParticleLimit));
-  if (scene.numerics.threads > 0) omp_set_num_threads(scene.numerics.threads);
-  const ParticleLattice lat = buildParticles(scene);
-  if (fs::exists(out) && options.overwrite) fs::remove_all(out);
-  fs::create_directories(out);
-  render::writeTextAtomically(out / "case.toml", scene.source_text);
-  fmt::print("undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, output {}\n",
-             scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, out.string());
+namespace {
 
-  Simulation<2> sim(scene.materials, scene.numerics, toInitial(lat),
-                    toDetonation(scene.detonation));
-  render::VtpSeriesWriter series(out, {.mirror_full_model = scene.outputs.mirror_full_model});
-  const auto names = bodyNames(scene);
+// --- signals ----------------------------------------------------------------------------------
+// SIGINT/SIGTERM only set a flag; the loop finishes the step in progress, writes a checkpoint and
+// exits. SA_RESETHAND: a second signal kills at once (the atomic writes keep the previous
+// checkpoint whole even then).
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void onStopSignal(int signo) {
+  g_signal = signo;
+}
+class StopSignals {
+ public:
+  StopSignals() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
 
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
+
+// --- driver state -----------------------------------------------------------------------------
+// Everything besides the solver that a resumed run needs to write the same files as an
+// uninterrupted one.
+struct DriverState {
+  std::vector<ProbeTrack> probes;
+  std::string energy_csv;
+  long next_output = 1;  // index of the next output time (interval multiples)
+  long frame_index = 0;
+  double E0 = 0.0;                   // initial total energy, for the drift report
+  double next_checkpoint_sim = 0.0;  // simulated time of the next every_sim checkpoint
+};
+
+std::vector<ProbeTrack> makeProbes(const Scene& scene, const Simulation<2>& sim) {
   std::vector<ProbeTrack> probes;
   for (const Probe& p : scene.probes) {
     ProbeTrack t{p.name, p.quantity, p.position_m, -1, {}, {}};
     if (p.quantity == "displacement") {
+      // From x0, which a checkpoint keeps: a resumed run finds the same particle.
       const auto& P = sim.particles();
       double best = INFINITY;
       for (std::size_t i = 0; i < P.n_real; ++i) {
@@ -172,13 +196,120 @@ int runCase(const Scene& scene, const RunOptions& options) {
     }
     probes.push_back(t);
   }
-  std::ostringstream energy_csv;
-  energy_csv << "time_s,step,kinetic_J_per_m,internal_J_per_m,total_J_per_m\n";
-  const double E0 = sim.energy().total();
+  return probes;
+}
+
+void storeDriver(const DriverState& d, io::Checkpoint& c) {
+  c.integers["next_output"] = d.next_output;
+  c.integers["frame_index"] = d.frame_index;
+  c.integers["probe_count"] = static_cast<std::int64_t>(d.probes.size());
+  c.reals["E0"] = d.E0;
+  c.reals["next_checkpoint_sim"] = d.next_checkpoint_sim;
+  c.texts["energy.csv"] = d.energy_csv;
+  for (std::size_t k = 0; k < d.probes.size(); ++k) {
+    c.series["probe" + std::to_string(k) + ".t_s"] = d.probes[k].t_s;
+    c.series["probe" + std::to_string(k) + ".value"] = d.probes[k].value;
+  }
+}
+
+void loadDriver(const io::Checkpoint& c, const fs::path& path, DriverState& d) {
+  auto need = [&](const auto& map, const std::string& key) -> const auto& {
+    const auto it = map.find(key);
+    if (it == map.end())
+      throw InputError(path.string(), 0, "driver/" + key, "missing from the checkpoint");
+    return it->second;
+  };
+  if (need(c.integers, "probe_count") != static_cast<std::int64_t>(d.probes.size()))
+    throw InputError(path.string(), 0, "driver/probe_count", "does not match the case's probes");
+  d.next_output = static_cast<long>(need(c.integers, "next_output"));
+  d.frame_index = static_cast<long>(need(c.integers, "frame_index"));
+  d.E0 = need(c.reals, "E0");
+  d.next_checkpoint_sim = need(c.reals, "next_checkpoint_sim");
+  d.energy_csv = need(c.texts, "energy.csv");
+  for (std::size_t k = 0; k < d.probes.size(); ++k) {
+    d.probes[k].t_s = need(c.series, "probe" + std::to_string(k) + ".t_s");
+    d.probes[k].value = need(c.series, "probe" + std::to_string(k) + ".value");
+  }
+}
+
+void writeSeriesCsv(const fs::path& out, const DriverState& d) {
+  io::writeTextAtomically(out / "energy.csv", d.energy_csv);
+  if (d.probes.empty()) return;
+  std::string csv = "probe,quantity,time_s,value_SI\n";
+  for (const auto& t : d.probes)
+    for (std::size_t k = 0; k < t.t_s.size(); ++k)
+      csv += fmt::format("{},{},{:.9e},{:.9e}\n", t.name, t.quantity, t.t_s[k], t.value[k]);
+  io::writeTextAtomically(out / "probes.csv", csv);
+}
+
+// Where the run is and what was last saved, for the messages when it stops.
+struct Progress {
+  fs::path out;
+  bool have_checkpoint = false;
+  double checkpoint_time = 0.0;
+  long checkpoint_step = 0;
+  std::string lastGood() const {
+    if (!have_checkpoint) return "no checkpoint was written yet";
+    return fmt::format("the last good checkpoint is {} (t = {:.6g} s, step {})",
+                       (out / "checkpoint.h5").string(), checkpoint_time, checkpoint_step);
+  }
+  std::string resumeHint() const {
+    return have_checkpoint ? "resume with: undex run --resume " + out.string()
+                           : "start again with: undex run <case> --overwrite";
+  }
+};
+
+// Writes checkpoint.h5 and the CSV series (all atomically). Failures become OutputError.
+void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulation<2>& sim,
+                    const DriverState& d, Progress& progress) {
+  io::Checkpoint c;
+  c.case_file = scene.source_file;
+  c.case_text = scene.source_text;
+  c.case_hash = io::caseHash(c.case_text);
+  c.resolution_factor = options.resolution_factor;
+  c.threads = omp_get_max_threads();
+  io::captureState(sim, c);
+  storeDriver(d, c);
+  try {
+    io::writeCheckpoint(progress.out / "checkpoint.h5", c);
+    writeSeriesCsv(progress.out, d);
+  } catch (const std::exception& e) {
+    throw OutputError(e.what());
+  }
+  progress.have_checkpoint = true;
+  progress.checkpoint_time = sim.time();
+  progress.checkpoint_step = sim.stepCount();
+}
+
+// The time loop and the outputs, for a fresh run (`resume` null) or from a checkpoint.
+int execute(const Scene& scene, const RunOptions& options, const fs::path& out, Simulation<2>& sim,
+            const DomainBox& domain, const io::Checkpoint* resume) {
+  render::VtpSeriesWriter series(
+      out, {.mirror_full_model = scene.outputs.mirror_full_model, .resume = resume != nullptr});
+  const auto names = bodyNames(scene);
+  DriverState st;
+  st.probes = makeProbes(scene, sim);
+  Progress progress{out};
+  const CheckpointSettings& ck = scene.checkpoint;
+  if (resume) {
+    loadDriver(*resume, out / "checkpoint.h5", st);
+    // Outputs written after the checkpoint (before the interruption) are written again.
+    series.dropEntriesAfter(sim.time());
+    progress.have_checkpoint = true;
+    progress.checkpoint_time = sim.time();
+    progress.checkpoint_step = sim.stepCount();
+  } else {
+    st.energy_csv = "time_s,step,kinetic_J_per_m,internal_J_per_m,total_J_per_m\n";
+    st.E0 = sim.energy().total();
+    st.next_checkpoint_sim = ck.every_sim_s > 0.0 ? ck.every_sim_s : INFINITY;
+  }
+  std::vector<ProbeTrack>& probes = st.probes;
+  std::string& energy_csv = st.energy_csv;
+  const double E0 = st.E0;
 
   const bool frames = options.frames && scene.outputs.frames;
   const render::RenderSettings render_settings = renderSettingsFor(scene);
-  std::size_t frame_index = 0;
+  std::size_t frame_index = static_cast<std::size_t>(st.frame_index);
   auto observe = [&]() {
     const ParticleView view = sim.view(scene.name, names);
     if (scene.outputs.vtp || frames) {
@@ -201,29 +332,67 @@ int runCase(const Scene& scene, const RunOptions& options) {
       t.value.push_back(v);
     }
     const EnergyBudget e = sim.energy();
-    energy_csv << fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
+    energy_csv += fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
                               e.kinetic_J, e.internal_J, e.total());
+  };
+  // Output failures (disk full, unwritable folder) stop the run as OutputError.
+  auto observeOrFail = [&]() {
+    try {
+      observe();
+    } catch (const SolverError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
+  };
+  auto checkpoint = [&]() {
+    st.frame_index = static_cast<long>(frame_index);
+    saveCheckpoint(scene, options, sim, st, progress);
   };
 
   const double t_end = scene.numerics.end_time_s, interval = scene.outputs.interval_s;
   const auto wall0 = std::chrono::steady_clock::now();
-  auto last_print = wall0;
-  observe();
-  long next_output = 1;
+  auto last_print = wall0, last_checkpoint = wall0;
+  const double t_start = sim.time();
+  const long step_start = sim.stepCount();
   int code = 0;
+  StopSignals stop_signals;
   try {
+    if (!resume) observeOrFail();
     while (sim.time() < t_end * (1 - 1e-12) && sim.stepCount() < scene.numerics.max_steps) {
       sim.step();
-      if (sim.time() >= next_output * interval * (1 - 1e-9) || sim.time() >= t_end) {
-        observe();
-        next_output = static_cast<long>(std::floor(sim.time() / interval + 1e-9)) + 1;
+      checkInsideDomain(sim, domain);
+      if (sim.time() >= st.next_output * interval * (1 - 1e-9) || sim.time() >= t_end) {
+        observeOrFail();
+        st.next_output = static_cast<long>(std::floor(sim.time() / interval + 1e-9)) + 1;
       }
       const auto now = std::chrono::steady_clock::now();
+      if (g_signal != 0) {
+        const int signo = g_signal;
+        checkpoint();
+        fmt::print(stderr,
+                   "undex: stopped by {} at t = {:.6g} s (step {}); checkpoint written to {}\n"
+                   "undex: continue with: undex run --resume {}\n",
+                   signo == SIGINT ? "SIGINT" : "SIGTERM", sim.time(), sim.stepCount(),
+                   (out / "checkpoint.h5").string(), out.string());
+        return 128 + signo;
+      }
+      const bool wall_due =
+          ck.every_wall_s > 0.0 &&
+          std::chrono::duration<double>(now - last_checkpoint).count() >= ck.every_wall_s;
+      const bool sim_due = sim.time() >= st.next_checkpoint_sim * (1 - 1e-9);
+      if (sim_due)
+        st.next_checkpoint_sim =
+            (std::floor(sim.time() / ck.every_sim_s + 1e-9) + 1) * ck.every_sim_s;
+      if (wall_due || sim_due) {
+        checkpoint();
+        last_checkpoint = std::chrono::steady_clock::now();
+      }
       if (std::chrono::duration<double>(now - last_print).count() > 2.0) {
         last_print = now;
         const double wall = std::chrono::duration<double>(now - wall0).count();
-        const double rate = double(sim.particles().n_real) * sim.stepCount() / wall;
-        const double eta = wall * (t_end - sim.time()) / std::max(sim.time(), 1e-30);
+        const double rate = double(sim.particles().n_real) * (sim.stepCount() - step_start) / wall;
+        const double eta = wall * (t_end - sim.time()) / std::max(sim.time() - t_start, 1e-30);
         fmt::print(
             "  t = {:8.2f} us  step {:7d}  dt = {:.3e} s  {:.3g} particle-steps/s  "
             "ETA {}\n",
@@ -232,9 +401,27 @@ int runCase(const Scene& scene, const RunOptions& options) {
       }
     }
   } catch (const SolverError& e) {
-    fmt::print(stderr, "undex: run stopped: {}\nthe output up to t = {:.4g} s is kept in {}\n",
-               e.what(), sim.time(), out.string());
+    // Dump the neighbourhood of the particle the blow-up is blamed on, then keep what was written.
+    const std::size_t i = offendingParticle(sim, domain);
+    const fs::path dump = out / "blowup_neighbourhood.csv";
+    std::string dumped = "written to " + dump.string();
+    try {
+      io::writeTextAtomically(dump, neighbourhoodCsv(sim, i, 4.0 * sim.particles().h[i]));
+    } catch (const std::exception& w) {
+      dumped = std::string("could not be written: ") + w.what();
+    }
+    fmt::print(stderr,
+               "undex: run stopped: {}\nundex: the neighbourhood (4h) of particle {} is {}\n"
+               "undex: the output up to t = {:.4g} s is kept in {}; {}\n",
+               e.what(), sim.particles().id[i], dumped, sim.time(), out.string(),
+               progress.lastGood());
     code = 3;
+  } catch (const OutputError& e) {
+    fmt::print(stderr,
+               "undex: cannot write output, run stopped at t = {:.6g} s (step {}): {}\n"
+               "undex: {}; free some space (or fix the folder) and {}\n",
+               sim.time(), sim.stepCount(), e.what(), progress.lastGood(), progress.resumeHint());
+    return 4;
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -243,19 +430,17 @@ int runCase(const Scene& scene, const RunOptions& options) {
       "undex: {} steps to t = {:.4g} s in {:.1f} s wall ({:.3g} particle-steps/s); energy "
       "drift {:.3e}\n",
       sim.stepCount(), sim.time(), wall,
-      double(sim.particles().n_real) * sim.stepCount() / std::max(wall, 1e-9),
+      double(sim.particles().n_real) * (sim.stepCount() - step_start) / std::max(wall, 1e-9),
       (E1 - E0) / std::abs(E0));
-  render::writeTextAtomically(out / "energy.csv", energy_csv.str());
-
-  // Probe CSV and plots.
-  if (!probes.empty()) {
-    std::ostringstream csv;
-    csv << "probe,quantity,time_s,value_SI\n";
-    for (const auto& t : probes)
-      for (std::size_t k = 0; k < t.t_s.size(); ++k)
-        csv << fmt::format("{},{},{:.9e},{:.9e}\n", t.name, t.quantity, t.t_s[k], t.value[k]);
-    render::writeTextAtomically(out / "probes.csv", csv.str());
+  try {
+    writeSeriesCsv(out, st);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "undex: cannot write the CSV series: {}\nundex: {}\n", e.what(),
+               progress.lastGood());
+    return 4;
   }
+
+  // Probe plots.
   if (frames && scene.outputs.vtp) {
     for (const std::string q : {"pressure", "displacement"}) {
       const bool pressure = q == "pressure";
@@ -284,6 +469,62 @@ int runCase(const Scene& scene, const RunOptions& options) {
   }
   fmt::print("undex: open {} in ParaView\n", (out / "particles.pvd").string());
   return code;
+}
+
+Simulation<2> makeSimulation(const Scene& scene, const ParticleLattice& lat) {
+  return Simulation<2>(scene.materials, scene.numerics, toInitial(lat),
+                       toDetonation(scene.detonation));
+}
+
+}  // namespace
+
+int runCase(const Scene& scene, const RunOptions& options) {
+  const fs::path out = options.output_root / scene.name;
+  if (fs::exists(out) && !fs::is_empty(out) && !options.overwrite)
+    throw InputError(out.string(), 0, "",
+                     "an earlier run is here; pass --overwrite to replace it, or --resume " +
+                         out.string() + " to continue it (nothing was changed)");
+  checkParticleBudget(scene, options.force);
+  if (scene.numerics.threads > 0) omp_set_num_threads(scene.numerics.threads);
+  const ParticleLattice lat = buildParticles(scene);
+  if (fs::exists(out) && options.overwrite) fs::remove_all(out);
+  fs::create_directories(out);
+  render::writeTextAtomically(out / "case.toml", scene.source_text);
+  fmt::print(
+      "undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, {} threads, output {}\n",
+      scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, omp_get_max_threads(),
+      out.string());
+  Simulation<2> sim = makeSimulation(scene, lat);
+  return execute(scene, options, out, sim, domainBox(scene.domain, lat.position_m), nullptr);
+}
+
+int resumeCase(const std::string& case_path, const RunOptions& options) {
+  const fs::path out = options.resume_dir;
+  const fs::path path = out / "checkpoint.h5";
+  const io::Checkpoint c = io::readCheckpoint(path);
+  if (!case_path.empty()) io::requireSameCase(c, path, case_path, loadCase(case_path).source_text);
+  if (options.resolution_factor != 1.0 && options.resolution_factor != c.resolution_factor)
+    throw InputError(path.string(), 0, "run/resolution_factor",
+                     fmt::format("the run used --resolution {}; resume it without --resolution "
+                                 "(or with the same value), not {}",
+                                 c.resolution_factor, options.resolution_factor));
+  Scene scene = parseCase(c.case_text, c.case_file);
+  scene.numerics.dx_m *= c.resolution_factor;
+  if (options.threads > 0 && options.threads != c.threads)
+    fmt::print(
+        "undex: note: the run used {} threads, this continues with {}: the results will not be "
+        "bit-identical to an uninterrupted run (README, Determinism)\n",
+        c.threads, options.threads);
+  omp_set_num_threads(options.threads > 0 ? options.threads : c.threads);
+  RunOptions opts = options;
+  opts.resolution_factor = c.resolution_factor;
+  const ParticleLattice lat = buildParticles(scene);
+  Simulation<2> sim = makeSimulation(scene, lat);
+  io::restoreState(c, path, sim);
+  fmt::print(
+      "undex: resuming case '{}' at t = {:.6g} s (step {}), {} particles, {} threads, in {}\n",
+      scene.name, sim.time(), sim.stepCount(), lat.size(), omp_get_max_threads(), out.string());
+  return execute(scene, opts, out, sim, domainBox(scene.domain, lat.position_m), &c);
 }
 
 }  // namespace undex::app

@@ -334,12 +334,14 @@ void parseNumerics(const Reader& top, Scene& scene) {
   if (!t)
     throw InputError(top.file(), 0, "numerics",
                      "missing required table [numerics] (with at least dx = \"5 mm\")");
-  Reader r(top.file(), *t, "numerics",
-           {"dx", "h_over_dx", "kernel", "density", "density_weighted_stress", "cfl", "av_alpha",
-            "av_beta", "artificial_stress", "artificial_stress_n", "adaptive_h_max_ratio",
-            "symmetry", "sort_interval", "threads", "max_steps", "dt_floor"});
+  Reader r(
+      top.file(), *t, "numerics",
+      {"dx", "h_over_dx", "kernel", "density", "density_weighted_stress", "cfl", "av_alpha",
+       "av_beta", "artificial_stress", "artificial_stress_n", "adaptive_h_max_ratio", "symmetry",
+       "sort_interval", "threads", "max_steps", "dt_floor", "domain", "domain_margin"});
   Numerics& nm = scene.numerics;
   nm.dx_m = r.positive("dx", Dimension::Length);
+  nm.dx_case_line = r.lineOf("dx");
   nm.h_over_dx = r.quantity("h_over_dx", Dimension::Dimensionless, nm.h_over_dx);
   r.require("h_over_dx", nm.h_over_dx >= 1.0 && nm.h_over_dx <= 3.0, "within [1, 3]", nm.h_over_dx);
   nm.kernel = r.choice("kernel", {"cubic_spline", "wendland_c2"}, "cubic_spline") == "wendland_c2"
@@ -375,6 +377,23 @@ void parseNumerics(const Reader& top, Scene& scene) {
       static_cast<long>(r.integer("max_steps", nm.max_steps, 1, std::numeric_limits<long>::max()));
   nm.dt_floor_s = r.quantity("dt_floor", Dimension::Time, nm.dt_floor_s);
   r.require("dt_floor", nm.dt_floor_s > 0.0, "positive", nm.dt_floor_s);
+  if (const toml::table* d = r.optTable("domain")) {
+    Reader dr(r.file(), *d, r.keyPath("domain"), {"min", "max"});
+    Domain& dom = scene.domain;
+    dom.given = true;
+    dom.case_line = r.lineOf("domain");
+    dom.min_m = dr.vec2("min", Dimension::Length);
+    dom.max_m = dr.vec2("max", Dimension::Length);
+    if (!(dom.max_m.x() > dom.min_m.x() && dom.max_m.y() > dom.min_m.y()))
+      dr.fail("max", "must exceed min in both x and y (min " + fmtPoint(dom.min_m) + ", max " +
+                         fmtPoint(dom.max_m) + ")");
+  }
+  if (r.has("domain_margin")) {
+    if (scene.domain.given)
+      r.fail("domain_margin", "give either domain (a fixed box) or domain_margin, not both");
+    scene.domain.margin_m = r.quantity("domain_margin", Dimension::Length);
+    r.require("domain_margin", scene.domain.margin_m >= 0.0, "non-negative", scene.domain.margin_m);
+  }
   nm.symmetry.clear();
   if (const toml::array* a = r.optArray("symmetry")) {
     for (std::size_t i = 0; i < a->size(); ++i) {
@@ -886,6 +905,62 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
   }
 }
 
+// A time interval, or "off" (returned as 0).
+double intervalOrOff(const Reader& r, std::string_view key, double def) {
+  const toml::node* n = r.node(key);
+  if (!n) return def;
+  if (auto s = n->as_string(); s && s->get() == "off") return 0.0;
+  const double v = r.quantityOf(*n, Dimension::Time, r.keyPath(key));
+  r.require(key, v > 0.0, "positive (or \"off\")", v);
+  return v;
+}
+
+void parseCheckpoint(const Reader& top, Scene& scene, const CaseInfo& info) {
+  const toml::table* t = top.optTable("checkpoint");
+  if (!t) return;
+  Reader r(top.file(), *t, "checkpoint", {"every_wall", "every_sim"});
+  CheckpointSettings& c = scene.checkpoint;
+  c.every_wall_s = intervalOrOff(r, "every_wall", c.every_wall_s);
+  if (c.every_wall_s > 0.0 && c.every_wall_s < 1.0)
+    r.fail("every_wall", "a checkpoint every " + fmtNum(c.every_wall_s) +
+                             " s of wall time would spend the run writing checkpoints; use at "
+                             "least \"1 s\" (or \"off\")");
+  c.every_sim_s = intervalOrOff(r, "every_sim", c.every_sim_s);
+  if (c.every_sim_s > info.end_time_s)
+    r.fail("every_sim", "checkpoint interval " + fmtNum(c.every_sim_s) +
+                            " s is longer than end_time " + fmtNum(info.end_time_s) +
+                            " s, so no checkpoint would be written; shorten it or use \"off\"");
+  if (c.every_sim_s > 0.0 && info.end_time_s / c.every_sim_s > kMaxFrames)
+    r.fail("every_sim", "end_time / every_sim = " +
+                            std::to_string(std::llround(info.end_time_s / c.every_sim_s)) +
+                            " checkpoints, more than 100000; lengthen the interval");
+}
+
+// Every body inside a given domain box (its bounding box, clipped to the kept side of the
+// symmetry planes).
+void checkBodiesInDomain(const Scene& scene) {
+  const Domain& d = scene.domain;
+  if (!d.given) return;
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+    const Body& b = scene.bodies[i];
+    Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
+    for (const Shape& s : b.add) {
+      Vec2 slo, shi;
+      s.bounds(slo, shi);
+      lo = lo.cwiseMin(slo), hi = hi.cwiseMax(shi);
+    }
+    if (b.fill_below_y_m) hi.y() = std::min(hi.y(), *b.fill_below_y_m);
+    for (const SymmetryPlane& pl : scene.numerics.symmetry)
+      hi[pl.axis] = std::min(hi[pl.axis], pl.offset_m);
+    if (lo.x() < d.min_m.x() || lo.y() < d.min_m.y() || hi.x() > d.max_m.x() ||
+        hi.y() > d.max_m.y())
+      throw InputError(scene.source_file, b.case_line, "bodies[" + std::to_string(i) + "]",
+                       "body '" + b.name + "' (bounds " + fmtPoint(lo) + " to " + fmtPoint(hi) +
+                           " m) extends outside numerics.domain " + fmtPoint(d.min_m) + " to " +
+                           fmtPoint(d.max_m) + " m (line " + std::to_string(d.case_line) + ")");
+  }
+}
+
 std::string stem(const std::string& path) {
   std::string s = path.substr(path.find_last_of('/') + 1);
   const std::size_t dot = s.rfind('.');
@@ -934,8 +1009,9 @@ Scene parseCase(const std::string& text, const std::string& source_name) {
   scene.source_file = source_name;
   scene.source_text = text;
   scene.name = stem(source_name);
-  const Reader top(source_name, root, "",
-                   {"case", "numerics", "materials", "bodies", "detonation", "probes", "output"});
+  const Reader top(
+      source_name, root, "",
+      {"case", "numerics", "materials", "bodies", "detonation", "probes", "output", "checkpoint"});
   const CaseInfo info = parseCaseTable(top, scene);
   parseNumerics(top, scene);
   scene.numerics.end_time_s = info.end_time_s;
@@ -956,6 +1032,8 @@ Scene parseCase(const std::string& text, const std::string& source_name) {
   parseDetonation(top, scene);
   parseProbes(top, scene);
   parseOutput(top, scene, info);
+  parseCheckpoint(top, scene, info);
+  checkBodiesInDomain(scene);
   checkBodyResolution(scene);
   return scene;
 }

@@ -69,6 +69,7 @@ struct SymmetryPlane {
 
 struct Numerics {
   double dx_m = 0.01;
+  int dx_case_line = 0;  // for messages about the particle count
   double h_over_dx = 1.3;
   KernelKind kernel = KernelKind::CubicSpline;
   DensityForm density = DensityForm::PaperOwnMass;
@@ -109,6 +110,22 @@ struct Outputs {
   std::vector<double> montage_times_s;
 };
 
+// Where particles may go. A particle outside stops the run as a blow-up (runaway particles are
+// the usual first sign of an unstable run). Either the box given in the case file (every body must
+// lie inside it) or the bounding box of the initial particles grown by `margin_m` on every side.
+struct Domain {
+  bool given = false;  // [numerics] domain = {min, max}
+  Vec2 min_m = Vec2::Zero(), max_m = Vec2::Zero();
+  double margin_m = -1.0;  // < 0: the larger side of the initial bounding box
+  int case_line = 0;
+};
+
+// When the run writes output/<case>/checkpoint.h5 (besides on SIGINT/SIGTERM); 0 = never.
+struct CheckpointSettings {
+  double every_wall_s = 600.0;  // wall-clock seconds
+  double every_sim_s = 0.0;     // simulated seconds
+};
+
 struct Scene {
   std::string name;
   std::string source_file;  // path of the case file ("<built-in>" for the default scene)
@@ -119,6 +136,8 @@ struct Scene {
   std::vector<Probe> probes;
   Numerics numerics;
   Outputs outputs;
+  Domain domain;
+  CheckpointSettings checkpoint;
   double charge_radius_m = 0.1;  // for normalised damage metrics (K, N, H)
 };
 

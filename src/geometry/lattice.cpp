@@ -115,6 +115,17 @@ ParticleEstimate estimateParticleCount(const Scene& scene) {
   return est;
 }
 
+void checkParticleBudget(const Scene& scene, bool force, long long limit) {
+  const ParticleEstimate est = estimateParticleCount(scene);
+  if (est.particles <= limit || force) return;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f GB", est.bytes / 1e9);
+  throw InputError(scene.source_file, scene.numerics.dx_case_line, "numerics.dx",
+                   "about " + std::to_string(est.particles) + " particles (~" + buf +
+                       " of memory) at this dx: above the limit of " + std::to_string(limit) +
+                       "; coarsen dx (or --resolution 2), or pass --force to run anyway");
+}
+
 void checkBodyResolution(const Scene& scene) {
   const double dx = scene.numerics.dx_m;
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {

@@ -34,6 +34,12 @@ struct ParticleEstimate {
 inline constexpr double kBytesPerParticle = 600.0;
 ParticleEstimate estimateParticleCount(const Scene& scene);
 
+// Above this many (estimated) particles a run or check is refused unless --force.
+inline constexpr long long kParticleLimit = 5'000'000;
+// Estimates the particle count and memory before anything is allocated and throws InputError
+// (case file, numerics.dx and its line) above `limit` unless `force`.
+void checkParticleBudget(const Scene& scene, bool force, long long limit = kParticleLimit);
+
 // True when `p` lies on the kept side of every symmetry plane of the scene.
 bool keptBySymmetry(const Scene& scene, const Vec2& p);
 
