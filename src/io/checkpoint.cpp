@@ -163,8 +163,14 @@ void checkName(const std::string& name) {
   if (!ok) throw std::logic_error("checkpoint: bad driver entry name '" + name + "'");
 }
 
-void writeTo(const fs::path& file, const Checkpoint& c) {
-  Hid f(checkId(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating file"),
+// The checkpoint as the bytes of an HDF5 file, built in memory (core driver, no backing store).
+// HDF5 never touches the disk: a write that fails there (disk full) would leave a file that
+// HDF5 1.10 cannot close, and its exit handler then crashes. We write the bytes ourselves, with
+// plain errors. The price is a second copy of the checkpoint in memory while it is written.
+std::string fileImage(const fs::path& name, const Checkpoint& c) {
+  Hid fapl(checkId(H5Pcreate(H5P_FILE_ACCESS), "file access properties"), H5Pclose);
+  check(H5Pset_fapl_core(fapl, 16 << 20, /*backing_store=*/0), "in-memory file driver");
+  Hid f(checkId(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), "creating file"),
         H5Fclose);
   writeStringAttribute(f, "undex_version", c.undex_version);
   writeIntAttribute(f, "checkpoint_format", c.format);
@@ -214,7 +220,13 @@ void writeTo(const fs::path& file, const Checkpoint& c) {
     for (const auto& [k, v] : c.texts) checkName(k), writeBytes(gt, k, v);
   }
   check(H5Fflush(f, H5F_SCOPE_LOCAL), "flushing");
+  const ssize_t size = H5Fget_file_image(f, nullptr, 0);
+  if (size <= 0) throw std::runtime_error("file image: " + hdf5Reason());
+  std::string image(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(f, image.data(), image.size()) != size)
+    throw std::runtime_error("file image: " + hdf5Reason());
   check(f.close(), "closing");
+  return image;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -327,7 +339,13 @@ std::string caseHash(std::string_view text) {
 
 void writeCheckpoint(const fs::path& path, const Checkpoint& c) {
   silenceHdf5();
-  writeFileAtomically(path, [&](const fs::path& temp) { writeTo(temp, c); });
+  std::string image;
+  try {
+    image = fileImage(path, c);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot write " + path.string() + ": " + e.what());
+  }
+  writeTextAtomically(path, image);
 }
 
 Checkpoint readCheckpoint(const fs::path& path) {

@@ -34,3 +34,11 @@ undex_regression_test(render_hash_test render_hash_test.cpp)
 undex_regression_test(render_series_test render_series_test.cpp)
 undex_regression_test(solver_scene_hash_test solver_scene_hash_test.cpp)
 target_link_libraries(solver_scene_hash_test PRIVATE undex_solver)
+
+# Checkpoint/restart and fault handling of the `undex` executable itself.
+if(TARGET undex)
+  undex_regression_test(restart_test restart_test.cpp)
+  add_dependencies(restart_test undex)
+  target_compile_definitions(restart_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
+    UNDEX_RESTART_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases")
+endif()

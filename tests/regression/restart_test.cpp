@@ -1,0 +1,252 @@
+// The `undex` executable under faults: SIGINT/SIGTERM write a checkpoint and say how to resume; the
+// resumed run writes the same files, bit for bit, as an uninterrupted one; an earlier run is not
+// overwritten; a full disk or an unwritable output folder stops the run with exit code 4 and the
+// last good checkpoint intact; a particle leaving the domain stops it with exit code 3 and a dump.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "io/checkpoint.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const fs::path kCase = fs::path(UNDEX_RESTART_CASES) / "restart_tiny.toml";
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(UNDEX_TEST_OUTPUT_DIR) / "restart" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Starts `undex args...` with stdout and stderr in `log`; files it writes may not grow beyond
+// `fsize` bytes (SIGXFSZ ignored: writes fail with EFBIG, as on a full disk).
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log,
+            rlim_t fsize = RLIM_INFINITY) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    if (fsize != RLIM_INFINITY) {
+      std::signal(SIGXFSZ, SIG_IGN);
+      const rlimit rl{fsize, fsize};
+      setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    std::vector<char*> argv{const_cast<char*>(UNDEX_EXE)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(UNDEX_EXE, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Exit code, or 200 + signal if killed.
+int waitFor(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 200 + WTERMSIG(status);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& log, rlim_t fsize = RLIM_INFINITY) {
+  return waitFor(spawn(args, log, fsize));
+}
+
+// Waits until `file` exists while `pid` runs; false if the child ended first.
+bool waitForFile(pid_t pid, const fs::path& file) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < 60s) {
+    if (fs::exists(file)) return true;
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return false;
+}
+
+// The uninterrupted reference run, computed once.
+const fs::path& referenceRun() {
+  static const fs::path dir = [] {
+    const fs::path root = freshDir("reference");
+    const int rc =
+        run({"run", kCase.string(), "--output", root.string(), "--threads", "1"}, root / "log.txt");
+    EXPECT_EQ(rc, 0) << readFile(root / "log.txt");
+    return root / "restart_tiny";
+  }();
+  return dir;
+}
+
+void expectSameSeries(const fs::path& a, const fs::path& b, bool vtp) {
+  for (const char* f : {"energy.csv", "probes.csv", "particles.pvd"}) {
+    SCOPED_TRACE(f);
+    const std::string ta = readFile(a / f);
+    EXPECT_FALSE(ta.empty());
+    EXPECT_EQ(ta, readFile(b / f));
+  }
+  if (!vtp) return;
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(a / "vtp")) {
+    SCOPED_TRACE(e.path().filename().string());
+    EXPECT_EQ(readFile(e.path()), readFile(b / "vtp" / e.path().filename()));
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+}
+
+// Every particle array of two checkpoints, bit for bit.
+void expectSameCheckpoint(const fs::path& a, const fs::path& b) {
+  const undex::io::Checkpoint ca = undex::io::readCheckpoint(a), cb = undex::io::readCheckpoint(b);
+  EXPECT_EQ(ca.clock.step, cb.clock.step);
+  EXPECT_EQ(std::memcmp(&ca.clock.time, &cb.clock.time, sizeof(double)), 0);
+  std::vector<std::string> da, db;
+  auto bytes = [](std::vector<std::string>& out) {
+    return [&out](const auto& v) {
+      out.emplace_back(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+    };
+  };
+  ca.particles.forEachArray(bytes(da));
+  cb.particles.forEachArray(bytes(db));
+  ASSERT_EQ(da.size(), db.size());
+  for (std::size_t k = 0; k < da.size(); ++k)
+    EXPECT_TRUE(da[k] == db[k]) << "array " << undex::Particles<2>::kArrayNames[k];
+  EXPECT_EQ(ca.texts, cb.texts);
+  EXPECT_EQ(ca.series, cb.series);
+}
+
+TEST(Restart, SigintWritesCheckpointAndResumeIsBitIdentical) {
+  const fs::path ref = referenceRun();
+  const fs::path root = freshDir("sigint");
+  const fs::path out = root / "restart_tiny";
+  const pid_t pid = spawn({"run", kCase.string(), "--output", root.string(), "--threads", "1"},
+                          root / "log1.txt");
+  ASSERT_TRUE(waitForFile(pid, out / "checkpoint.h5")) << readFile(root / "log1.txt");
+  std::this_thread::sleep_for(100ms);  // somewhere between two periodic checkpoints
+  kill(pid, SIGINT);
+  ASSERT_EQ(waitFor(pid), 130) << "the run ended before the signal; lengthen the case\n"
+                               << readFile(root / "log1.txt");
+  const std::string log1 = readFile(root / "log1.txt");
+  EXPECT_NE(log1.find("stopped by SIGINT"), std::string::npos) << log1;
+  EXPECT_NE(log1.find("continue with: undex run --resume " + out.string()), std::string::npos)
+      << log1;
+  const auto stopped = undex::io::readCheckpoint(out / "checkpoint.h5");
+  EXPECT_GT(stopped.clock.step, 0);
+  EXPECT_LT(stopped.clock.time, 60e-6);
+
+  // Running it again without a flag is refused and changes nothing.
+  EXPECT_EQ(run({"run", kCase.string(), "--output", root.string()}, root / "log2.txt"), 2);
+  EXPECT_NE(readFile(root / "log2.txt").find("an earlier run is here"), std::string::npos);
+  EXPECT_EQ(undex::io::readCheckpoint(out / "checkpoint.h5").clock.step, stopped.clock.step);
+
+  const int rc = run({"run", "--resume", out.string()}, root / "log3.txt");
+  EXPECT_EQ(rc, 0) << readFile(root / "log3.txt");
+  EXPECT_NE(readFile(root / "log3.txt").find("resuming case 'restart_tiny'"), std::string::npos);
+  expectSameSeries(ref, out, /*vtp=*/true);
+  expectSameCheckpoint(ref / "checkpoint.h5", out / "checkpoint.h5");
+}
+
+TEST(Restart, SigtermAndForeignCaseRefused) {
+  const fs::path root = freshDir("sigterm");
+  const fs::path out = root / "restart_tiny";
+  const pid_t pid = spawn({"run", kCase.string(), "--output", root.string(), "--threads", "1"},
+                          root / "log1.txt");
+  ASSERT_TRUE(waitForFile(pid, out / "checkpoint.h5"));
+  kill(pid, SIGTERM);
+  ASSERT_EQ(waitFor(pid), 143) << readFile(root / "log1.txt");
+  EXPECT_NE(readFile(root / "log1.txt").find("stopped by SIGTERM"), std::string::npos);
+  // Resuming with another case file is refused with a clear message.
+  const fs::path other = root / "other.toml";
+  std::ofstream(other) << readFile(kCase) << "# edited\n";
+  EXPECT_EQ(run({"run", other.string(), "--resume", out.string()}, root / "log2.txt"), 2);
+  const std::string log2 = readFile(root / "log2.txt");
+  EXPECT_NE(log2.find("is not the case file the checkpoint"), std::string::npos) << log2;
+  // --resume and --overwrite exclude each other.
+  EXPECT_NE(run({"run", "--resume", out.string(), "--overwrite"}, root / "log3.txt"), 0);
+  // A folder without a checkpoint.
+  EXPECT_EQ(run({"run", "--resume", root.string()}, root / "log4.txt"), 2);
+  EXPECT_NE(readFile(root / "log4.txt").find("no checkpoint here"), std::string::npos);
+}
+
+TEST(Restart, UnwritableOutputStopsWithCode4AndKeepsCheckpoint) {
+  const fs::path ref = referenceRun();
+  const fs::path root = freshDir("unwritable");
+  const fs::path out = root / "restart_tiny";
+  const pid_t pid = spawn({"run", kCase.string(), "--output", root.string(), "--threads", "1"},
+                          root / "log1.txt");
+  ASSERT_TRUE(waitForFile(pid, out / "checkpoint.h5"));
+  // The series folder becomes a plain file: every later .vtp write fails (ENOTDIR), as root too.
+  fs::remove_all(out / "vtp");
+  std::ofstream(out / "vtp") << "in the way\n";
+  ASSERT_EQ(waitFor(pid), 4) << readFile(root / "log1.txt");
+  const std::string log1 = readFile(root / "log1.txt");
+  EXPECT_NE(log1.find("cannot write output"), std::string::npos) << log1;
+  EXPECT_NE(log1.find("the last good checkpoint is " + (out / "checkpoint.h5").string()),
+            std::string::npos)
+      << log1;
+  EXPECT_NE(log1.find("resume with: undex run --resume"), std::string::npos) << log1;
+  const auto kept = undex::io::readCheckpoint(out / "checkpoint.h5");
+  EXPECT_GT(kept.clock.step, 0);
+  // Fix the folder and resume: the CSV series come out as in the uninterrupted run.
+  fs::remove(out / "vtp");
+  EXPECT_EQ(run({"run", "--resume", out.string()}, root / "log2.txt"), 0)
+      << readFile(root / "log2.txt");
+  EXPECT_EQ(readFile(ref / "energy.csv"), readFile(out / "energy.csv"));
+  EXPECT_EQ(readFile(ref / "probes.csv"), readFile(out / "probes.csv"));
+}
+
+TEST(Restart, FullDiskStopsWithCode4) {
+  const fs::path root = freshDir("full_disk");
+  const fs::path out = root / "restart_tiny";
+  // 200 kB per file: the case file, CSVs and .vtp files fit, the 0.7 MB checkpoint does not.
+  const int rc = run({"run", kCase.string(), "--output", root.string(), "--threads", "1"},
+                     root / "log.txt", 200 * 1024);
+  const std::string log = readFile(root / "log.txt");
+  EXPECT_EQ(rc, 4) << log;
+  EXPECT_NE(log.find("cannot write " + (out / "checkpoint.h5").string()), std::string::npos) << log;
+  EXPECT_NE(log.find("File too large"), std::string::npos) << log;
+  EXPECT_NE(log.find("no checkpoint was written yet"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out / "checkpoint.h5"));
+  for (const auto& e : fs::directory_iterator(out))  // no temporary debris
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(Restart, ParticleLeavingTheDomainStopsWithCode3AndDump) {
+  const fs::path root = freshDir("blowup");
+  std::string text = readFile(kCase);
+  // No margin: the water's free surface leaves the initial bounding box as soon as the shock
+  // reaches it.
+  text.replace(text.find("[numerics]\n"), 11, "[numerics]\ndomain_margin = 0\n");
+  const fs::path c = root / "restart_tiny.toml";
+  std::ofstream(c) << text;
+  const int rc =
+      run({"run", c.string(), "--output", root.string(), "--threads", "1"}, root / "log.txt");
+  const std::string log = readFile(root / "log.txt");
+  EXPECT_EQ(rc, 3) << log;
+  EXPECT_NE(log.find("particle left the domain"), std::string::npos) << log;
+  EXPECT_NE(log.find("blowup_neighbourhood.csv"), std::string::npos) << log;
+  const std::string dump = readFile(root / "restart_tiny" / "blowup_neighbourhood.csv");
+  EXPECT_EQ(dump.rfind("id,material,body,x_m", 0), 0u);
+  EXPECT_GT(std::count(dump.begin(), dump.end(), '\n'), 3);
+}
+
+}  // namespace
