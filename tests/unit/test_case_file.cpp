@@ -305,6 +305,33 @@ std::vector<BadCase> badCases() {
       {"probes not a table array",
        "probes = 3\n" + edit("[[probes]]\nname = \"p\"\nposition = [-0.2, 0]", ""), 1, "probes",
        "expected an array of tables"},
+      {"checkpoint every_sim beyond end", kBase + "[checkpoint]\nevery_sim = \"1 ms\"\n", 29,
+       "checkpoint.every_sim", "longer than end_time"},
+      {"checkpoint every_wall too short", kBase + "[checkpoint]\nevery_wall = \"10 ms\"\n", 29,
+       "checkpoint.every_wall", "use at least \"1 s\""},
+      {"checkpoint every_wall wrong unit", kBase + "[checkpoint]\nevery_wall = \"10 m\"\n", 29,
+       "checkpoint.every_wall", "expected a time"},
+      {"checkpoint every_sim negative", kBase + "[checkpoint]\nevery_sim = \"-5 us\"\n", 29,
+       "checkpoint.every_sim", "must be positive (or \"off\")"},
+      {"checkpoint unknown key", kBase + "[checkpoint]\nevery = \"5 us\"\n", 29, "checkpoint.every",
+       "unknown key"},
+      {"body outside the domain",
+       edit("dx = \"5 mm\"", "dx = \"5 mm\"\ndomain = {min = [-0.4, -0.4], max = [0, 0.4]}"), 16,
+       "bodies[1]", "extends outside numerics.domain"},
+      {"domain reversed",
+       edit("dx = \"5 mm\"", "dx = \"5 mm\"\ndomain = {min = [0, 0], max = [-1, 1]}"), 5,
+       "numerics.domain.max", "must exceed min"},
+      {"domain and margin",
+       edit("dx = \"5 mm\"",
+            "dx = \"5 mm\"\ndomain = {min = [-1, -1], max = [0, 1]}\ndomain_margin = 0.1"),
+       6, "numerics.domain_margin", "not both"},
+      {"domain margin negative", edit("dx = \"5 mm\"", "dx = \"5 mm\"\ndomain_margin = -0.1"), 5,
+       "numerics.domain_margin", "non-negative"},
+      {"end_time wrong type", edit("end_time = \"100 us\"", "end_time = [1]"), 2, "case.end_time",
+       "got an array"},
+      {"material table not a table",
+       edit("[materials.water]\npreset = \"water\"", "[materials]\nwater = 3"), 9,
+       "materials.water", "expected a table"},
   };
 }
 
@@ -413,6 +440,34 @@ TEST(CaseFile, OverridesAndOptions) {
   const std::string t4 = edit("[detonation]\npoint = [0, 0]", "");
   sc = parseCase(t4, "o.toml");
   EXPECT_EQ(sc.detonation.mode, Detonation::Mode::None);
+}
+
+// Errors found when the scene is built rather than parsed: overlapping bodies and particle
+// counts estimated (before anything is allocated) above the limit.
+TEST(CaseFile, BuildErrorsNameFileLineAndKey) {
+  const Scene overlap = parseCase(edit("subtract_bodies = [\"charge\"]", ""), "bad.toml");
+  try {
+    buildParticles(overlap);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 15) << e.what();
+    EXPECT_EQ(e.key(), "bodies[1]");
+    EXPECT_NE(std::string(e.what()).find("bodies 'charge' and 'water' overlap near"),
+              std::string::npos)
+        << e.what();
+  }
+  const Scene huge = parseCase(edit("dx = \"5 mm\"", "dx = \"0.05 mm\""), "bad.toml");
+  try {
+    checkParticleBudget(huge, /*force=*/false);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 4) << e.what();
+    EXPECT_EQ(e.key(), "numerics.dx");
+    EXPECT_NE(std::string(e.what()).find("pass --force"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("GB of memory"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(checkParticleBudget(huge, /*force=*/true));
+  EXPECT_NO_THROW(checkParticleBudget(parseCase(kBase, "ok.toml"), false));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -593,6 +648,36 @@ TEST(CaseFile, FuzzMutationsOnlyEverThrowInputError) {
   std::printf("fuzz: %d accepted, %d rejected with InputError, %.2f s\n", accepted, rejected, secs);
   EXPECT_GT(rejected, 0);
   EXPECT_LT(secs, 10.0);
+}
+
+// Fuzz the whole set-up (parse, particle budget, lattice) on mutations of the small base case:
+// every mutation either builds or throws InputError. The budget check keeps mutated dx values
+// from allocating absurd lattices, as in `undex run`.
+TEST(CaseFile, FuzzMutationsBuildOrThrowInputError) {
+  std::mt19937 rng(7u);
+  int built = 0, rejected = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 1000; ++i) {
+    const std::string text = mutate(kBase, rng);
+    try {
+      const Scene sc = parseCase(text, "fuzz.toml");
+      checkParticleBudget(sc, false, 60000);
+      const ParticleLattice lat = buildParticles(sc);
+      EXPECT_GT(lat.size(), 0u);
+      ++built;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "fuzz.toml");
+      ++rejected;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "mutation " << i << " threw a non-InputError: " << e.what() << "\n" << text;
+    } catch (...) {
+      ADD_FAILURE() << "mutation " << i << " threw a non-exception\n" << text;
+    }
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("build fuzz: %d built, %d rejected with InputError, %.2f s\n", built, rejected, secs);
+  EXPECT_GT(built, 0);
+  EXPECT_GT(rejected, 0);
 }
 
 }  // namespace
