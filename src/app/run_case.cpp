@@ -512,7 +512,7 @@ int resumeCase(const std::string& case_path, const RunOptions& options) {
   scene.numerics.dx_m *= c.resolution_factor;
   if (options.threads > 0 && options.threads != c.threads)
     fmt::print(
-        "undex: note: the run used {} threads, this continues with {}: the results will not be "
+        "undex: note: the run used {} threads, this continues with {}: the results may not be "
         "bit-identical to an uninterrupted run (README, Determinism)\n",
         c.threads, options.threads);
   omp_set_num_threads(options.threads > 0 ? options.threads : c.threads);
