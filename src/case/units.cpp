@@ -282,11 +282,16 @@ double parseQuantity(const std::string& text, Dimension expected, const std::str
                          ", or write a plain number (not a string) for SI");
   }
   // "1/s" style: a leading "1/" is a reciprocal.
+  // (Built with append: GCC 12's "(" + std::string raises a false -Wrestrict, GCC bug 105329.)
   std::string expr(unit_text);
-  if (expr.size() > 2 && expr[0] == '1' && expr[1] == '/')
-    expr = "(" + expr.substr(2) + ")^-1";
-  else if (expr.size() > 1 && expr[0] == '/')
-    expr = "(" + expr.substr(1) + ")^-1";
+  const std::size_t reciprocal =
+      expr.size() > 2 && expr[0] == '1' && expr[1] == '/' ? 2 : (expr.size() > 1 && expr[0] == '/');
+  if (reciprocal > 0) {
+    std::string wrapped;
+    wrapped.reserve(expr.size() + 4);
+    wrapped.append(1, '(').append(expr, reciprocal, std::string::npos).append(")^-1");
+    expr.swap(wrapped);
+  }
   const auto unit = UnitParser(expr).parse();
   if (!unit)
     throw InputError(file, line, key,
