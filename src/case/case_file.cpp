@@ -805,6 +805,107 @@ void parseProbes(const Reader& top, Scene& scene) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// [analysis]: damage metrics (src/analysis/damage.hpp). Defaults derived from the scene.
+
+bool isShellCandidate(const Scene& scene, const Body& b) {
+  const Shape::Kind k = b.add[0].kind;
+  return (k == Shape::Kind::Annulus || k == Shape::Kind::Rectangle) &&
+         scene.materials[static_cast<std::size_t>(b.material)].hasStrength();
+}
+
+// Within one dx of the shape of one of `shells` (a test point on a shell surface, paper Fig. 1).
+bool nearShell(const Scene& scene, const std::vector<int>& shells, const Vec2& p) {
+  const double dx = scene.numerics.dx_m;
+  for (int s : shells) {
+    const Body& b = scene.bodies[static_cast<std::size_t>(s)];
+    if (b.add[0].contains(p)) return true;
+    for (int k = 0; k < 8; ++k) {
+      const double a = k * 0.25 * 3.14159265358979323846;
+      if (b.add[0].contains(p + dx * Vec2(std::cos(a), std::sin(a)))) return true;
+    }
+  }
+  return false;
+}
+
+void parseAnalysis(const Reader& top, Scene& scene) {
+  AnalysisSettings& a = scene.analysis;
+  const toml::table* t = top.optTable("analysis");
+  std::optional<Reader> r;
+  if (t)
+    r.emplace(top.file(), *t, "analysis",
+              std::vector<std::string>{"shells", "points", "plastic_strain_threshold", "sigma_A",
+                                       "sigma_B", "bond_distance"});
+  std::vector<std::string> body_names;
+  for (const Body& b : scene.bodies) body_names.push_back(b.name);
+  if (const toml::array* sh = r ? r->optArray("shells") : nullptr) {
+    for (std::size_t k = 0; k < sh->size(); ++k) {
+      const toml::node& e = *sh->get(k);
+      const std::string sk = "analysis.shells[" + std::to_string(k) + "]";
+      auto s = e.as_string();
+      if (!s)
+        throw InputError(top.file(), lineOf(e), sk, "expected a body name, got " + typeName(e));
+      const auto it = std::find(body_names.begin(), body_names.end(), s->get());
+      if (it == body_names.end())
+        throw InputError(top.file(), lineOf(e), sk,
+                         "unknown body '" + s->get() + "'" + didYouMean(s->get(), body_names) +
+                             " (bodies: " + join(body_names) + ")");
+      const int idx = static_cast<int>(it - body_names.begin());
+      if (!isShellCandidate(scene, scene.bodies[static_cast<std::size_t>(idx)]))
+        throw InputError(top.file(), lineOf(e), sk,
+                         "body '" + s->get() +
+                             "' is not a shell: expected an annulus or rectangle of a material "
+                             "with strength");
+      if (std::find(a.shell_bodies.begin(), a.shell_bodies.end(), idx) != a.shell_bodies.end())
+        throw InputError(top.file(), lineOf(e), sk, "body '" + s->get() + "' listed twice");
+      a.shell_bodies.push_back(idx);
+    }
+    if (a.shell_bodies.empty()) r->fail("shells", "expected at least one body name");
+  } else {
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i)
+      if (isShellCandidate(scene, scene.bodies[i])) a.shell_bodies.push_back(static_cast<int>(i));
+  }
+  const toml::node* pn = r ? r->node("points") : nullptr;
+  if (pn) {
+    auto arr = pn->as_array();
+    if (!arr || (!arr->empty() && !arr->is_array_of_tables()))
+      r->fail("points", "expected an array of inline tables [{name = \"A\", position = [x, y]}]");
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+      Reader pr(top.file(), *arr->get(k)->as_table(), "analysis.points[" + std::to_string(k) + "]",
+                {"name", "position"});
+      AnalysisSettings::Point p;
+      p.name = pr.string("name", "a string naming the point");
+      if (p.name.empty()) pr.fail("name", "must not be empty");
+      for (const auto& q : a.deflection_points)
+        if (q.name == p.name) pr.fail("name", "a second point named '" + p.name + "'");
+      p.position_m = pr.vec2("position", Dimension::Length);
+      if (!nearShell(scene, a.shell_bodies, p.position_m))
+        pr.fail("position", "point '" + p.name + "' at " + fmtPoint(p.position_m) +
+                                " m is not within one dx of a shell body");
+      a.deflection_points.push_back(p);
+    }
+  } else {
+    // Default: the displacement probes that lie on a shell (points A, B of paper Fig. 1).
+    for (const Probe& p : scene.probes)
+      if (p.quantity == "displacement" && nearShell(scene, a.shell_bodies, p.position_m))
+        a.deflection_points.push_back({p.name, p.position_m});
+  }
+  if (!r) return;
+  if (auto v = r->optPositive("plastic_strain_threshold", Dimension::Dimensionless)) {
+    if (*v >= 1.0) r->fail("plastic_strain_threshold", "expected a strain in (0, 1)");
+    a.plastic_strain_threshold = *v;
+  }
+  if (auto v = r->optPositive("sigma_A", Dimension::Pressure)) a.sigma_a_pa = *v;
+  if (auto v = r->optPositive("sigma_B", Dimension::Pressure)) a.sigma_b_pa = *v;
+  if (!(a.sigma_b_pa > a.sigma_a_pa))
+    r->fail(r->has("sigma_B") ? "sigma_B" : "sigma_A",
+            "the ultimate strength sigma_B must exceed the elastic limit sigma_A");
+  if (auto v = r->optPositive("bond_distance", Dimension::Dimensionless)) {
+    if (*v < 1.0 || *v > 3.0) r->fail("bond_distance", "expected a number of dx within [1, 3]");
+    a.bond_distance_dx = *v;
+  }
+}
+
 RenderRegion parseRegion(const Reader& parent, std::string_view key) {
   const toml::table* t = parent.optTable(key);
   Reader r(parent.file(), *t, parent.keyPath(key), {"center", "radius", "min", "max"});
@@ -934,8 +1035,9 @@ Scene parseCase(const std::string& text, const std::string& source_name) {
   scene.source_file = source_name;
   scene.source_text = text;
   scene.name = stem(source_name);
-  const Reader top(source_name, root, "",
-                   {"case", "numerics", "materials", "bodies", "detonation", "probes", "output"});
+  const Reader top(
+      source_name, root, "",
+      {"case", "numerics", "materials", "bodies", "detonation", "probes", "output", "analysis"});
   const CaseInfo info = parseCaseTable(top, scene);
   parseNumerics(top, scene);
   scene.numerics.end_time_s = info.end_time_s;
@@ -957,6 +1059,7 @@ Scene parseCase(const std::string& text, const std::string& source_name) {
   parseProbes(top, scene);
   parseOutput(top, scene, info);
   checkBodyResolution(scene);
+  parseAnalysis(top, scene);
   return scene;
 }
 

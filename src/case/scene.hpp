@@ -109,6 +109,30 @@ struct Outputs {
   std::vector<double> montage_times_s;
 };
 
+// Damage metrics (src/analysis/damage.hpp; README "Damage metrics"): which bodies are shells, the
+// deflection test points and the thresholds. Case table [analysis]; every key has a default
+// derived from the scene (src/case/case_file.cpp, SCHEMA.md).
+struct AnalysisSettings {
+  // Shell bodies (indices into Scene::bodies). Default: every annulus or rectangle body whose
+  // material has strength (the steel hulls / plate).
+  std::vector<int> shell_bodies;
+  struct Point {
+    std::string name;
+    Vec2 position_m = Vec2::Zero();
+  };
+  // Deflection points. Default: the scene's displacement probes (points A, B of paper Fig. 1).
+  std::vector<Point> deflection_points;
+  // Equivalent plastic strain above which shell material counts as plastically deformed (H).
+  // 0.2 %: the conventional offset-yield strain.
+  double plastic_strain_threshold = 2e-3;
+  // Elastic limit and ultimate strength of the hull steel (paper §2.4): the peak pressure p_H a
+  // shell particle has seen is compared with them for the elastic/plastic/hydrodynamic partition.
+  double sigma_a_pa = 355e6;
+  double sigma_b_pa = 600e6;
+  // Two non-failed shell particles are bonded while their distance is below this many dx.
+  double bond_distance_dx = 1.5;
+};
+
 struct Scene {
   std::string name;
   std::string source_file;  // path of the case file ("<built-in>" for the default scene)
@@ -120,6 +144,7 @@ struct Scene {
   Numerics numerics;
   Outputs outputs;
   double charge_radius_m = 0.1;  // for normalised damage metrics (K, N, H)
+  AnalysisSettings analysis;
 };
 
 }  // namespace undex

@@ -1,0 +1,213 @@
+#include "analysis/damage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+namespace undex::analysis {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Union–find with path halving.
+int findRoot(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// Bin index of every particle and the index range.
+struct Bins {
+  std::vector<long> of;  // per particle
+  long lo = 0, hi = -1;  // inclusive
+  std::size_t count() const { return hi >= lo ? static_cast<std::size_t>(hi - lo + 1) : 0; }
+};
+
+Bins binParticles(const ShellFrame& frame, const std::vector<Vec2>& x0, double width) {
+  Bins b;
+  b.of.resize(x0.size());
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    b.of[i] = static_cast<long>(std::floor(frame.along(x0[i]) / width));
+    if (i == 0) b.lo = b.hi = b.of[i];
+    b.lo = std::min(b.lo, b.of[i]);
+    b.hi = std::max(b.hi, b.of[i]);
+  }
+  return b;
+}
+
+}  // namespace
+
+ShellFrame ShellFrame::annulus(const Vec2& center, double r_inner, double r_outer,
+                               const Vec2& charge_center) {
+  ShellFrame f;
+  f.kind = Kind::Annulus;
+  f.center_m = center;
+  f.r_inner_m = r_inner;
+  f.r_outer_m = r_outer;
+  const Vec2 d = charge_center - center;
+  f.contact_angle_rad = d.norm() > 0.0 ? std::atan2(d.y(), d.x()) : -0.5 * kPi;
+  // The charge outside touches the outer surface; a charge inside, the inner one.
+  const double r_contact = d.norm() >= r_outer ? r_outer : r_inner;
+  f.contact_point_m =
+      center + r_contact * Vec2(std::cos(f.contact_angle_rad), std::sin(f.contact_angle_rad));
+  return f;
+}
+
+ShellFrame ShellFrame::plate(const Vec2& min, const Vec2& max, const Vec2& charge_center) {
+  ShellFrame f;
+  f.kind = Kind::Plate;
+  const Vec2 size = max - min;
+  f.along_axis = size.x() >= size.y() ? 0 : 1;
+  const int a = f.along_axis, n = 1 - a;
+  f.contact_coord_m = std::clamp(charge_center[a], min[a], max[a]);
+  // The contact point lies on the face nearer the charge.
+  f.contact_point_m[a] = f.contact_coord_m;
+  f.contact_point_m[n] =
+      std::abs(charge_center[n] - min[n]) <= std::abs(charge_center[n] - max[n]) ? min[n] : max[n];
+  return f;
+}
+
+double ShellFrame::along(const Vec2& x0) const {
+  if (kind == Kind::Plate) return x0[along_axis] - contact_coord_m;
+  const Vec2 d = x0 - center_m;
+  double phi = std::atan2(d.y(), d.x()) - contact_angle_rad;
+  while (phi > kPi) phi -= 2 * kPi;
+  while (phi <= -kPi) phi += 2 * kPi;
+  return 0.5 * (r_inner_m + r_outer_m) * phi;
+}
+
+double ShellFrame::binWidth(double dx) const {
+  if (kind == Kind::Plate || r_inner_m <= 0.0) return dx;
+  return 1.02 * dx * 0.5 * (r_inner_m + r_outer_m) / r_inner_m;
+}
+
+std::vector<char> intactMainBody(const ShellParticles& shell, double bond) {
+  const std::size_t n = shell.size();
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  // Cell hash of side `bond`: bonded pairs lie in the same or adjacent cells.
+  auto key = [](long long ix, long long iy) { return (ix << 32) ^ (iy & 0xffffffffLL); };
+  std::unordered_map<long long, std::vector<int>> cells;
+  std::vector<std::pair<long long, long long>> cell_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (shell.failed[i]) continue;
+    const long long ix = static_cast<long long>(std::floor(shell.x[i].x() / bond));
+    const long long iy = static_cast<long long>(std::floor(shell.x[i].y() / bond));
+    cell_of[i] = {ix, iy};
+    cells[key(ix, iy)].push_back(static_cast<int>(i));
+  }
+  const double bond2 = bond * bond;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (shell.failed[i]) continue;
+    const auto [ix, iy] = cell_of[i];
+    for (long long dy = -1; dy <= 1; ++dy)
+      for (long long dxc = -1; dxc <= 1; ++dxc) {
+        const auto it = cells.find(key(ix + dxc, iy + dy));
+        if (it == cells.end()) continue;
+        for (int j : it->second) {
+          if (j <= static_cast<int>(i)) continue;
+          if ((shell.x[static_cast<std::size_t>(j)] - shell.x[i]).squaredNorm() >= bond2) continue;
+          const int a = findRoot(parent, static_cast<int>(i)), b = findRoot(parent, j);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+      }
+  }
+  std::vector<int> size(n, 0);
+  int best = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (shell.failed[i]) continue;
+    const int r = findRoot(parent, static_cast<int>(i));
+    if (++size[static_cast<std::size_t>(r)] > (best < 0 ? 0 : size[static_cast<std::size_t>(best)]))
+      best = r;
+  }
+  std::vector<char> main(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    main[i] = !shell.failed[i] && findRoot(parent, static_cast<int>(i)) == best;
+  return main;
+}
+
+Crevasse crevasse(const ShellFrame& frame, const ShellParticles& shell, double dx, double bond) {
+  Crevasse c;
+  if (shell.size() == 0) return c;
+  const double w = frame.binWidth(dx);
+  const std::vector<char> main = intactMainBody(shell, bond);
+  const Bins bins = binParticles(frame, shell.x0, w);
+  std::vector<char> occupied(bins.count(), 0), closed(bins.count(), 0);
+  for (std::size_t i = 0; i < shell.size(); ++i) {
+    const auto k = static_cast<std::size_t>(bins.of[i] - bins.lo);
+    occupied[k] = 1;
+    if (main[i]) closed[k] = 1;
+  }
+  for (std::size_t k = 0; k < occupied.size(); ++k) {
+    c.bins += occupied[k];
+    c.open_bins += occupied[k] && !closed[k];
+  }
+  c.open_length_m = c.open_bins * w;
+  return c;
+}
+
+double contiguousExtent(const ShellFrame& frame, const std::vector<Vec2>& x0,
+                        const std::vector<char>& flag, double w) {
+  if (x0.empty()) return 0.0;
+  const Bins bins = binParticles(frame, x0, w);
+  // Per bin: 0 no particle, 1 particles none flagged, 2 some flagged.
+  std::vector<char> state(bins.count(), 0);
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    char& s = state[static_cast<std::size_t>(bins.of[i] - bins.lo)];
+    s = std::max<char>(s, flag[i] ? 2 : 1);
+  }
+  auto at = [&](long k) { return k < bins.lo || k > bins.hi ? 0 : state[k - bins.lo]; };
+  double extent = 0.0;
+  // Side s ≥ 0: bins 0, 1, 2, ... (outer edge (k + 1) w); side s < 0: bins −1, −2, ... (edge k w).
+  for (long k = std::max(0L, bins.lo); k <= bins.hi; ++k) {
+    if (at(k) == 1) break;
+    if (at(k) == 2) extent = std::max(extent, (k + 1) * w);
+  }
+  for (long k = std::min(-1L, bins.hi); k >= bins.lo; --k) {
+    if (at(k) == 1) break;
+    if (at(k) == 2) extent = std::max(extent, -k * w);
+  }
+  return extent;
+}
+
+double plasticZoneRadius(const ShellFrame& frame, const ShellParticles& shell, double dx,
+                         double eps_threshold) {
+  std::vector<char> flag(shell.size());
+  for (std::size_t i = 0; i < shell.size(); ++i) flag[i] = shell.eps_p[i] > eps_threshold;
+  return contiguousExtent(frame, shell.x0, flag, frame.binWidth(dx));
+}
+
+Partition pressurePartition(const ShellFrame& frame, const ShellParticles& shell, double dx,
+                            double sigma_a, double sigma_b) {
+  std::vector<char> fa(shell.size()), fb(shell.size());
+  for (std::size_t i = 0; i < shell.size(); ++i) {
+    fa[i] = shell.p_peak[i] >= sigma_a;
+    fb[i] = shell.p_peak[i] >= sigma_b;
+  }
+  const double w = frame.binWidth(dx);
+  return {contiguousExtent(frame, shell.x0, fa, w), contiguousExtent(frame, shell.x0, fb, w)};
+}
+
+Vec2 meanDisplacement(const std::vector<Vec2>& x, const std::vector<Vec2>& x0, const Vec2& point,
+                      double radius, std::optional<double> mirror_x) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (x0.empty()) return Vec2(nan, nan);
+  auto image = [&](const Vec2& p) { return Vec2(2 * *mirror_x - p.x(), p.y()); };
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Vec2& p : x0) {
+    nearest = std::min(nearest, (p - point).norm());
+    if (mirror_x) nearest = std::min(nearest, (image(p) - point).norm());
+  }
+  const double r = std::max(radius, nearest * (1 + 1e-12));
+  Vec2 sum = Vec2::Zero();
+  int count = 0;
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const Vec2 d = x[i] - x0[i];
+    if ((x0[i] - point).norm() <= r) sum += d, ++count;
+    if (mirror_x && (image(x0[i]) - point).norm() <= r) sum += Vec2(-d.x(), d.y()), ++count;
+  }
+  return sum / count;
+}
+
+}  // namespace undex::analysis

@@ -1,0 +1,97 @@
+// Damage metrics of a shell under a contact explosion (paper §2.4, Fig. 7–11): crevasse K,
+// deflection N at test points, plastic-zone radius H and the elastic / plastic / hydrodynamic
+// partition. Pure functions of plain particle arrays, so they can be tested on synthetic sets;
+// DamageTracker (damage_tracker.hpp) feeds them from the solver. The definitions are written out
+// in README.md, "Damage metrics". SI units; lengths in m.
+#pragma once
+#include <optional>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace undex::analysis {
+
+// Maps a material (initial) position of shell material onto s, the signed distance along the
+// shell's mid-surface from the contact point (the shell point closest to the charge centre).
+struct ShellFrame {
+  enum class Kind { Annulus, Plate };
+  Kind kind = Kind::Annulus;
+  // Annulus: centre, radii and the polar angle (atan2) of the contact direction about the centre.
+  Vec2 center_m = Vec2::Zero();
+  double r_inner_m = 0.0, r_outer_m = 0.0;
+  double contact_angle_rad = 0.0;
+  // Plate (rectangle): s = x0[along_axis] − contact_coord_m.
+  int along_axis = 0;
+  double contact_coord_m = 0.0;
+  Vec2 contact_point_m = Vec2::Zero();
+
+  // `charge_center` gives the contact direction (from the annulus centre, or projected onto the
+  // plate's longer side).
+  static ShellFrame annulus(const Vec2& center, double r_inner, double r_outer,
+                            const Vec2& charge_center);
+  static ShellFrame plate(const Vec2& min, const Vec2& max, const Vec2& charge_center);
+
+  // Signed arc length at the mid-surface radius (annulus, in (−π r_mid, π r_mid]) or distance
+  // along the plate, from the contact point [m].
+  double along(const Vec2& x0) const;
+  // Width of the bins along s: one particle spacing at the inner surface of an annulus (so that
+  // every polar-lattice ring puts at least one particle in each bin), 2 % margin for the
+  // ring counts rounded to multiples of 4 (src/geometry/lattice); dx for a plate.
+  double binWidth(double dx) const;
+};
+
+// Shell material at one instant, one entry per particle.
+struct ShellParticles {
+  std::vector<Vec2> x;         // current position [m]
+  std::vector<Vec2> x0;        // initial position [m]
+  std::vector<int> failed;     // 1: failed (no shear, no tension)
+  std::vector<double> eps_p;   // equivalent plastic strain
+  std::vector<double> p_peak;  // highest pressure seen so far [Pa]
+  std::size_t size() const { return x.size(); }
+};
+
+// Connected components of the non-failed particles, two being bonded while |x_i − x_j| <
+// bond_distance (current positions). Returns, per particle, whether it belongs to the largest
+// component (the hull that still holds together); failed particles are never in it.
+std::vector<char> intactMainBody(const ShellParticles& shell, double bond_distance_m);
+
+struct Crevasse {
+  double open_length_m = 0.0;  // on the modelled part (half model: half the opening)
+  int open_bins = 0;
+  int bins = 0;  // bins that hold shell material initially
+};
+// Bins the shell by s(x0) (width frame.binWidth(dx)); a bin is open when none of the particles
+// initially in it belongs to intactMainBody: every one has failed or has been torn off with a
+// fragment. The open length is the number of open bins × bin width.
+Crevasse crevasse(const ShellFrame& frame, const ShellParticles& shell, double dx,
+                  double bond_distance_m);
+
+// Extent from the contact point of the run of bins, contiguous with the contact point, in which
+// some particle has flag = 1: the largest |s| of the outer edge of such a run, on either side of
+// the contact point [m]. Bins holding no particle neither end nor extend a run. 0 if the bins
+// next to the contact point have no flagged particle.
+double contiguousExtent(const ShellFrame& frame, const std::vector<Vec2>& x0,
+                        const std::vector<char>& flag, double bin_width);
+
+// Plastic-zone radius r (paper Fig. 7): contiguousExtent of eps_p > threshold [m].
+double plasticZoneRadius(const ShellFrame& frame, const ShellParticles& shell, double dx,
+                         double eps_threshold);
+
+// Elastic / plastic / hydrodynamic partition (paper §2.4, Fig. 7) by the peak pressure p_H:
+// section III (hydrodynamic, p_H ≥ σ_B) for |s| < r_B, section II (plastic, σ_A ≤ p_H < σ_B)
+// for r_B ≤ |s| < r_A, section I (elastic) beyond r_A.
+struct Partition {
+  double r_a_m = 0.0;  // contiguousExtent of p_peak ≥ σ_A
+  double r_b_m = 0.0;  // contiguousExtent of p_peak ≥ σ_B
+};
+Partition pressurePartition(const ShellFrame& frame, const ShellParticles& shell, double dx,
+                            double sigma_a_pa, double sigma_b_pa);
+
+// Mean displacement x − x0 of the particles whose initial position lies within `radius` of
+// `point`. With a mirror plane x = mirror_x (half model), mirror images of the particles count
+// too (x-component of their displacement reversed), as in the full model. If no particle is that
+// near, the nearest particle (and its mirror image, if as near) is used. NaN for an empty set.
+Vec2 meanDisplacement(const std::vector<Vec2>& x, const std::vector<Vec2>& x0, const Vec2& point,
+                      double radius, std::optional<double> mirror_x);
+
+}  // namespace undex::analysis

@@ -1,0 +1,403 @@
+// Damage metrics (src/analysis/damage.hpp, damage_tracker.hpp) on synthetic particle sets whose
+// answer is known by construction, the free-field pulse metrics and empirical formulas
+// (free_field.hpp), and the [analysis] case-file table. No VTK, no solver run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/damage.hpp"
+#include "analysis/damage_tracker.hpp"
+#include "analysis/free_field.hpp"
+#include "case/case_file.hpp"
+#include "core/error.hpp"
+#include "geometry/lattice.hpp"
+
+namespace undex::analysis {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A polar-lattice half annulus (x ≤ 0) as src/geometry/lattice builds shells: rings at
+// r_in + (k + ½) dr, n = round(2πr/dx) rounded to a multiple of 4, angles (j + ½) 2π/n from +y.
+ShellParticles halfAnnulus(double r_in, double r_out, double dx) {
+  ShellParticles s;
+  const int rings = static_cast<int>(std::lround((r_out - r_in) / dx));
+  const double dr = (r_out - r_in) / rings;
+  for (int k = 0; k < rings; ++k) {
+    const double r = r_in + (k + 0.5) * dr;
+    const int n = std::max(4, 4 * static_cast<int>(std::lround(2 * kPi * r / dx / 4)));
+    for (int j = 0; j < n; ++j) {
+      const double a = kPi / 2 + (j + 0.5) * 2 * kPi / n;  // from +y, counter-clockwise
+      const Vec2 p(r * std::cos(a), r * std::sin(a));
+      if (p.x() > 0) continue;
+      s.x.push_back(p), s.x0.push_back(p);
+    }
+  }
+  const std::size_t n = s.x.size();
+  s.failed.assign(n, 0), s.eps_p.assign(n, 0.0), s.p_peak.assign(n, 0.0);
+  return s;
+}
+
+// Shell of the paper's single hull, coarsened (dx = 20 mm, 3 rings keep the test fast).
+constexpr double kRin = 3.50, kRout = 3.56, kDx = 0.02, kR = 0.1;
+const Vec2 kCharge(0.0, -3.66);
+double rMid() {
+  return 0.5 * (kRin + kRout);
+}
+
+ShellFrame hullFrame() {
+  return ShellFrame::annulus(Vec2::Zero(), kRin, kRout, kCharge);
+}
+
+TEST(ShellFrame, ArcLengthFromTheContactPoint) {
+  const ShellFrame f = hullFrame();
+  EXPECT_NEAR(f.contact_point_m.y(), -kRout, 1e-12);
+  EXPECT_NEAR(f.contact_point_m.x(), 0.0, 1e-12);
+  // A point 0.1 rad clockwise from the bottom on the mid-surface: s = −0.1 r_mid (x < 0 side).
+  const double a = -kPi / 2 - 0.1;
+  EXPECT_NEAR(f.along(rMid() * Vec2(std::cos(a), std::sin(a))), -0.1 * rMid(), 1e-12);
+  const ShellFrame p = ShellFrame::plate(Vec2(-0.35, 0.0), Vec2(0.0, 0.012), Vec2(0.0, -0.03));
+  EXPECT_EQ(p.along_axis, 0);
+  EXPECT_DOUBLE_EQ(p.contact_point_m.y(), 0.0);  // the face towards the charge
+  EXPECT_DOUBLE_EQ(p.along(Vec2(-0.1, 0.005)), -0.1);
+}
+
+TEST(Crevasse, IntactShellHasNoOpening) {
+  const ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  const Crevasse c = crevasse(hullFrame(), s, kDx, 1.5 * kDx);
+  EXPECT_EQ(c.open_bins, 0);
+  EXPECT_GT(c.bins, 500);  // π r_mid / w ≈ 540 bins, every one of them occupied
+  EXPECT_NEAR(c.bins * hullFrame().binWidth(kDx), kPi * rMid(), hullFrame().binWidth(kDx));
+}
+
+// Every particle within the arc angle [a0, a1) (about the bottom) fails: the opening is that arc
+// at the mid radius, to within one bin at each end (a bin straddling an edge keeps an intact
+// particle and stays closed).
+TEST(Crevasse, FailedArcIsTheOpening) {
+  ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  const ShellFrame f = hullFrame();
+  const double arc = 0.2;  // rad, 0.71 m at r_mid
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (f.along(s.x0[i]) > -arc * rMid()) s.failed[i] = 1;
+  const Crevasse c = crevasse(f, s, kDx, 1.5 * kDx);
+  EXPECT_NEAR(c.open_length_m, arc * rMid(), f.binWidth(kDx));
+}
+
+// Two through-thickness cracks, [s2, s1) and [s4, s3), and the piece between them thrown 0.3 m
+// off. The piece between the first crack and the symmetry plane is, in the full model, bounded
+// by that crack and its mirror image: a plug punched out under the charge. So everything from
+// the contact point to the far edge of the second crack is open, to within one bin at the far end.
+TEST(Crevasse, DetachedFragmentsCountAsOpen) {
+  ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  const ShellFrame f = hullFrame();
+  const double s1 = -0.10, s2 = -0.16, s3 = -0.60, s4 = -0.66;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double u = f.along(s.x0[i]);
+    if ((u < s1 && u >= s2) || (u < s3 && u >= s4)) s.failed[i] = 1;
+    if (u < s2 && u >= s3) s.x[i] += Vec2(-0.3, -0.3);  // the fragment
+  }
+  const Crevasse c = crevasse(f, s, kDx, 1.5 * kDx);
+  EXPECT_NEAR(c.open_length_m, -s4, f.binWidth(kDx));
+  // Left in place, the pieces are still not bonded to the hull (the cracks are wider than the
+  // bond distance): the same opening.
+  ShellParticles in_place = s;
+  in_place.x = in_place.x0;
+  EXPECT_NEAR(crevasse(f, in_place, kDx, 1.5 * kDx).open_length_m, -s4, f.binWidth(kDx));
+  // One crack alone, 40 mm wide (wider than the 30 mm bond, so no intact pair bridges it), cuts off
+  // the plug between itself and the symmetry plane.
+  ShellParticles one = halfAnnulus(kRin, kRout, kDx);
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    const double u = f.along(one.x0[i]);
+    if (u < -0.40 && u >= -0.44) one.failed[i] = 1;
+  }
+  EXPECT_NEAR(crevasse(f, one, kDx, 1.5 * kDx).open_length_m, 0.44, f.binWidth(kDx));
+}
+
+// A band in which every ring but the outer one has failed still holds the hull together: a bin is
+// open only when no intact material is left across the thickness.
+TEST(Crevasse, ThinIntactLigamentKeepsTheShellClosed) {
+  ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  const ShellFrame f = hullFrame();
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (f.along(s.x0[i]) > -0.5 && s.x0[i].norm() < kRout - kDx) s.failed[i] = 1;
+  EXPECT_EQ(crevasse(f, s, kDx, 1.5 * kDx).open_bins, 0);
+}
+
+TEST(Crevasse, LargestComponentIsTheHull) {
+  ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  s.failed[0] = 1;
+  const std::vector<char> main = intactMainBody(s, 1.5 * kDx);
+  EXPECT_EQ(main[0], 0);
+  long n = 0;
+  for (char m : main) n += m;
+  EXPECT_EQ(n, static_cast<long>(s.size()) - 1);
+}
+
+// eps_p = 0.05 on |s| < L and one stray plastic particle far away (numerical noise, not
+// connected to the zone): H = L to within one bin; the stray particle does not count.
+TEST(PlasticZone, ContiguousExtentFromTheContactPoint) {
+  ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  const ShellFrame f = hullFrame();
+  const double L = 0.45;
+  std::size_t stray = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double u = f.along(s.x0[i]);
+    if (u > -L) s.eps_p[i] = 0.05;
+    if (u < -2.0) stray = i;
+  }
+  s.eps_p[stray] = 0.5;
+  EXPECT_NEAR(plasticZoneRadius(f, s, kDx, 2e-3), L, f.binWidth(kDx));
+  // No plastic bin at the contact point: no plastic zone.
+  ShellParticles none = halfAnnulus(kRin, kRout, kDx);
+  none.eps_p[stray] = 0.5;
+  EXPECT_EQ(plasticZoneRadius(f, none, kDx, 2e-3), 0.0);
+}
+
+// Peak pressure p0 exp(−|s|/λ): section III ends where p = σ_B, section II where p = σ_A, i.e.
+// r = λ ln(p0/σ), to within one bin width.
+TEST(Partition, PeakPressureThresholds) {
+  ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  const ShellFrame f = hullFrame();
+  const double p0 = 5e9, lambda = 0.2, sa = 355e6, sb = 600e6;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    s.p_peak[i] = p0 * std::exp(-std::abs(f.along(s.x0[i])) / lambda);
+  const Partition part = pressurePartition(f, s, kDx, sa, sb);
+  EXPECT_NEAR(part.r_b_m, lambda * std::log(p0 / sb), f.binWidth(kDx));
+  EXPECT_NEAR(part.r_a_m, lambda * std::log(p0 / sa), f.binWidth(kDx));
+  EXPECT_LT(part.r_b_m, part.r_a_m);
+}
+
+TEST(Deflection, TranslationAndMirrorImages) {
+  ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  const Vec2 d(0.03, 0.2);
+  for (auto& x : s.x) x += d;
+  // Away from the symmetry plane: the translation itself (round-off only).
+  const Vec2 side(-0.3285, -3.504);
+  const Vec2 m = meanDisplacement(s.x, s.x0, side, kDx, 0.0);
+  EXPECT_NEAR((m - d).norm(), 0.0, 1e-12);
+  // On the plane x = 0 the mirror images carry −d_x: the full model's mean has no x part.
+  const Vec2 a(0.0, -3.527);
+  const Vec2 ma = meanDisplacement(s.x, s.x0, a, kDx, 0.0);
+  EXPECT_NEAR(ma.x(), 0.0, 1e-12);
+  EXPECT_NEAR(ma.y(), d.y(), 1e-12);
+  // Without mirror images the half model's particles alone give d.
+  EXPECT_NEAR((meanDisplacement(s.x, s.x0, a, kDx, std::nullopt) - d).norm(), 0.0, 1e-12);
+}
+
+// Uniform inward radial displacement δ: at A the mean vector has magnitude δ cos φ averaged over
+// the particles within dx, φ ≤ dx/r: |mean| = δ (1 − O((dx/r)²)) — tolerance δ (dx/r)².
+TEST(Deflection, RadialDentAtPointA) {
+  ShellParticles s = halfAnnulus(kRin, kRout, kDx);
+  const double delta = 0.25;
+  for (std::size_t i = 0; i < s.size(); ++i) s.x[i] = s.x0[i] * (1 - delta / s.x0[i].norm());
+  const Vec2 m = meanDisplacement(s.x, s.x0, Vec2(0.0, -3.55), kDx, 0.0);
+  EXPECT_NEAR(m.norm(), delta, delta * std::pow(kDx / kRin, 2));
+  EXPECT_GT(m.y(), 0.0);  // inward at the bottom
+}
+
+// The tracker end to end on a case-file scene: the paper's single hull at dx = 20 mm, the shell
+// failed over 0.3 m of arc from the contact point in the half model. K counts the full model
+// (×2, contact point on the symmetry plane) in charge radii; N_A is the imposed translation.
+TEST(DamageTracker, CaseSceneHalfModel) {
+  const std::string toml = R"(
+[case]
+name = "t"
+end_time = "1 ms"
+charge_radius = "0.1 m"
+[numerics]
+dx = "20 mm"
+symmetry = ["x=0"]
+[materials.tnt]
+preset = "tnt"
+[materials.steel]
+preset = "steel"
+[[bodies]]
+name = "hull"
+material = "steel"
+shape = "annulus"
+outer_radius = "3.56 m"
+thickness = "60 mm"
+lattice = "polar"
+[[bodies]]
+name = "charge"
+material = "tnt"
+shape = "disk"
+center = [0.0, -3.66]
+radius = "0.1 m"
+[[probes]]
+name = "A"
+position = [0.0, -3.55]
+quantity = "displacement"
+)";
+  const Scene scene = parseCase(toml, "t.toml");
+  ASSERT_EQ(scene.analysis.shell_bodies.size(), 1u);
+  ASSERT_EQ(scene.analysis.deflection_points.size(), 1u);
+  const ParticleLattice lat = buildParticles(scene);
+  Particles<2> P;
+  P.resize(lat.size());
+  P.n_real = lat.size();
+  for (std::size_t i = 0; i < lat.size(); ++i) {
+    P.x[i] = P.x0[i] = lat.position_m[i];
+    P.body[i] = lat.body[i];
+    P.id[i] = static_cast<int>(i);
+    P.failed[i] = 0, P.eps_p[i] = 0.0, P.p[i] = 0.0;
+  }
+  DamageTracker tr(scene, P);
+  ASSERT_TRUE(tr.active());
+  const ShellFrame f = hullFrame();
+  const double arc = 0.3;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    if (P.body[i] != 0) continue;
+    if (f.along(P.x0[i]) > -arc) P.failed[i] = 1, P.eps_p[i] = 0.4;
+    P.x[i] += Vec2(0.0, 0.05);
+  }
+  tr.observe(1e-4, P);
+  const auto& ser = tr.series();
+  auto value = [&](const std::string& col) {
+    for (const auto& s : ser)
+      if (s.column == col) return s.values.back();
+    ADD_FAILURE() << "no column " << col;
+    return std::nan("");
+  };
+  const double w = f.binWidth(0.02);
+  EXPECT_NEAR(value("K_hull_over_R"), 2 * arc / kR, 2 * w / kR);
+  EXPECT_NEAR(value("H_hull_over_R"), arc / kR, w / kR);
+  EXPECT_NEAR(value("N_A_over_R"), 0.05 / kR, 1e-9);
+  EXPECT_NE(tr.csvText().find("time_s,K_hull_over_R"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Free field
+
+// Linear rise over τ_r to p0 then exponential decay: arrival at half the rise (exact, the rise
+// is linear), θ to within the linear-interpolation error of an exponential sampled at Δt,
+// Δt²/(8θ) = θ/20000 for Δt = θ/50 (tolerance θ/10⁴).
+TEST(FreeField, PulseMetricsOfAnAnalyticPulse) {
+  const double p0 = 150e6, ta = 0.9e-3, rise = 10e-6, theta = 0.25e-3, dt = theta / 50;
+  std::vector<double> t, p;
+  for (double s = 0; s < 2.5e-3; s += dt) {
+    t.push_back(s);
+    p.push_back(s < ta          ? 0.0
+                : s < ta + rise ? p0 * (s - ta) / rise
+                                : p0 * std::exp(-(s - ta - rise) / theta));
+  }
+  // Put a sample on the peak so p_peak is exact.
+  t.push_back(ta + rise), p.push_back(p0);
+  std::vector<std::size_t> order(t.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return t[a] < t[b]; });
+  std::vector<double> ts, ps;
+  for (auto k : order) ts.push_back(t[k]), ps.push_back(p[k]);
+  const PulseMetrics m = measurePulse(ts, ps);
+  EXPECT_DOUBLE_EQ(m.p_peak_pa, p0);
+  EXPECT_NEAR(m.t_arrival_s, ta + 0.5 * rise, 1e-12);
+  EXPECT_NEAR(m.theta_s, theta, theta * 1e-4);
+  // A history that ends before p falls to p_peak/e has no θ.
+  ps.resize(static_cast<std::size_t>(std::find(ts.begin(), ts.end(), ta + rise) - ts.begin()) + 3);
+  ts.resize(ps.size());
+  EXPECT_TRUE(std::isnan(measurePulse(ts, ps).theta_s));
+}
+
+// The published constants: at W^(1/3)/R = 1 Cole gives P_m = 52.4 MPa, θ = 0.084 W^(1/3) ms
+// (Geers & Hunter 2002); Zamyshlyayev at W = 1 kg, R = 0.5 m (R/R0 = 9.43, first branch):
+// 44.1·2^1.5 = 124.73 MPa and θ = 0.45·0.053·9.434^0.45 ms = 0.0655 ms.
+TEST(FreeField, EmpiricalFormulas) {
+  const EmpiricalPulse c = cole(1.0, 1.0);
+  EXPECT_NEAR(c.p_m_pa, 52.4e6, 1.0);
+  EXPECT_NEAR(c.theta_s, 0.084e-3, 1e-12);
+  const EmpiricalPulse z = zamyshlyayev(1.0, 0.5);
+  EXPECT_NEAR(z.r_over_r0, 0.5 / 0.053, 1e-9);
+  EXPECT_NEAR(z.p_m_pa, 124.73e6, 0.01e6);
+  EXPECT_NEAR(z.theta_s, 0.0655e-3, 0.0005e-3);
+  EXPECT_TRUE(z.in_range);
+  // The paper's convention, W = 51.2 kg (line charge per metre) at 1.5 m: R/R0 = 7.62.
+  EXPECT_NEAR(zamyshlyayev(51.2, 1.5).r_over_r0, 7.62, 0.01);
+  EXPECT_DOUBLE_EQ(empiricalPressure(c, 1e-3, 0.5e-3), 0.0);
+  EXPECT_NEAR(empiricalPressure(c, 1e-3, 1e-3 + c.theta_s), c.p_m_pa / std::exp(1.0), 1e-3);
+}
+
+// Paper §2.2: a TNT charge of radius 0.1 m "has a weight of 51.2 kg" — π·0.1²·1630 kg per metre
+// (tolerance: the paper's three significant figures).
+TEST(FreeField, LineChargeMass) {
+  EXPECT_NEAR(lineChargeMassPerLength(0.1, 1630.0), 51.2, 0.05);
+  EXPECT_TRUE(std::isnan(lineChargeReference(1.0).p_peak_programmed_pa));
+}
+
+// ---------------------------------------------------------------------------------------------
+// [analysis] in case files
+
+std::string hullCase(const std::string& analysis) {
+  return R"(
+[case]
+end_time = "1 ms"
+[numerics]
+dx = "20 mm"
+symmetry = ["x=0"]
+[materials.steel]
+preset = "steel"
+[materials.water]
+preset = "water"
+[[bodies]]
+name = "hull"
+material = "steel"
+shape = "annulus"
+outer_radius = "3.56 m"
+thickness = "60 mm"
+[[bodies]]
+name = "water"
+material = "water"
+shape = "annulus"
+outer_radius = "4 m"
+inner_radius = "3.56 m"
+)" + analysis;
+}
+
+TEST(AnalysisTable, DefaultsFromTheScene) {
+  const Scene s = parseCase(hullCase(""), "c.toml");
+  ASSERT_EQ(s.analysis.shell_bodies.size(), 1u);  // the steel annulus, not the water
+  EXPECT_EQ(s.analysis.shell_bodies[0], 0);
+  EXPECT_TRUE(s.analysis.deflection_points.empty());
+  EXPECT_DOUBLE_EQ(s.analysis.sigma_a_pa, 355e6);
+  EXPECT_DOUBLE_EQ(s.analysis.sigma_b_pa, 600e6);
+  const Scene t = parseCase(hullCase(R"(
+[analysis]
+shells = ["hull"]
+points = [{name = "B", position = [-0.3285, -3.504]}]
+plastic_strain_threshold = 0.01
+sigma_A = "300 MPa"
+)"),
+                            "c.toml");
+  ASSERT_EQ(t.analysis.deflection_points.size(), 1u);
+  EXPECT_EQ(t.analysis.deflection_points[0].name, "B");
+  EXPECT_DOUBLE_EQ(t.analysis.plastic_strain_threshold, 0.01);
+  EXPECT_DOUBLE_EQ(t.analysis.sigma_a_pa, 300e6);
+}
+
+TEST(AnalysisTable, BadInputsNameTheKey) {
+  struct Bad {
+    std::string table, key;
+  };
+  const std::vector<Bad> bad = {
+      {"[analysis]\nshells = [\"hul\"]\n", "analysis.shells[0]"},
+      {"[analysis]\nshells = [\"water\"]\n", "analysis.shells[0]"},
+      {"[analysis]\npoints = [{name = \"A\", position = [0.0, 0.0]}]\n",
+       "analysis.points[0].position"},
+      {"[analysis]\nsigma_B = \"300 MPa\"\n", "analysis.sigma_B"},
+      {"[analysis]\nbond_distance = 5\n", "analysis.bond_distance"},
+      {"[analysis]\nplastic_strain_threshold = 2\n", "analysis.plastic_strain_threshold"},
+      {"[analysis]\nthreshold = 2\n", "analysis.threshold"},
+  };
+  for (const Bad& b : bad) {
+    try {
+      parseCase(hullCase(b.table), "c.toml");
+      ADD_FAILURE() << "accepted: " << b.table;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), b.key) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace undex::analysis
