@@ -73,9 +73,13 @@ void LinePlot::addSeries(PlotSeries series) {
 }
 
 void LinePlot::setReference(PlotSeries reference) {
+  references_.clear();
+  addReference(std::move(reference));
+}
+
+void LinePlot::addReference(PlotSeries reference, int colour_of_series) {
   checkSeries(reference);
-  reference_ = std::move(reference);
-  has_reference_ = true;
+  references_.push_back({std::move(reference), colour_of_series});
 }
 
 vtkSmartPointer<vtkImageData> LinePlot::render() const {
@@ -129,9 +133,9 @@ vtkSmartPointer<vtkImageData> LinePlot::render() const {
   for (std::size_t i = 0; i < series_.size(); ++i) {
     addLine(series_[i], colours[i % palette], false);
   }
-  if (has_reference_) {
+  for (const Reference& r : references_) {
     static const unsigned char black[3] = {0, 0, 0};
-    addLine(reference_, black, true);
+    addLine(r.series, r.colour_of_series < 0 ? black : colours[r.colour_of_series % palette], true);
   }
 
   chart->SetShowLegend(true);
@@ -146,7 +150,7 @@ vtkSmartPointer<vtkImageData> LinePlot::render() const {
 std::string LinePlot::csvText() const {
   std::vector<const PlotSeries*> curves;
   for (const auto& s : series_) curves.push_back(&s);
-  if (has_reference_) curves.push_back(&reference_);
+  for (const Reference& r : references_) curves.push_back(&r.series);
 
   const std::string x_head = axisTitle(options_.x_title, options_.x_unit);
   const std::string y_head = axisTitle(options_.y_title, options_.y_unit);

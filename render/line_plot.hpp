@@ -34,8 +34,12 @@ class LinePlot {
 
   // Solid line, colours in order: black, red, blue, green, magenta, orange, ...
   void addSeries(PlotSeries series);
-  // A dashed (black) curve, e.g. an empirical formula or a published result.
+  // A dashed (black) curve, e.g. an empirical formula or a published result; replaces any
+  // earlier reference curves.
   void setReference(PlotSeries reference);
+  // One more dashed curve, in the colour of solid series number `colour_of_series` (black if
+  // negative): an empirical curve drawn next to the series it belongs to.
+  void addReference(PlotSeries reference, int colour_of_series = -1);
 
   vtkSmartPointer<vtkImageData> render() const;
 
@@ -51,8 +55,11 @@ class LinePlot {
  private:
   LinePlotOptions options_;
   std::vector<PlotSeries> series_;
-  bool has_reference_ = false;
-  PlotSeries reference_;
+  struct Reference {
+    PlotSeries series;
+    int colour_of_series = -1;
+  };
+  std::vector<Reference> references_;
 };
 
 }  // namespace undex::render

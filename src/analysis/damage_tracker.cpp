@@ -1,5 +1,7 @@
 #include "analysis/damage_tracker.hpp"
 
+#include "analysis/free_field.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,18 +10,6 @@
 #include <fmt/core.h>
 
 namespace undex::analysis {
-namespace {
-
-// The charge centre: the first explosive disk body's centre, else the detonation point.
-Vec2 chargeCenter(const Scene& scene) {
-  for (const Body& b : scene.bodies)
-    if (scene.materials[static_cast<std::size_t>(b.material)].explosive &&
-        b.add[0].kind == Shape::Kind::Disk)
-      return b.add[0].center_m;
-  return scene.detonation.point_m;
-}
-
-}  // namespace
 
 DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
     : dx_(scene.numerics.dx_m),
@@ -28,7 +18,7 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
       eps_threshold_(scene.analysis.plastic_strain_threshold),
       sigma_a_(scene.analysis.sigma_a_pa),
       sigma_b_(scene.analysis.sigma_b_pa) {
-  const Vec2 charge = chargeCenter(scene);
+  const Vec2 charge = lineChargeOf(scene).center_m;
   for (const SymmetryPlane& s : scene.numerics.symmetry)
     if (s.axis == 0) mirror_x_ = s.offset_m;
   std::size_t max_id = 0;

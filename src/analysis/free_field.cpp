@@ -73,6 +73,27 @@ double lineChargeMassPerLength(double radius, double rho) {
   return kPi * radius * radius * rho;
 }
 
+double LineCharge::massPerLength() const {
+  return found ? lineChargeMassPerLength(radius_m, density_kg_m3) : 0.0;
+}
+
+LineCharge lineChargeOf(const Scene& scene) {
+  LineCharge c;
+  for (const Body& b : scene.bodies) {
+    const Material& m = scene.materials[static_cast<std::size_t>(b.material)];
+    if (m.explosive && b.add[0].kind == Shape::Kind::Disk) {
+      c.found = true;
+      c.center_m = b.add[0].center_m;
+      c.radius_m = b.add[0].radius_m;
+      c.density_kg_m3 = m.density0_kg_m3;
+      return c;
+    }
+  }
+  c.center_m = scene.detonation.point_m;
+  c.radius_m = scene.charge_radius_m;
+  return c;
+}
+
 LineChargeReference lineChargeReference(double r) {
   // Converged values (finest levels of `exact_report --converge`, instantaneous and programmed
   // burn); tests/verification/exact/test_exact.cpp checks the solver at dr = 1 mm against

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "case/scene.hpp"
+
 namespace undex::analysis {
 
 struct PulseMetrics {
@@ -46,6 +48,17 @@ double empiricalPressure(const EmpiricalPulse& e, double t_arrival_s, double t_s
 
 // Mass per unit length of a cylindrical charge of radius r and density rho: π r² ρ [kg/m].
 double lineChargeMassPerLength(double radius_m, double density_kg_m3);
+
+// The scene's charge: the first explosive disk body (centre, radius, density), else the
+// detonation point with the case's charge radius and no density (found = false).
+struct LineCharge {
+  bool found = false;
+  Vec2 center_m = Vec2::Zero();
+  double radius_m = 0.0;
+  double density_kg_m3 = 0.0;
+  double massPerLength() const;  // π R² ρ [kg/m]; 0 when not found
+};
+LineCharge lineChargeOf(const Scene& scene);
 
 // Peak pressure of the converged 1D cylindrical Lagrangian solution for the paper's free field
 // (TNT line charge R0 = 0.1 m, Mie–Grüneisen water of the `water` preset; computed by

@@ -5,6 +5,7 @@
 
 #include <fmt/core.h>
 
+#include "app/report.hpp"
 #include "app/run_case.hpp"
 #include "core/error.hpp"
 #include "render/render_series.hpp"
@@ -35,10 +36,23 @@ int main(int argc, char** argv) {
   auto* rend = app.add_subcommand("render", "render frames again from output/<case>");
   rend->add_option("folder", render_dir, "output folder of a run")->required();
 
+  undex::app::ReportOptions report_opts;
+  auto* rep = app.add_subcommand(
+      "report", "compare finished runs with the paper: report.md and comparison figures");
+  rep->add_option("folders", report_opts.folders, "output folders of runs (output/<case>)")
+      ->required();
+  rep->add_option("--output", report_opts.output_dir, "folder for report.md and the figures")
+      ->capture_default_str();
+  rep->add_option("--time", report_opts.compare_time_s,
+                  "time at which values are compared with the paper [s]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   opts.frames = !no_frames;
   try {
     if (*check) return undex::app::checkCase(undex::app::loadScene(case_path, opts), opts);
+    if (*rep) return undex::app::writeReport(report_opts);
     if (*rend) {
       const auto r = undex::render::renderSeries(render_dir);
       fmt::print("undex: {} frames, {} montages\n", r.frames.size(), r.montages.size());

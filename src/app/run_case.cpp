@@ -12,6 +12,8 @@
 #include <fmt/core.h>
 
 #include <vtkPolyData.h>
+#include "analysis/damage_tracker.hpp"
+#include "app/analysis_output.hpp"
 #include "case/case_file.hpp"
 #include "case/default_case.hpp"
 #include "core/error.hpp"
@@ -158,6 +160,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
                     toDetonation(scene.detonation));
   render::VtpSeriesWriter series(out, {.mirror_full_model = scene.outputs.mirror_full_model});
   const auto names = bodyNames(scene);
+  analysis::DamageTracker damage(scene, sim.particles());  // K, N, H: README "Damage metrics"
 
   std::vector<ProbeTrack> probes;
   for (const Probe& p : scene.probes) {
@@ -200,6 +203,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
       t.t_s.push_back(sim.time());
       t.value.push_back(v);
     }
+    damage.observe(sim.time(), sim.particles());
     const EnergyBudget e = sim.energy();
     energy_csv << fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
                               e.kinetic_J, e.internal_J, e.total());
@@ -214,6 +218,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
   try {
     while (sim.time() < t_end * (1 - 1e-12) && sim.stepCount() < scene.numerics.max_steps) {
       sim.step();
+      damage.afterStep(sim.particles());  // peak pressures for the σ_A/σ_B partition
       if (sim.time() >= next_output * interval * (1 - 1e-9) || sim.time() >= t_end) {
         observe();
         next_output = static_cast<long>(std::floor(sim.time() / interval + 1e-9)) + 1;
@@ -246,6 +251,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
       double(sim.particles().n_real) * sim.stepCount() / std::max(wall, 1e-9),
       (E1 - E0) / std::abs(E0));
   render::writeTextAtomically(out / "energy.csv", energy_csv.str());
+  writeDamageOutputs(out, scene, damage, frames);
 
   // Probe CSV and plots.
   if (!probes.empty()) {
@@ -274,7 +280,11 @@ int runCase(const Scene& scene, const RunOptions& options) {
           s.x.push_back(t.t_s[k] * 1e6);
           s.y.push_back(pressure ? t.value[k] * 1e-6 : t.value[k] / scene.charge_radius_m);
         }
-        if (s.x.size() >= 2) plot.addSeries(s), ++n;
+        if (s.x.size() < 2) continue;
+        plot.addSeries(s);
+        if (pressure && !damage.active())  // free field: the paper's empirical curve (Fig. 3)
+          addEmpiricalReference(plot, scene, t.point, t.t_s, t.value, n);
+        ++n;
       }
       if (n > 0) plot.write(out / (q + "_probes.png"));
     }

@@ -34,3 +34,8 @@ undex_regression_test(render_hash_test render_hash_test.cpp)
 undex_regression_test(render_series_test render_series_test.cpp)
 undex_regression_test(solver_scene_hash_test solver_scene_hash_test.cpp)
 target_link_libraries(solver_scene_hash_test PRIVATE undex_solver)
+
+# End to end: `undex run` and `undex report` on tiny cases (src/analysis, src/app/report.cpp).
+undex_regression_test(analysis_smoke_test analysis_smoke_test.cpp)
+target_compile_definitions(analysis_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>")
+add_dependencies(analysis_smoke_test undex)

@@ -1,0 +1,69 @@
+#include "app/analysis_output.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "analysis/free_field.hpp"
+#include "render/atomic_file.hpp"
+
+namespace undex::app {
+
+void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
+                        const analysis::DamageTracker& damage, bool plots) {
+  if (!damage.active()) return;
+  render::writeTextAtomically(out / "damage.csv", damage.csvText());
+  if (!plots || damage.times().size() < 2) return;
+  struct Figure {
+    std::string file, title, y_title, prefix;
+  };
+  // K(t) (paper Fig. 9–10), N(t) (Fig. 11), H(t) (Fig. 8): columns by prefix.
+  const Figure figures[] = {
+      {"damage_K.png", "crevasse", "Crevasse K = opening / R", "K_"},
+      {"damage_N.png", "deflection", "Deflection N = d / R", "N_"},
+      {"damage_H.png", "plastic zone", "Plastic-zone radius H = r / R", "H"},
+  };
+  for (const Figure& f : figures) {
+    render::LinePlot plot({.title = scene.name + ": " + f.title,
+                           .x_title = "Time",
+                           .x_unit = "us",
+                           .y_title = f.y_title,
+                           .y_unit = "-"});
+    int n = 0;
+    for (const auto& s : damage.series()) {
+      if (s.column.rfind(f.prefix, 0) != 0) continue;
+      render::PlotSeries ps{s.label, {}, {}};
+      for (std::size_t k = 0; k < s.values.size(); ++k) {
+        if (!std::isfinite(s.values[k])) continue;
+        ps.x.push_back(damage.times()[k] * 1e6);
+        ps.y.push_back(s.values[k]);
+      }
+      if (ps.x.size() >= 2) plot.addSeries(ps), ++n;
+    }
+    if (n > 0) plot.write(out / f.file);
+  }
+}
+
+void addEmpiricalReference(render::LinePlot& plot, const Scene& scene, const Vec2& probe,
+                           const std::vector<double>& t_s, const std::vector<double>& p_pa,
+                           int series_index) {
+  const analysis::LineCharge charge = analysis::lineChargeOf(scene);
+  if (!charge.found || t_s.size() < 2) return;
+  const analysis::PulseMetrics m = analysis::measurePulse(t_s, p_pa);
+  if (!std::isfinite(m.t_arrival_s)) return;
+  const double r = (probe - charge.center_m).norm();
+  const analysis::EmpiricalPulse e = analysis::zamyshlyayev(charge.massPerLength(), r);
+  render::PlotSeries ref{
+      fmt::format("Zamyshlyayev, W = {:.1f} kg, {:.2f} m", charge.massPerLength(), r), {}, {}};
+  const double t_end = t_s.back();
+  ref.x.push_back(m.t_arrival_s * 1e6), ref.y.push_back(0.0);  // the front, drawn as a step
+  for (int k = 0; k <= 400; ++k) {
+    const double t = m.t_arrival_s + (t_end - m.t_arrival_s) * k / 400.0;
+    ref.x.push_back(t * 1e6);
+    ref.y.push_back(analysis::empiricalPressure(e, m.t_arrival_s, t) * 1e-6);
+  }
+  plot.addReference(ref, series_index);
+}
+
+}  // namespace undex::app

@@ -1,0 +1,27 @@
+// Files of src/analysis written by `undex run`: damage.csv and the damage plots, and the
+// empirical reference curves of the free-field pressure plot. Kept out of run_case.cpp so that
+// the run loop only constructs the tracker, feeds it and calls these at the end.
+#pragma once
+#include <filesystem>
+#include <vector>
+
+#include "analysis/damage_tracker.hpp"
+#include "case/scene.hpp"
+#include "render/line_plot.hpp"
+
+namespace undex::app {
+
+// Writes <out>/damage.csv; with `plots`, damage_K.png, damage_N.png and damage_H.png (each with
+// a .csv of the plotted numbers). Nothing when the tracker is inactive (no shell in the scene).
+void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
+                        const analysis::DamageTracker& damage, bool plots);
+
+// For a free-field scene (no shell): adds to `plot` (time in µs, pressure in MPa) the dashed
+// Zamyshlyayev curve p_m exp(−(t − t_a)/θ) for a pressure probe at `probe`, with the paper's
+// convention W = π R² ρ per metre in kg, starting at the SPH arrival time t_a of (t_s, p_pa), in
+// the colour of series number `series_index`. Nothing if the scene has no charge or no arrival.
+void addEmpiricalReference(render::LinePlot& plot, const Scene& scene, const Vec2& probe,
+                           const std::vector<double>& t_s, const std::vector<double>& p_pa,
+                           int series_index);
+
+}  // namespace undex::app

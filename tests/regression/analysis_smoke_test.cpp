@@ -1,0 +1,162 @@
+// End-to-end smoke test of the damage analysis and the report: `undex run` on two tiny cases (a
+// plate over a charge, and a charge in water named free_field) for a few microseconds each, then
+// `undex report` on them and on a folder that does not exist. Checks that damage.csv holds
+// finite numbers with the expected columns, that the plots and report.md are written, and that
+// the missing case is reported as "not run". Seconds; label regression.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef UNDEX_EXE
+#error "define UNDEX_EXE (path of the undex executable)"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kPlate = R"toml(
+[case]
+name = "smoke_plate"
+end_time = "20 us"
+charge_radius = "15 mm"
+[numerics]
+dx = "4 mm"
+symmetry = ["x=0"]
+[materials.tnt]
+preset = "tnt"
+[materials.water]
+preset = "water"
+[materials.steel]
+preset = "steel"
+[[bodies]]
+name = "plate"
+material = "steel"
+shape = "rectangle"
+min = [-0.1, 0.0]
+max = [0.0, 0.012]
+[[bodies]]
+name = "charge"
+material = "tnt"
+shape = "disk"
+center = [0.0, -0.015]
+radius = "15 mm"
+[[bodies]]
+name = "water"
+material = "water"
+shape = "rectangle"
+min = [-0.1, -0.1]
+max = [0.0, 0.0]
+subtract_bodies = ["charge"]
+[detonation]
+point = [0.0, -0.015]
+[[probes]]
+name = "A"
+position = [0.0, 0.002]
+quantity = "displacement"
+[output]
+interval = "5 us"
+image_size = 64
+)toml";
+
+const char* kFreeField = R"toml(
+[case]
+name = "free_field"
+end_time = "30 us"
+[numerics]
+dx = "4 mm"
+symmetry = ["x=0"]
+[materials.tnt]
+preset = "tnt"
+[materials.water]
+preset = "water"
+[[bodies]]
+name = "charge"
+material = "tnt"
+shape = "disk"
+radius = "15 mm"
+[[bodies]]
+name = "water"
+material = "water"
+shape = "disk"
+radius = "0.12 m"
+subtract_bodies = ["charge"]
+[detonation]
+point = [0.0, 0.0]
+[[probes]]
+name = "p1"
+position = [-0.05, 0.0]
+[[probes]]
+name = "p2"
+position = [-0.08, 0.0]
+[output]
+interval = "2 us"
+image_size = 64
+)toml";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run(const std::string& args) {
+  const std::string cmd = std::string("env -u DISPLAY ") + UNDEX_EXE + " " + args + " > /dev/null";
+  return std::system(cmd.c_str());
+}
+
+TEST(AnalysisSmoke, RunWritesDamageAndReportComparesCases) {
+  const fs::path dir = fs::path(UNDEX_TEST_OUTPUT_DIR) / "analysis_smoke";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "smoke_plate.toml") << kPlate;
+  std::ofstream(dir / "free_field.toml") << kFreeField;
+  const std::string out = (dir / "output").string();
+  ASSERT_EQ(run("run " + (dir / "smoke_plate.toml").string() + " --threads 1 --output " + out), 0);
+  ASSERT_EQ(run("run " + (dir / "free_field.toml").string() + " --threads 1 --output " + out), 0);
+
+  // damage.csv: header with the plate's metrics, rows of finite numbers (0 µs … 20 µs: 5 rows).
+  std::istringstream csv(read(dir / "output/smoke_plate/damage.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line,
+            "time_s,K_plate_over_R,H_plate_over_R,H_sigmaA_plate_over_R,H_sigmaB_plate_over_R,"
+            "failed_plate_fraction,N_A_over_R");
+  int rows = 0;
+  std::vector<double> last;
+  while (std::getline(csv, line)) {
+    ++rows;
+    last.clear();
+    std::istringstream cells(line);
+    std::string c;
+    while (std::getline(cells, c, ',')) last.push_back(std::stod(c));
+    for (double v : last) EXPECT_TRUE(std::isfinite(v)) << line;
+  }
+  EXPECT_GE(rows, 5);
+  ASSERT_EQ(last.size(), 7u);
+  EXPECT_GT(last[6], 0.0);  // the plate over the charge has moved
+  EXPECT_GT(last[3], 0.0);  // and seen more than σ_A = 355 MPa at the contact point
+  EXPECT_TRUE(fs::exists(dir / "output/smoke_plate/damage_K.png"));
+  EXPECT_TRUE(fs::exists(dir / "output/smoke_plate/damage_N.png"));
+  EXPECT_FALSE(fs::exists(dir / "output/free_field/damage.csv"));  // no shell: no damage file
+
+  const fs::path rep = dir / "report";
+  ASSERT_EQ(run("report " + out + "/smoke_plate " + out + "/free_field " + out +
+                "/double_hull_100 --output " + rep.string()),
+            0);
+  const std::string md = read(rep / "report.md");
+  EXPECT_NE(md.find("| smoke_plate |"), std::string::npos);
+  EXPECT_NE(md.find("not run (folder does not exist)"), std::string::npos);
+  EXPECT_NE(md.find("| p1 |"), std::string::npos);  // the free-field table
+  EXPECT_TRUE(fs::exists(rep / "report_free_field.png"));
+  EXPECT_TRUE(fs::exists(rep / "report_N_A.png"));
+}
+
+}  // namespace
