@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <unordered_map>
@@ -87,8 +88,11 @@ std::vector<char> intactMainBody(const ShellParticles& shell, double bond) {
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   // Cell hash of side `bond`: bonded pairs lie in the same or adjacent cells.
-  auto key = [](long long ix, long long iy) { return (ix << 32) ^ (iy & 0xffffffffLL); };
-  std::unordered_map<long long, std::vector<int>> cells;
+  auto key = [](long long ix, long long iy) {
+    return (static_cast<unsigned long long>(ix) << 32) ^
+           static_cast<unsigned long long>(static_cast<std::uint32_t>(iy));
+  };
+  std::unordered_map<unsigned long long, std::vector<int>> cells;
   std::vector<std::pair<long long, long long>> cell_of(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (shell.failed[i]) continue;

@@ -11,7 +11,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 PulseMetrics measurePulse(const std::vector<double>& t, const std::vector<double>& p,
                           double arrival_fraction) {
-  PulseMetrics m{kNaN, kNaN, kNaN, kNaN};
+  PulseMetrics m{kNaN, kNaN, kNaN, kNaN, false};
   std::vector<double> ts, ps;
   for (std::size_t k = 0; k < t.size() && k < p.size(); ++k)
     if (std::isfinite(t[k]) && std::isfinite(p[k])) ts.push_back(t[k]), ps.push_back(p[k]);
@@ -32,6 +32,8 @@ PulseMetrics measurePulse(const std::vector<double>& t, const std::vector<double
       m.t_arrival_s = k == 0 ? ts[0] : cross(k, a);
       break;
     }
+  for (std::size_t k = kp + 1; k < ps.size(); ++k)
+    m.peak_passed = m.peak_passed || ps[k] < 0.9 * m.p_peak_pa;
   const double decay = m.p_peak_pa / std::exp(1.0);
   for (std::size_t k = kp + 1; k < ps.size(); ++k)
     if (ps[k] <= decay) {

@@ -23,6 +23,10 @@ struct PulseMetrics {
   // Decay constant: time from the peak until p first falls to p_peak/e (interpolated); NaN if the
   // history ends before that.
   double theta_s = 0.0;
+  // A later sample has fallen below 0.9 p_peak: the peak is behind us, not the end of a history
+  // cut off while the pulse still rises (or before it arrived). Without it p_peak and t_arrival
+  // mean nothing.
+  bool peak_passed = false;
 };
 // t ascending; non-finite samples are skipped. All NaN for a history without a positive sample.
 PulseMetrics measurePulse(const std::vector<double>& t_s, const std::vector<double>& p_pa,

@@ -51,7 +51,7 @@ void addEmpiricalReference(render::LinePlot& plot, const Scene& scene, const Vec
   const analysis::LineCharge charge = analysis::lineChargeOf(scene);
   if (!charge.found || t_s.size() < 2) return;
   const analysis::PulseMetrics m = analysis::measurePulse(t_s, p_pa);
-  if (!std::isfinite(m.t_arrival_s)) return;
+  if (!m.peak_passed || !std::isfinite(m.t_arrival_s)) return;
   const double r = (probe - charge.center_m).norm();
   const analysis::EmpiricalPulse e = analysis::zamyshlyayev(charge.massPerLength(), r);
   render::PlotSeries ref{

@@ -250,16 +250,17 @@ class Report {
 
   void orderingLine(const std::string& claim, const std::string& source,
                     const std::vector<std::pair<std::string, double>>& values, int min_cases,
-                    const std::function<bool()>& holds) {
+                    const std::function<std::optional<bool>()>& holds) {
     std::string vals;
     int finite = 0;
     for (const auto& [k, v] : values) {
       vals += fmt::format("{}{} = {}", vals.empty() ? "" : ", ", k, fmtValue(v));
       finite += std::isfinite(v);
     }
-    const std::string verdict = finite < min_cases ? "not enough cases run"
-                                : holds()          ? "**holds**"
-                                                   : "**does not hold**";
+    const std::optional<bool> h = finite < min_cases ? std::nullopt : holds();
+    const std::string verdict = !h   ? "not enough cases run"
+                                : *h ? "**holds**"
+                                     : "**does not hold**";
     md_ << fmt::format("| {} | {} | {} | {} |\n", claim, source, vals.empty() ? "—" : vals,
                        verdict);
   }
@@ -291,12 +292,14 @@ class Report {
       return std::is_sorted(v.begin(), v.end());
     });
     const auto n_b = series([](const Run*) { return std::string("N_B_over_R"); });
-    orderingLine("N_B smallest at 75 % fill", "Fig. 11b", n_b, 2, [&] {
-      double best = INFINITY;
-      std::string at_fill;
-      for (const auto& [k, v] : n_b)
-        if (std::isfinite(v) && v < best) best = v, at_fill = k;
-      return at_fill == "75 %";
+    orderingLine("N_B smallest at 75 % fill", "Fig. 11b", n_b, 2, [&]() -> std::optional<bool> {
+      double best = INFINITY, at75 = kNaN;
+      for (const auto& [k, v] : n_b) {
+        if (std::isfinite(v)) best = std::min(best, v);
+        if (k == "75 %") at75 = v;
+      }
+      if (!std::isfinite(at75)) return std::nullopt;  // the 75 % case is needed
+      return at75 <= best;
     });
     for (const std::string role : {"outer", "inner"}) {
       const auto h = series([&](const Run* r) {
@@ -366,6 +369,15 @@ class Report {
       const analysis::LineChargeReference ref =
           analysis::lineChargeReference(std::round(dist * 1e3) / 1e3);
       const double p1d = programmed ? ref.p_peak_programmed_pa : ref.p_peak_instantaneous_pa;
+      if (!m.peak_passed) {
+        md_ << fmt::format(
+            "| {} | {:.3f} | pulse not yet past its peak at the end of the run "
+            "(t = {:.3f} ms) | | | {} | {} | | {} | {} | {} | |\n",
+            p.name, dist, it->second.t.empty() ? kNaN : it->second.t.back() * 1e3,
+            fmtValue(z.p_m_pa * 1e-6, 1), fmtValue(z.theta_s * 1e3, 3),
+            fmtValue(c.p_m_pa * 1e-6, 1), fmtValue(c.theta_s * 1e3, 3), fmtValue(p1d * 1e-6, 1));
+        continue;
+      }
       md_ << fmt::format("| {} | {:.3f} | {} | {} | {} | {}{} | {} | {} | {}{} | {} | {} | {} |\n",
                          p.name, dist, fmtValue(m.p_peak_pa * 1e-6, 1),
                          fmtValue(m.t_arrival_s * 1e3, 3), fmtValue(m.theta_s * 1e3, 3),
@@ -461,7 +473,7 @@ class Report {
         if (s.x.size() < 2) continue;
         plot.addSeries(s);
         const analysis::PulseMetrics m = analysis::measurePulse(it->second.t, it->second.v);
-        if (std::isfinite(m.t_arrival_s)) {
+        if (m.peak_passed && std::isfinite(m.t_arrival_s)) {
           const analysis::EmpiricalPulse z = analysis::zamyshlyayev(
               charge.massPerLength(), (p.position_m - charge.center_m).norm());
           render::PlotSeries ref{"Zamyshlyayev, " + p.name, {m.t_arrival_s * 1e6}, {0.0}};

@@ -293,10 +293,20 @@ TEST(FreeField, PulseMetricsOfAnAnalyticPulse) {
   EXPECT_DOUBLE_EQ(m.p_peak_pa, p0);
   EXPECT_NEAR(m.t_arrival_s, ta + 0.5 * rise, 1e-12);
   EXPECT_NEAR(m.theta_s, theta, theta * 1e-4);
+  EXPECT_TRUE(m.peak_passed);
   // A history that ends before p falls to p_peak/e has no θ.
-  ps.resize(static_cast<std::size_t>(std::find(ts.begin(), ts.end(), ta + rise) - ts.begin()) + 3);
+  ps.resize(static_cast<std::size_t>(std::find(ts.begin(), ts.end(), ta + rise) - ts.begin()) + 10);
   ts.resize(ps.size());
   EXPECT_TRUE(std::isnan(measurePulse(ts, ps).theta_s));
+  EXPECT_TRUE(
+      measurePulse(ts, ps).peak_passed);  // 10 samples (θ/5) after the peak: p0 e^(−0.2) < 0.9 p0
+  // Cut off on the rise (last sample at ta + rise/2, p0/2): the largest sample is the last one.
+  ts.resize(static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), ta + 0.75 * rise) -
+                                     ts.begin()));
+  ps.resize(ts.size());
+  const PulseMetrics rising = measurePulse(ts, ps);
+  EXPECT_NEAR(rising.p_peak_pa, 0.5 * p0, 1e-6 * p0);
+  EXPECT_FALSE(rising.peak_passed);
 }
 
 // The published constants: at W^(1/3)/R = 1 Cole gives P_m = 52.4 MPa, θ = 0.084 W^(1/3) ms
