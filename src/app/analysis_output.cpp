@@ -10,6 +10,15 @@
 
 namespace undex::app {
 
+void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double resolution_factor,
+                  std::size_t particles) {
+  render::writeTextAtomically(
+      out / "run_info.toml",
+      fmt::format("# written by undex run; case.toml is the case file as given\n"
+                  "dx_m = {:.9g}\nresolution_factor = {:.9g}\nparticles = {}\n",
+                  scene.numerics.dx_m, resolution_factor, particles));
+}
+
 void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
                         const analysis::DamageTracker& damage, bool plots) {
   if (!damage.active()) return;

@@ -11,6 +11,11 @@
 
 namespace undex::app {
 
+// Writes <out>/run_info.toml: what the output folder's case.toml does not say about this run
+// (dx after --resolution, the resolution factor, the particle count), for `undex report`.
+void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double resolution_factor,
+                  std::size_t particles);
+
 // Writes <out>/damage.csv; with `plots`, damage_K.png, damage_N.png and damage_H.png (each with
 // a .csv of the plotted numbers). Nothing when the tracker is inactive (no shell in the scene).
 void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,

@@ -72,6 +72,7 @@ struct Run {
   std::map<std::string, Series> probes;  // probes.csv pressure probes
   std::string inner_shell, outer_shell;  // shell body names (equal for a single shell)
   std::optional<int> fill;               // interlayer fill [%] of double_hull_<fill>
+  double dx_m = kNaN;                    // run_info.toml (after --resolution), else case.toml
   const Series* column(const std::string& c) const {
     const auto it = damage.find(c);
     return it == damage.end() ? nullptr : &it->second;
@@ -99,6 +100,12 @@ Run loadRun(const fs::path& folder) {
     return r;
   }
   const Scene& sc = *r.scene;
+  r.dx_m = sc.numerics.dx_m;
+  if (std::ifstream info(folder / "run_info.toml"); info) {
+    std::string line;
+    while (std::getline(info, line))
+      if (line.rfind("dx_m = ", 0) == 0) r.dx_m = toNumber(line.substr(7));
+  }
   double r_min = INFINITY, r_max = -INFINITY;
   for (int b : sc.analysis.shell_bodies) {
     const Body& body = sc.bodies[static_cast<std::size_t>(b)];
@@ -164,6 +171,7 @@ class Report {
     runsTable();
     paperTable();
     orderings();
+    allMetrics();
     freeField();
     figures();
     return md_.str();
@@ -193,7 +201,7 @@ class Report {
         if (!s.t.empty() && !std::isfinite(t_last)) t_last = s.t.back();
       md_ << fmt::format("| {} | `{}` | {} | {} | {} |\n", r.name, r.folder.string(),
                          r.ran ? "run" : "not run (" + r.note + ")",
-                         r.scene ? fmt::format("{:.4g}", r.scene->numerics.dx_m) : "—",
+                         std::isfinite(r.dx_m) ? fmt::format("{:.4g}", r.dx_m) : "—",
                          fmtValue(t_last * 1e3, 3));
     }
     md_ << "\nThe paper's resolution is dx = 5 mm (free field 10 mm); a coarser run is not "
@@ -333,6 +341,23 @@ class Report {
     md_ << "\nOrderings are checked on the values at the comparison time (the crevasse-rate claim "
            "by the crevasse reached then). The paper does not say which shell of the double hull "
            "its H refers to; both are shown.\n\n";
+  }
+
+  // Every damage.csv column of every run at the comparison time.
+  void allMetrics() {
+    md_ << "## All damage metrics at the comparison time\n\n| case | metric | value "
+           "|\n|---|---|---|\n";
+    int n = 0;
+    for (const Run& r : runs_)
+      for (const auto& [col, s] : r.damage) {
+        bool early = false;
+        const double v = valueAt(s, opt_.compare_time_s, &early);
+        md_ << fmt::format("| {} | `{}` | {}{} |\n", r.name, col, fmtValue(v, 3),
+                           early ? fmt::format(" * (t = {:.3f} ms)", s.t.back() * 1e3) : "");
+        ++n;
+      }
+    if (n == 0) md_ << "| — | no damage.csv in any run | |\n";
+    md_ << "\n";
   }
 
   void freeField() {

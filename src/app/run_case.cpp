@@ -153,6 +153,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
   if (fs::exists(out) && options.overwrite) fs::remove_all(out);
   fs::create_directories(out);
   render::writeTextAtomically(out / "case.toml", scene.source_text);
+  writeRunInfo(out, scene, options.resolution_factor, lat.size());
   fmt::print("undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, output {}\n",
              scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, out.string());
 

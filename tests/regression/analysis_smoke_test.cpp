@@ -143,6 +143,7 @@ TEST(AnalysisSmoke, RunWritesDamageAndReportComparesCases) {
   ASSERT_EQ(last.size(), 7u);
   EXPECT_GT(last[6], 0.0);  // the plate over the charge has moved
   EXPECT_GT(last[3], 0.0);  // and seen more than σ_A = 355 MPa at the contact point
+  EXPECT_NE(read(dir / "output/smoke_plate/run_info.toml").find("dx_m = 0.004"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "output/smoke_plate/damage_K.png"));
   EXPECT_TRUE(fs::exists(dir / "output/smoke_plate/damage_N.png"));
   EXPECT_FALSE(fs::exists(dir / "output/free_field/damage.csv"));  // no shell: no damage file
@@ -155,6 +156,7 @@ TEST(AnalysisSmoke, RunWritesDamageAndReportComparesCases) {
   EXPECT_NE(md.find("| smoke_plate |"), std::string::npos);
   EXPECT_NE(md.find("not run (folder does not exist)"), std::string::npos);
   EXPECT_NE(md.find("| p1 |"), std::string::npos);  // the free-field table
+  EXPECT_NE(md.find("| smoke_plate | `K_plate_over_R` |"), std::string::npos);  // all metrics
   EXPECT_TRUE(fs::exists(rep / "report_free_field.png"));
   EXPECT_TRUE(fs::exists(rep / "report_N_A.png"));
 }
