@@ -72,12 +72,17 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
 }
 
 void DamageTracker::afterStep(const Particles<2>& P) {
-  for (std::size_t i = 0; i < P.n_real; ++i) {
-    const auto id = static_cast<std::size_t>(P.id[i]);
+  // Ids are unique, so every particle writes its own slot: no two threads touch one entry.
+  const auto n = static_cast<long>(P.n_real);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const auto id = static_cast<std::size_t>(P.id[k]);
     if (id >= slot_of_id_.size()) continue;
     const int s = slot_of_id_[id];
-    if (s >= 0)
-      p_peak_[static_cast<std::size_t>(s)] = std::max(p_peak_[static_cast<std::size_t>(s)], P.p[i]);
+    if (s < 0) continue;
+    double& peak = p_peak_[static_cast<std::size_t>(s)];
+    peak = std::max(peak, P.p[k]);
   }
 }
 

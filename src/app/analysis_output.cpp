@@ -63,8 +63,10 @@ void addEmpiricalReference(render::LinePlot& plot, const Scene& scene, const Vec
   if (!m.peak_passed || !std::isfinite(m.t_arrival_s)) return;
   const double r = (probe - charge.center_m).norm();
   const analysis::EmpiricalPulse e = analysis::zamyshlyayev(charge.massPerLength(), r);
-  render::PlotSeries ref{
-      fmt::format("Zamyshlyayev, W = {:.1f} kg, {:.2f} m", charge.massPerLength(), r), {}, {}};
+  render::PlotSeries ref{fmt::format("Zamyshlyayev (W = {:.1f} kg: paper's convention), {:.2f} m",
+                                     charge.massPerLength(), r),
+                         {},
+                         {}};
   const double t_end = t_s.back();
   ref.x.push_back(m.t_arrival_s * 1e6), ref.y.push_back(0.0);  // the front, drawn as a step
   for (int k = 0; k <= 400; ++k) {
