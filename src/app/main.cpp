@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include "app/bench.hpp"
+#include "app/report.hpp"
 #include "app/run_case.hpp"
 #include "core/error.hpp"
 #include "render/render_series.hpp"
@@ -48,12 +49,24 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", bench_opts.threads, "thread counts")->capture_default_str();
   bench->add_option("--steps", bench_opts.steps, "steps per run")->capture_default_str();
   bench->add_option("--output", bench_opts.output, "output folder")->capture_default_str();
+  undex::app::ReportOptions report_opts;
+  auto* rep = app.add_subcommand(
+      "report", "compare finished runs with the paper: report.md and comparison figures");
+  rep->add_option("folders", report_opts.folders, "output folders of runs (output/<case>)")
+      ->required();
+  rep->add_option("--output", report_opts.output_dir, "folder for report.md and the figures")
+      ->capture_default_str();
+  rep->add_option("--time", report_opts.compare_time_s,
+                  "time at which values are compared with the paper [s]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   CLI11_PARSE(app, argc, argv);
   opts.frames = !no_frames;
   try {
     if (*check) return undex::app::checkCase(undex::app::loadScene(case_path, opts), opts);
     if (*bench) return undex::app::runBench(bench_opts);
+    if (*rep) return undex::app::writeReport(report_opts);
     if (*rend) {
       const auto r = undex::render::renderSeries(render_dir);
       fmt::print("undex: {} frames, {} montages\n", r.frames.size(), r.montages.size());

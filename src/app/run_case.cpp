@@ -13,6 +13,8 @@
 #include <fmt/core.h>
 
 #include <vtkPolyData.h>
+#include "analysis/damage_tracker.hpp"
+#include "app/analysis_output.hpp"
 #include "case/case_file.hpp"
 #include "case/default_case.hpp"
 #include "core/error.hpp"
@@ -289,6 +291,9 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
   const auto names = bodyNames(scene);
   DriverState st;
   st.probes = makeProbes(scene, sim);
+  // K, N, H: README "Damage metrics". Not in the checkpoint: a resumed run's damage.csv starts at
+  // the resume time and its σ_A/σ_B peak pressures at zero (open, issue 6).
+  analysis::DamageTracker damage(scene, sim.particles());
   Progress progress{out};
   const CheckpointSettings& ck = scene.checkpoint;
   if (resume) {
@@ -331,6 +336,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
       t.t_s.push_back(sim.time());
       t.value.push_back(v);
     }
+    damage.observe(sim.time(), sim.particles());
     const EnergyBudget e = sim.energy();
     energy_csv += fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
                               e.kinetic_J, e.internal_J, e.total());
@@ -361,6 +367,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
     if (!resume) observeOrFail();
     while (sim.time() < t_end * (1 - 1e-12) && sim.stepCount() < scene.numerics.max_steps) {
       sim.step();
+      damage.afterStep(sim.particles());  // peak pressures for the σ_A/σ_B partition
       checkInsideDomain(sim, domain);
       if (sim.time() >= st.next_output * interval * (1 - 1e-9) || sim.time() >= t_end) {
         observeOrFail();
@@ -434,6 +441,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
       (E1 - E0) / std::abs(E0));
   try {
     writeSeriesCsv(out, st);
+    writeDamageOutputs(out, scene, damage, frames);
   } catch (const std::exception& e) {
     fmt::print(stderr, "undex: cannot write the CSV series: {}\nundex: {}\n", e.what(),
                progress.lastGood());
@@ -459,7 +467,11 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
           s.x.push_back(t.t_s[k] * 1e6);
           s.y.push_back(pressure ? t.value[k] * 1e-6 : t.value[k] / scene.charge_radius_m);
         }
-        if (s.x.size() >= 2) plot.addSeries(s), ++n;
+        if (s.x.size() < 2) continue;
+        plot.addSeries(s);
+        if (pressure && !damage.active())  // free field: the paper's empirical curve (Fig. 3)
+          addEmpiricalReference(plot, scene, t.point, t.t_s, t.value, n);
+        ++n;
       }
       if (n > 0) plot.write(out / (q + "_probes.png"));
     }
@@ -490,6 +502,7 @@ int runCase(const Scene& scene, const RunOptions& options) {
   if (fs::exists(out) && options.overwrite) fs::remove_all(out);
   fs::create_directories(out);
   render::writeTextAtomically(out / "case.toml", scene.source_text);
+  writeRunInfo(out, scene, options.resolution_factor, lat.size());
   fmt::print(
       "undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, {} threads, output {}\n",
       scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, omp_get_max_threads(),

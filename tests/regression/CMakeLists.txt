@@ -42,3 +42,7 @@ if(TARGET undex)
   target_compile_definitions(restart_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
     UNDEX_RESTART_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases")
 endif()
+# End to end: `undex run` and `undex report` on tiny cases (src/analysis, src/app/report.cpp).
+undex_regression_test(analysis_smoke_test analysis_smoke_test.cpp)
+target_compile_definitions(analysis_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>")
+add_dependencies(analysis_smoke_test undex)

@@ -195,8 +195,14 @@ TEST(Restart, UnwritableOutputStopsWithCode4AndKeepsCheckpoint) {
                           root / "log1.txt");
   ASSERT_TRUE(waitForFile(pid, out / "checkpoint.h5"));
   // The series folder becomes a plain file: every later .vtp write fails (ENOTDIR), as root too.
+  // The run is stopped meanwhile, so that it cannot write into the folder being removed.
+  ASSERT_EQ(kill(pid, SIGSTOP), 0);
+  int stop_status = 0;
+  ASSERT_EQ(waitpid(pid, &stop_status, WUNTRACED), pid);
+  ASSERT_TRUE(WIFSTOPPED(stop_status)) << "the run ended before the output could be broken";
   fs::remove_all(out / "vtp");
   std::ofstream(out / "vtp") << "in the way\n";
+  ASSERT_EQ(kill(pid, SIGCONT), 0);
   ASSERT_EQ(waitFor(pid), 4) << readFile(root / "log1.txt");
   const std::string log1 = readFile(root / "log1.txt");
   EXPECT_NE(log1.find("cannot write output"), std::string::npos) << log1;
