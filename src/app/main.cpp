@@ -5,6 +5,7 @@
 
 #include <fmt/core.h>
 
+#include "app/analyse.hpp"
 #include "app/bench.hpp"
 #include "app/report.hpp"
 #include "app/run_case.hpp"
@@ -61,10 +62,16 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
+  std::string analyse_dir;
+  auto* analyse = app.add_subcommand(
+      "analyse", "compute the damage metrics (damage.csv, plots) again from a run's .vtp series");
+  analyse->add_option("folder", analyse_dir, "output folder of a run")->required();
+
   CLI11_PARSE(app, argc, argv);
   opts.frames = !no_frames;
   try {
     if (*check) return undex::app::checkCase(undex::app::loadScene(case_path, opts), opts);
+    if (*analyse) return undex::app::analyseSeries(analyse_dir);
     if (*bench) return undex::app::runBench(bench_opts);
     if (*rep) return undex::app::writeReport(report_opts);
     if (*rend) {

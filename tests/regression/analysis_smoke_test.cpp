@@ -159,6 +159,35 @@ TEST(AnalysisSmoke, RunWritesDamageAndReportComparesCases) {
   EXPECT_NE(md.find("| smoke_plate | `K_plate_over_R` |"), std::string::npos);  // all metrics
   EXPECT_TRUE(fs::exists(rep / "report_free_field.png"));
   EXPECT_TRUE(fs::exists(rep / "report_N_A.png"));
+
+  // `undex analyse` recomputes damage.csv from the .vtp series: K, H, the failed fraction and N
+  // (columns 1, 2, 5, 6) are the run's exactly; the σ_A/σ_B columns only see output times, so
+  // they are at most the run's (which samples the peak pressure every step).
+  const fs::path post = dir / "output/smoke_plate_post";
+  fs::remove_all(post);
+  fs::copy(dir / "output/smoke_plate", post, fs::copy_options::recursive);
+  fs::remove(post / "damage.csv");
+  ASSERT_EQ(run("analyse " + post.string()), 0);
+  std::istringstream a(read(dir / "output/smoke_plate/damage.csv")), b(read(post / "damage.csv"));
+  std::string la, lb;
+  int compared = 0;
+  while (std::getline(a, la) && std::getline(b, lb)) {
+    if (la.rfind("time_s", 0) == 0) {
+      EXPECT_EQ(la, lb);
+      continue;
+    }
+    std::vector<double> va, vb;
+    for (auto [line, v] : {std::pair{&la, &va}, std::pair{&lb, &vb}}) {
+      std::istringstream row(*line);
+      std::string cell;
+      while (std::getline(row, cell, ',')) v->push_back(std::stod(cell));
+    }
+    ASSERT_EQ(va.size(), vb.size());
+    for (std::size_t c : {0u, 1u, 2u, 5u, 6u}) EXPECT_DOUBLE_EQ(va[c], vb[c]) << "column " << c;
+    for (std::size_t c : {3u, 4u}) EXPECT_LE(vb[c], va[c] + 1e-12) << "column " << c;
+    ++compared;
+  }
+  EXPECT_GE(compared, 5);
 }
 
 }  // namespace
