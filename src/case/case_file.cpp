@@ -349,8 +349,7 @@ void parseNumerics(const Reader& top, Scene& scene) {
             "symmetry",
             "sort_interval",
             "skip_quiescent",
-            "quiescent_velocity",
-            "quiescent_stress",
+            "quiescent_tolerance",
             "threads",
             "max_steps",
             "dt_floor",
@@ -390,14 +389,10 @@ void parseNumerics(const Reader& top, Scene& scene) {
             nm.adaptive_h_max_ratio);
   nm.sort_interval = static_cast<int>(r.integer("sort_interval", nm.sort_interval, 1, 1000000));
   nm.skip_quiescent = r.boolean("skip_quiescent", nm.skip_quiescent);
-  nm.quiescent_velocity_m_s =
-      r.quantity("quiescent_velocity", Dimension::Velocity, nm.quiescent_velocity_m_s);
-  r.require("quiescent_velocity", nm.quiescent_velocity_m_s >= 0.0, "non-negative",
-            nm.quiescent_velocity_m_s);
-  nm.quiescent_stress_pa =
-      r.quantity("quiescent_stress", Dimension::Pressure, nm.quiescent_stress_pa);
-  r.require("quiescent_stress", nm.quiescent_stress_pa >= 0.0, "non-negative",
-            nm.quiescent_stress_pa);
+  nm.quiescent_tolerance =
+      r.quantity("quiescent_tolerance", Dimension::Dimensionless, nm.quiescent_tolerance);
+  r.require("quiescent_tolerance", nm.quiescent_tolerance >= 0.0 && nm.quiescent_tolerance <= 1e-3,
+            "within [0, 1e-3]", nm.quiescent_tolerance);
   nm.threads = static_cast<int>(r.integer("threads", nm.threads, 0, 4096));
   nm.max_steps =
       static_cast<long>(r.integer("max_steps", nm.max_steps, 1, std::numeric_limits<long>::max()));

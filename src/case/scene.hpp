@@ -89,15 +89,15 @@ struct Numerics {
   double dt_floor_s = 1e-13;          // below this the run is stopped as a blow-up
   std::vector<SymmetryPlane> symmetry;
   int sort_interval = 20;  // steps between cell re-sorts of the particle arrays
-  // Skip cell pairs whose particles are all quiescent: |v| components ≤ quiescent_velocity and
-  // |σ| components ≤ quiescent_stress (water no wave has reached). Exactly-zero pairs contribute
-  // nothing; the SPH stencil spreads a front's exponentially small precursor by 2h per evaluation,
-  // so without a threshold all water is "moving" after a few hundred steps. The dropped terms are
-  // of order quiescent_stress / the scene's stress scale (1 Pa against GPa shocks: 1e-9).
+  // Skip cell pairs whose particles are all quiescent: every velocity component ≤ tol·c0 and every
+  // stress component ≤ tol·ρ0c0² of the particle's material (c0 its sound speed at ρ0, e0): water
+  // no wave has reached. Exactly-zero pairs contribute nothing; the SPH stencil spreads a front's
+  // exponentially small precursor by 2h per evaluation, so without a tolerance all water is
+  // "moving" after a few hundred steps. Relative to each material's own scale, so that it holds in
+  // any units (a Sod tube at p = 1 is not quiescent). Dropped terms: of relative size tol.
   bool skip_quiescent = true;
-  double quiescent_velocity_m_s = 1e-6;  // ≈ the particle velocity of a 1 Pa wave in water
-  double quiescent_stress_pa = 1.0;
-  int threads = 0;  // 0: OpenMP default
+  double quiescent_tolerance = 1e-9;  // water: 1.5e-6 m/s, 2.2 Pa
+  int threads = 0;                    // 0: OpenMP default
 };
 
 struct RenderRegion {

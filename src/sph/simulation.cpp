@@ -60,6 +60,13 @@ Simulation<Dim>::Simulation(std::vector<Material> materials, Numerics numerics,
 
 template <int Dim>
 void Simulation<Dim>::initialize(const InitialParticles<Dim>& init) {
+  // Quiescence thresholds per material, from its reference state (see Numerics::skip_quiescent).
+  for (const Material& mat : mats_) {
+    const double c2 = eos::evaluate(mat.eos, mat.density0_kg_m3, mat.e0_J_kg).sound_speed2;
+    const double c0 = std::sqrt(std::max(c2, 0.0));
+    quiet_v_.push_back(num_.quiescent_tolerance * c0);
+    quiet_sigma_.push_back(num_.quiescent_tolerance * mat.density0_kg_m3 * c0 * c0);
+  }
   const std::size_t n = init.x.size();
   if (n == 0) throw InputError("", 0, "bodies", "the scene has no particles");
   P_.resize(n);
@@ -266,8 +273,8 @@ void Simulation<Dim>::gatherSlots() {
     if (i >= nr) f |= kGhost;
     // Quiescent: (nearly) at rest and stress-free, so every term of a pair of two such particles
     // vanishes or is negligible: v_ij ≈ 0 (continuity, viscosity, L) and σ ≈ R ≈ 0 (force).
-    const bool quiet = s.v.cwiseAbs().maxCoeff() <= num_.quiescent_velocity_m_s &&
-                       s.sigma.cwiseAbs().maxCoeff() <= num_.quiescent_stress_pa;
+    const bool quiet = s.v.cwiseAbs().maxCoeff() <= quiet_v_[P_.mat[i]] &&
+                       s.sigma.cwiseAbs().maxCoeff() <= quiet_sigma_[P_.mat[i]];
     if (!quiet) f |= kActive;
     s.flags = f;
     slot_out_[k] = SlotOut{};

@@ -129,7 +129,8 @@ class Simulation {
   std::vector<double> slot_h_;
   std::vector<SlotIn> slot_in_;
   std::vector<SlotOut> slot_out_;
-  std::vector<unsigned char> cell_active_;  // cell holds a non-quiescent particle
+  std::vector<unsigned char> cell_active_;     // cell holds a non-quiescent particle
+  std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]
   double time_ = 0.0, dt_ = 0.0;
   long step_ = 0;
   bool have_rates_ = false;

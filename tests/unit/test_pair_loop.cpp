@@ -44,12 +44,11 @@ TEST(CellGrid, HalfStencilVisitsEveryPairWithinTheCellSizeOnce) {
 
 // A TNT disk off-centre in a water square with a symmetry plane, programmed burn: after 40 steps
 // the shock has crossed part of the water, so both quiescent and active cells exist throughout.
-Simulation<2> smallBlast(bool skip_quiescent, double v_tol = 0.0, double s_tol = 0.0) {
+Simulation<2> smallBlast(bool skip_quiescent, double tolerance = 0.0) {
   Numerics num;
   num.dx_m = 2e-3;
   num.skip_quiescent = skip_quiescent;
-  num.quiescent_velocity_m_s = v_tol;
-  num.quiescent_stress_pa = s_tol;
+  num.quiescent_tolerance = tolerance;
   num.symmetry = {SymmetryPlane{0, 0.0}};
   InitialParticles<2> init;
   for (double x = -0.079; x < 0.0; x += num.dx_m)
@@ -90,13 +89,12 @@ TEST(PairLoop, SkippingExactlyQuiescentPairsAndThreadCountChangeNoBit) {
   EXPECT_LT(skip.pairCount(), all.pairCount());
 }
 
-// Default thresholds (1e-6 m/s, 1 Pa): the shock state differs from the all-pairs run by far less
-// than the resolution error; the bound 1e-6 of the peak is 1000× the dropped terms' relative size
-// (1 Pa against ~1 GPa), leaving room for their growth over 60 steps.
+// Default tolerance 1e-9 (water: 1.5e-6 m/s, 2.2 Pa): the shock state differs from the all-pairs
+// run by far less than the resolution error; the bound 1e-6 of the peak is 1000× the dropped terms'
+// relative size (2 Pa against ~1 GPa), leaving room for their growth over 60 steps.
 TEST(PairLoop, DefaultQuiescentThresholdsChangeTheShockNegligibly) {
   Numerics defaults;
-  Simulation<2> all = smallBlast(false), skip = smallBlast(true, defaults.quiescent_velocity_m_s,
-                                                           defaults.quiescent_stress_pa);
+  Simulation<2> all = smallBlast(false), skip = smallBlast(true, defaults.quiescent_tolerance);
   for (int s = 0; s < 60; ++s) all.step(), skip.step();
   const auto &A = all.particles(), &B = skip.particles();
   double p_peak = 0, dp = 0, v_peak = 0, dv = 0;
