@@ -141,7 +141,9 @@ TEST(Restart, SigintWritesCheckpointAndResumeIsBitIdentical) {
   const pid_t pid = spawn({"run", kCase.string(), "--output", root.string(), "--threads", "1"},
                           root / "log1.txt");
   ASSERT_TRUE(waitForFile(pid, out / "checkpoint.h5")) << readFile(root / "log1.txt");
-  std::this_thread::sleep_for(100ms);  // somewhere between two periodic checkpoints
+  // At once: the first checkpoint is at 5 of 60 µs, and the whole run takes only about a second
+  // since quiescent water is skipped; a signal between two periodic checkpoints is still tested,
+  // as SIGINT lands during the steps after the first one.
   kill(pid, SIGINT);
   ASSERT_EQ(waitFor(pid), 130) << "the run ended before the signal; lengthen the case\n"
                                << readFile(root / "log1.txt");
