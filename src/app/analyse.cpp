@@ -49,11 +49,7 @@ int analyseSeries(const fs::path& folder) {
   std::stringstream text;
   text << in.rdbuf();
   Scene scene = parseCase(text.str(), case_file.string());
-  if (std::ifstream info(folder / "run_info.toml"); info) {  // dx after --resolution
-    std::string line;
-    while (std::getline(info, line))
-      if (line.rfind("dx_m = ", 0) == 0) scene.numerics.dx_m = std::stod(line.substr(7));
-  }
+  scene.numerics.dx_m = runInfoDx(folder, scene.numerics.dx_m);  // dx after --resolution
   const fs::path pvd = folder / "particles.pvd";
   if (!fs::exists(pvd)) throw InputError(pvd.string(), 0, "", "no particle series to analyse");
   const std::vector<render::PvdEntry> entries = render::readPvd(pvd);

@@ -1,5 +1,8 @@
 #include "app/analysis_output.hpp"
 
+#include <fstream>
+#include <string>
+
 #include <cmath>
 #include <string>
 
@@ -17,6 +20,20 @@ void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double r
       fmt::format("# written by undex run; case.toml is the case file as given\n"
                   "dx_m = {:.9g}\nresolution_factor = {:.9g}\nparticles = {}\n",
                   scene.numerics.dx_m, resolution_factor, particles));
+}
+
+double runInfoDx(const std::filesystem::path& folder, double fallback) {
+  std::ifstream info(folder / "run_info.toml");
+  std::string line;
+  while (std::getline(info, line))
+    if (line.rfind("dx_m = ", 0) == 0) {
+      try {
+        return std::stod(line.substr(7));
+      } catch (const std::exception&) {
+        return fallback;
+      }
+    }
+  return fallback;
 }
 
 void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,

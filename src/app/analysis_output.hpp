@@ -15,6 +15,8 @@ namespace undex::app {
 // (dx after --resolution, the resolution factor, the particle count), for `undex report`.
 void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double resolution_factor,
                   std::size_t particles);
+// dx the run used, from <folder>/run_info.toml; `fallback` (case.toml's dx) without that file.
+double runInfoDx(const std::filesystem::path& folder, double fallback);
 
 // Writes <out>/damage.csv; with `plots`, damage_K.png, damage_N.png and damage_H.png (each with
 // a .csv of the plotted numbers). Nothing when the tracker is inactive (no shell in the scene).

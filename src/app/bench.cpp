@@ -24,6 +24,7 @@
 #include "render/atomic_file.hpp"
 #include "render/poly_data.hpp"
 #include "render/vtp_series_writer.hpp"
+#include "sph/scene_setup.hpp"
 #include "sph/simulation.hpp"
 
 namespace undex::app {
@@ -134,20 +135,8 @@ int runBench(const BenchOptions& options) {
         const double rss0 = procStatusBytes("VmRSS:");
         resetPeakRss();
         std::unique_ptr<Simulation<2>> sim;
-        {
-          const ParticleLattice lat = buildParticles(scene);
-          InitialParticles<2> init;
-          init.x = lat.position_m;
-          init.v = lat.velocity_m_s;
-          init.volume = lat.area_m2;
-          init.mat = lat.material;
-          init.body = lat.body;
-          DetonationSetup<2> det;
-          det.mode = scene.detonation.mode;
-          det.point = scene.detonation.point_m;
-          det.burn_width_h = scene.detonation.burn_width_h;
-          sim = std::make_unique<Simulation<2>>(scene.materials, scene.numerics, init, det);
-        }
+        // The lattice lives only while the solver is built (not counted in the run's memory).
+        sim = std::make_unique<Simulation<2>>(makeSimulation(scene, buildParticles(scene)));
         sim->step();  // first evaluation (set-up) outside the timing
         const StepTimings t_before = sim->timings();
         std::size_t pair_sum = 0;

@@ -1,4 +1,5 @@
 #include "app/report.hpp"
+#include "app/analysis_output.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -100,12 +101,7 @@ Run loadRun(const fs::path& folder) {
     return r;
   }
   const Scene& sc = *r.scene;
-  r.dx_m = sc.numerics.dx_m;
-  if (std::ifstream info(folder / "run_info.toml"); info) {
-    std::string line;
-    while (std::getline(info, line))
-      if (line.rfind("dx_m = ", 0) == 0) r.dx_m = toNumber(line.substr(7));
-  }
+  r.dx_m = runInfoDx(folder, sc.numerics.dx_m);
   double r_min = INFINITY, r_max = -INFINITY;
   for (int b : sc.analysis.shell_bodies) {
     const Body& body = sc.bodies[static_cast<std::size_t>(b)];

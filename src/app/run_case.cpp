@@ -28,29 +28,12 @@
 #include "render/render_series.hpp"
 #include "render/vtp_series_writer.hpp"
 #include "sph/blowup.hpp"
+#include "sph/scene_setup.hpp"
 #include "sph/simulation.hpp"
 
 namespace undex::app {
 namespace fs = std::filesystem;
 namespace {
-
-InitialParticles<2> toInitial(const ParticleLattice& lat) {
-  InitialParticles<2> init;
-  init.x = lat.position_m;
-  init.v = lat.velocity_m_s;
-  init.volume = lat.area_m2;
-  init.mat = lat.material;
-  init.body = lat.body;
-  return init;
-}
-
-DetonationSetup<2> toDetonation(const Detonation& d) {
-  DetonationSetup<2> s;
-  s.mode = d.mode;
-  s.point = d.point_m;
-  s.burn_width_h = d.burn_width_h;
-  return s;
-}
 
 std::vector<std::string> bodyNames(const Scene& scene) {
   std::vector<std::string> names;
@@ -123,8 +106,7 @@ int checkCase(const Scene& scene, const RunOptions& options) {
   for (std::size_t b = 0; b < scene.bodies.size(); ++b)
     fmt::print("  body '{}' ({}): {} particles\n", scene.bodies[b].name,
                scene.materials[scene.bodies[b].material].name, per_body[b]);
-  Simulation<2> sim(scene.materials, scene.numerics, toInitial(lat),
-                    toDetonation(scene.detonation));
+  Simulation<2> sim = makeSimulation(scene, lat);
   const auto t0 = std::chrono::steady_clock::now();
   sim.step();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -481,11 +463,6 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
   }
   fmt::print("undex: open {} in ParaView\n", (out / "particles.pvd").string());
   return code;
-}
-
-Simulation<2> makeSimulation(const Scene& scene, const ParticleLattice& lat) {
-  return Simulation<2>(scene.materials, scene.numerics, toInitial(lat),
-                       toDetonation(scene.detonation));
 }
 
 }  // namespace

@@ -154,10 +154,15 @@ void Simulation<Dim>::computeDerived(std::size_t n) {
 }
 
 template <int Dim>
-void Simulation<Dim>::buildGhosts() {
-  const std::size_t nr = P_.n_real;
+double Simulation<Dim>::maxSmoothingLength() const {
   double hmax = 0.0;
-  for (std::size_t i = 0; i < nr; ++i) hmax = std::max(hmax, P_.h[i]);
+  for (std::size_t i = 0; i < P_.n_real; ++i) hmax = std::max(hmax, P_.h[i]);
+  return hmax;
+}
+
+template <int Dim>
+void Simulation<Dim>::buildGhosts(double hmax) {
+  const std::size_t nr = P_.n_real;
   const double reach = 2.0 * hmax;
   // Ghost list: (source, reflection mask). A second plane also reflects the first plane's ghosts
   // (corner ghosts).
@@ -221,12 +226,11 @@ void Simulation<Dim>::computeRates() {
   computeDerived(nr);
   timings_.eos += secondsSince(t0);
   t0 = Clock::now();
-  buildGhosts();
+  const double hmax = maxSmoothingLength();  // ghosts copy h, so this holds for them too
+  buildGhosts(hmax);
   timings_.ghosts += secondsSince(t0);
   const std::size_t n = P_.size();
   t0 = Clock::now();
-  double hmax = 0.0;
-  for (std::size_t i = 0; i < n; ++i) hmax = std::max(hmax, P_.h[i]);
   grid_.build(P_.x, n, 2.0 * hmax);
   timings_.grid += secondsSince(t0);
   t0 = Clock::now();
@@ -279,12 +283,9 @@ void Simulation<Dim>::gatherSlots() {
     s.flags = f;
     slot_out_[k] = SlotOut{};
   }
+  if (!num_.skip_quiescent) return;  // the pair loop then visits every cell pair
   const std::size_t ncell = grid_.cellCount();
   cell_active_.assign(ncell, 0);
-  if (!num_.skip_quiescent) {
-    std::fill(cell_active_.begin(), cell_active_.end(), 1);
-    return;
-  }
 #pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < ncell; ++c)
     for (std::uint32_t k = grid_.cellBegin(c); k < grid_.cellBegin(c + 1); ++k)
@@ -389,7 +390,7 @@ void Simulation<Dim>::pairLoop() {
   // not depend on the thread count: results are identical for any number of threads.
   constexpr std::int64_t kStripeRows = 2;
   const std::int64_t stripes = (grid_.rows() + kStripeRows - 1) / kStripeRows;
-  const unsigned char* active = cell_active_.data();
+  const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
   std::size_t pairs = 0;
   for (std::int64_t phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : pairs)
@@ -575,9 +576,7 @@ void Simulation<Dim>::checkState() const {
 template <int Dim>
 void Simulation<Dim>::sortParticles() {
   const std::size_t n = P_.n_real;
-  double hmax = 0.0;
-  for (std::size_t i = 0; i < n; ++i) hmax = std::max(hmax, P_.h[i]);
-  grid_.build(P_.x, n, 2.0 * std::max(hmax, 1e-12));
+  grid_.build(P_.x, n, 2.0 * std::max(maxSmoothingLength(), 1e-12));
   const auto& order = grid_.order();
   P_.forEachArray([&](auto& a) {
     using T = typename std::decay_t<decltype(a)>::value_type;

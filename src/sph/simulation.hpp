@@ -95,7 +95,8 @@ class Simulation {
  private:
   void initialize(const InitialParticles<Dim>& init);
   void computeDerived(std::size_t n);  // p, c, σ, R, h for real particles
-  void buildGhosts();
+  double maxSmoothingLength() const;   // over the real particles
+  void buildGhosts(double hmax);
   void computeRates();  // fills dv, drho, de, L and the next dt
   void gatherSlots();   // pair-loop working set in cell order, and the active cells
   template <class Kernel>

@@ -16,6 +16,7 @@
 #include "geometry/lattice.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "sph/scene_setup.hpp"
 #include "sph/simulation.hpp"
 
 namespace undex {
@@ -53,17 +54,7 @@ point = [0, 0]
 )toml";
 
 Simulation<2> makeSim(const Scene& sc) {
-  const ParticleLattice lat = buildParticles(sc);
-  InitialParticles<2> init;
-  init.x = lat.position_m;
-  init.v = lat.velocity_m_s;
-  init.volume = lat.area_m2;
-  init.mat = lat.material;
-  init.body = lat.body;
-  DetonationSetup<2> det;
-  det.mode = sc.detonation.mode;
-  det.point = sc.detonation.point_m;
-  return Simulation<2>(sc.materials, sc.numerics, init, det);
+  return makeSimulation(sc, buildParticles(sc));
 }
 
 // Index of the first array (kArrayNames order) that differs in any bit, or -1.
