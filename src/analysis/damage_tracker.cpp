@@ -35,12 +35,17 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
                   : ShellFrame::plate(sh.min_m, sh.max_m, charge);
     for (const SymmetryPlane& pl : scene.numerics.symmetry)
       if (std::abs(s.frame.contact_point_m[pl.axis] - pl.offset_m) < dx_) s.mirror_factor = 2.0;
+    std::vector<double> p_of_id(max_id, 0.0);
     for (std::size_t i = 0; i < P.n_real; ++i)
-      if (P.body[i] == b) {
-        s.ids.push_back(P.id[i]);
-        slot_of_id_[static_cast<std::size_t>(P.id[i])] = static_cast<int>(p_peak_.size());
-        p_peak_.push_back(P.p[i]);
-      }
+      if (P.body[i] == b)
+        s.ids.push_back(P.id[i]), p_of_id[static_cast<std::size_t>(P.id[i])] = P.p[i];
+    // In id order, not storage order (particles are re-sorted by cell): a tracker built from a
+    // resumed state has the same slots and sums in the same order as the uninterrupted run's.
+    std::sort(s.ids.begin(), s.ids.end());
+    for (int id : s.ids) {
+      slot_of_id_[static_cast<std::size_t>(id)] = static_cast<int>(p_peak_.size());
+      p_peak_.push_back(p_of_id[static_cast<std::size_t>(id)]);
+    }
     if (!s.ids.empty()) shells_.push_back(std::move(s));
   }
   if (shells_.empty()) return;
@@ -59,6 +64,7 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
       if (d < nearest) nearest = d, nearest_id = P.id[i];
     }
     if (pt.ids.empty() && nearest_id >= 0) pt.ids.push_back(nearest_id);
+    std::sort(pt.ids.begin(), pt.ids.end());
     points_.push_back(std::move(pt));
   }
   for (const Shell& s : shells_) {
@@ -69,6 +75,27 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
     series_.push_back({"failed_" + s.name + "_fraction", "failed fraction (" + s.name + ")", {}});
   }
   for (const Point& p : points_) series_.push_back({"N_" + p.name + "_over_R", "N_" + p.name, {}});
+}
+
+std::map<std::string, std::vector<double>> DamageTracker::state() const {
+  std::map<std::string, std::vector<double>> st;
+  st["p_peak"] = p_peak_;
+  st["t_s"] = t_s_;
+  for (const MetricSeries& m : series_) st["col." + m.column] = m.values;
+  return st;
+}
+
+void DamageTracker::restore(const std::map<std::string, std::vector<double>>& st) {
+  auto need = [&](const std::string& key, std::size_t size) -> const std::vector<double>& {
+    const auto it = st.find(key);
+    if (it == st.end()) throw std::invalid_argument("damage state lacks '" + key + "'");
+    if (size != std::size_t(-1) && it->second.size() != size)
+      throw std::invalid_argument("damage state '" + key + "' has the wrong length");
+    return it->second;
+  };
+  p_peak_ = need("p_peak", p_peak_.size());
+  t_s_ = need("t_s", std::size_t(-1));
+  for (MetricSeries& m : series_) m.values = need("col." + m.column, t_s_.size());
 }
 
 void DamageTracker::afterStep(const Particles<2>& P) {

@@ -3,6 +3,7 @@
 // (src/app/run_case.cpp constructs it, calls afterStep() each step and observe() at output times,
 // and writes csvText() to output/<case>/damage.csv). Definitions: README.md, "Damage metrics".
 #pragma once
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,12 @@ class DamageTracker {
   const std::vector<MetricSeries>& series() const { return series_; }
   // "time_s,<column>,..." then one line per observe().
   std::string csvText() const;
+
+  // What a checkpoint carries so that a resumed run writes the same damage.csv: the peak
+  // pressures and every recorded row, as named series. restore() takes the state of a tracker
+  // built from the same case; it throws std::invalid_argument on a missing or mis-sized series.
+  std::map<std::string, std::vector<double>> state() const;
+  void restore(const std::map<std::string, std::vector<double>>& state);
 
  private:
   struct Shell {

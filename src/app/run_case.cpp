@@ -183,7 +183,8 @@ std::vector<ProbeTrack> makeProbes(const Scene& scene, const Simulation<2>& sim)
   return probes;
 }
 
-void storeDriver(const DriverState& d, io::Checkpoint& c) {
+void storeDriver(const DriverState& d, const analysis::DamageTracker& damage, io::Checkpoint& c) {
+  for (const auto& [name, values] : damage.state()) c.series["damage." + name] = values;
   c.integers["next_output"] = d.next_output;
   c.integers["frame_index"] = d.frame_index;
   c.integers["probe_count"] = static_cast<std::int64_t>(d.probes.size());
@@ -196,7 +197,8 @@ void storeDriver(const DriverState& d, io::Checkpoint& c) {
   }
 }
 
-void loadDriver(const io::Checkpoint& c, const fs::path& path, DriverState& d) {
+void loadDriver(const io::Checkpoint& c, const fs::path& path, DriverState& d,
+                analysis::DamageTracker& damage) {
   auto need = [&](const auto& map, const std::string& key) -> const auto& {
     const auto it = map.find(key);
     if (it == map.end())
@@ -213,6 +215,14 @@ void loadDriver(const io::Checkpoint& c, const fs::path& path, DriverState& d) {
   for (std::size_t k = 0; k < d.probes.size(); ++k) {
     d.probes[k].t_s = need(c.series, "probe" + std::to_string(k) + ".t_s");
     d.probes[k].value = need(c.series, "probe" + std::to_string(k) + ".value");
+  }
+  std::map<std::string, std::vector<double>> damage_state;
+  for (const auto& [name, values] : c.series)
+    if (name.rfind("damage.", 0) == 0) damage_state[name.substr(7)] = values;
+  try {
+    damage.restore(damage_state);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path.string(), 0, "driver/series/damage", e.what());
   }
 }
 
@@ -245,7 +255,8 @@ struct Progress {
 
 // Writes checkpoint.h5 and the CSV series (all atomically). Failures become OutputError.
 void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulation<2>& sim,
-                    const DriverState& d, Progress& progress) {
+                    const DriverState& d, const analysis::DamageTracker& damage,
+                    Progress& progress) {
   io::Checkpoint c;
   c.case_file = scene.source_file;
   c.case_text = scene.source_text;
@@ -253,7 +264,7 @@ void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulat
   c.resolution_factor = options.resolution_factor;
   c.threads = omp_get_max_threads();
   io::captureState(sim, c);
-  storeDriver(d, c);
+  storeDriver(d, damage, c);
   try {
     io::writeCheckpoint(progress.out / "checkpoint.h5", c);
     writeSeriesCsv(progress.out, d);
@@ -273,13 +284,11 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
   const auto names = bodyNames(scene);
   DriverState st;
   st.probes = makeProbes(scene, sim);
-  // K, N, H: README "Damage metrics". Not in the checkpoint: a resumed run's damage.csv starts at
-  // the resume time and its σ_A/σ_B peak pressures at zero (open, issue 6).
-  analysis::DamageTracker damage(scene, sim.particles());
+  analysis::DamageTracker damage(scene, sim.particles());  // K, N, H: README "Damage metrics"
   Progress progress{out};
   const CheckpointSettings& ck = scene.checkpoint;
   if (resume) {
-    loadDriver(*resume, out / "checkpoint.h5", st);
+    loadDriver(*resume, out / "checkpoint.h5", st, damage);
     // Outputs written after the checkpoint (before the interruption) are written again.
     series.dropEntriesAfter(sim.time());
     progress.have_checkpoint = true;
@@ -335,7 +344,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
   };
   auto checkpoint = [&]() {
     st.frame_index = static_cast<long>(frame_index);
-    saveCheckpoint(scene, options, sim, st, progress);
+    saveCheckpoint(scene, options, sim, st, damage, progress);
   };
 
   const double t_end = scene.numerics.end_time_s, interval = scene.outputs.interval_s;

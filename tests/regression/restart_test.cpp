@@ -98,7 +98,7 @@ const fs::path& referenceRun() {
 }
 
 void expectSameSeries(const fs::path& a, const fs::path& b, bool vtp) {
-  for (const char* f : {"energy.csv", "probes.csv", "particles.pvd"}) {
+  for (const char* f : {"energy.csv", "probes.csv", "damage.csv", "particles.pvd"}) {
     SCOPED_TRACE(f);
     const std::string ta = readFile(a / f);
     EXPECT_FALSE(ta.empty());

@@ -265,6 +265,25 @@ quantity = "displacement"
   EXPECT_NEAR(value("H_hull_over_R"), arc / kR, w / kR);
   EXPECT_NEAR(value("N_A_over_R"), 0.05 / kR, 1e-9);
   EXPECT_NE(tr.csvText().find("time_s,K_hull_over_R"), std::string::npos);
+
+  // Checkpoint round trip: a tracker built from the same particles in another storage order (as
+  // after a re-sort) and given tr.state() continues exactly as tr does.
+  for (std::size_t i = 0; i < P.n_real; ++i) P.p[i] = P.body[i] == 0 ? 1e8 * (1 + i % 7) : 0.0;
+  tr.afterStep(P);
+  Particles<2> R = P;
+  R.forEachArray([](auto& a) { std::reverse(a.begin(), a.end()); });
+  DamageTracker resumed(scene, R);
+  resumed.restore(tr.state());
+  for (std::size_t i = 0; i < P.n_real; ++i) P.p[i] *= 1.5;
+  R = P;
+  R.forEachArray([](auto& a) { std::reverse(a.begin(), a.end()); });
+  tr.afterStep(P), resumed.afterStep(R);
+  tr.observe(2e-4, P), resumed.observe(2e-4, R);
+  EXPECT_EQ(tr.csvText(), resumed.csvText());
+  EXPECT_GT(value("H_sigmaA_hull_over_R"), 0.0);  // the peaks took part
+  auto bad = tr.state();
+  bad.erase("p_peak");
+  EXPECT_THROW(resumed.restore(bad), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------------------------
