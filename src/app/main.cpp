@@ -23,14 +23,18 @@ int main(int argc, char** argv) {
   run->add_option("--output", opts.output_root, "output root folder")->capture_default_str();
   auto* overwrite =
       run->add_flag("--overwrite", opts.overwrite, "replace an earlier run of the same case");
-  run->add_option("--resume", opts.resume_dir,
-                  "continue the run in this output folder (output/<case>) from its checkpoint")
-      ->excludes(overwrite);
+  auto* resume = run->add_option("--resume", opts.resume_dir,
+                                 "continue the run in this output folder (output/<case>) from its "
+                                 "checkpoint")
+                     ->excludes(overwrite);
   run->add_flag("--force", opts.force, "allow very large particle counts");
   run->add_option("--resolution", opts.resolution_factor,
                   "multiply dx by this factor (2: twice as coarse)")
       ->check(CLI::PositiveNumber);
   run->add_option("--threads", opts.threads, "OpenMP threads (0: default)");
+  run->add_option("--end-time", opts.end_time,
+                  "replace the case's end time, e.g. \"200 us\" (smoke runs)")
+      ->excludes(resume);
   bool no_frames = false;
   run->add_flag("--no-frames", no_frames, "write the .vtp series but render no PNG frames");
 

@@ -17,6 +17,7 @@
 #include "app/analysis_output.hpp"
 #include "case/case_file.hpp"
 #include "case/default_case.hpp"
+#include "case/units.hpp"
 #include "core/error.hpp"
 #include "geometry/lattice.hpp"
 #include "io/atomic_file.hpp"
@@ -87,6 +88,13 @@ Scene loadScene(const std::string& case_path, const RunOptions& options) {
       case_path.empty() ? parseCase(kDefaultCaseToml, "<built-in default>") : loadCase(case_path);
   if (options.resolution_factor != 1.0) scene.numerics.dx_m *= options.resolution_factor;
   if (options.threads > 0) scene.numerics.threads = options.threads;
+  if (!options.end_time.empty()) {
+    // A shorter (or longer) run of the same scene: smoke tests, a first look.
+    const double t = units::parseQuantity(options.end_time, units::Dimension::Time, "command line",
+                                          0, "--end-time");
+    if (!(t > 0.0)) throw InputError("command line", 0, "--end-time", "must be a positive time");
+    scene.numerics.end_time_s = t;
+  }
   return scene;
 }
 

@@ -12,6 +12,7 @@ struct RunOptions {
   bool overwrite = false;
   bool frames = true;
   double resolution_factor = 1.0;  // dx multiplied by this (2 = twice as coarse)
+  std::string end_time;            // --end-time: replaces the case's end time (e.g. "200 us")
   int threads = 0;
   bool force = false;                // allow particle counts above the safety limit
   std::filesystem::path resume_dir;  // `--resume output/<case>`: continue from its checkpoint

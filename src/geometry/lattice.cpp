@@ -75,10 +75,10 @@ struct Rings {
   double r_in, dr;
   int count;
 };
-Rings ringsOf(const Shape& s, double dx) {
+Rings ringsOf(const Shape& s, double spacing) {
   const double r_in = s.kind == Shape::Kind::Annulus ? s.inner_radius_m : 0.0;
   const double t = s.radius_m - r_in;
-  const int n = std::max(1, static_cast<int>(std::lround(t / dx)));
+  const int n = std::max(1, static_cast<int>(std::lround(t / spacing)));
   return {r_in, t / n, n};
 }
 int particlesOnRing(double r, double dx) {
@@ -87,6 +87,12 @@ int particlesOnRing(double r, double dx) {
 }
 
 }  // namespace
+
+double polarSpacing(const Shape& s, double dx) {
+  const double across =
+      s.kind == Shape::Kind::Annulus ? s.radius_m - s.inner_radius_m : 2.0 * s.radius_m;
+  return std::min(dx, across / 3.0);
+}
 
 bool keptBySymmetry(const Scene& scene, const Vec2& p) {
   for (const SymmetryPlane& pl : scene.numerics.symmetry)
@@ -114,7 +120,11 @@ ParticleEstimate estimateParticleCount(const Scene& scene) {
         const Vec2 p(box.lo.x() + (i + 0.5) * sx, box.lo.y() + (j + 0.5) * sy);
         if (b.contains(p)) ++hits;
       }
-    total += hits * sx * sy / (dx * dx);
+    double spacing = dx;  // polar bodies: their own (possibly finer) spacing
+    if (b.lattice == Body::Lattice::Polar)
+      for (const Shape& s : b.add)
+        if (s.kind != Shape::Kind::Rectangle) spacing = std::min(spacing, polarSpacing(s, dx));
+    total += hits * sx * sy / (spacing * spacing);
   }
   est.particles = static_cast<long long>(std::llround(std::min(total, 9e18)));
   est.bytes = total * kBytesPerParticle;
@@ -136,6 +146,7 @@ void checkBodyResolution(const Scene& scene) {
   const double dx = scene.numerics.dx_m;
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const Body& b = scene.bodies[i];
+    if (b.lattice == Body::Lattice::Polar) continue;  // at least 3 rings at any dx (polarSpacing)
     for (const Shape& s : b.add) {
       double t = 0.0;
       const char* what = "";
@@ -232,10 +243,11 @@ ParticleLattice buildParticles(const Scene& scene, std::size_t max_particles) {
         throw InputError(scene.source_file, body.case_line, bodyKey(b) + ".lattice",
                          "a polar lattice needs disk or annulus shapes, body '" + body.name +
                              "' has a rectangle");
-      const Rings rings = ringsOf(s, dx);
+      const double spacing = polarSpacing(s, dx);
+      const Rings rings = ringsOf(s, spacing);
       for (int ring = 0; ring < rings.count; ++ring) {
         const double r = rings.r_in + (ring + 0.5) * rings.dr;
-        const int n = particlesOnRing(r, dx);
+        const int n = particlesOnRing(r, spacing);
         const double dth = 2.0 * std::numbers::pi / n;
         for (int q = 0; q < n; ++q) {
           const double th = (q + 0.5) * dth;

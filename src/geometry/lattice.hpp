@@ -3,10 +3,11 @@
 // that a plane x = offset falls midway between two columns; only the kept side of every symmetry
 // plane is filled (x ≤ offset for "x=offset", y ≤ offset for "y=offset": the half model keeps
 // x < 0). Polar bodies get concentric rings about the centre of each disk/annulus: radial spacing
-// dr = thickness / round(thickness/dx) (at least one ring), ring k at r = r_in + (k + ½) dr with
-// n = round(2πr/dx) particles rounded to a multiple of 4 (so no particle lies on either axis
-// through the centre; at least 4), at angles (j + ½) 2π/n from +y, each of area r·dr·2π/n
-// (their sum is the annulus area exactly). A lattice point inside two bodies is an error.
+// dr = thickness / round(thickness/ds) with ds = polarSpacing (dx, or thickness/3 if finer), ring
+// k at r = r_in + (k + ½) dr with n = round(2πr/ds) particles rounded to a multiple of 4 (so no
+// particle lies on either axis through the centre; at least 4), at angles (j + ½) 2π/n from +y,
+// each of area r·dr·2π/n (their sum is the annulus area exactly). A lattice point inside two bodies
+// is an error.
 #pragma once
 #include <cstddef>
 #include <vector>
@@ -40,12 +41,18 @@ inline constexpr long long kParticleLimit = 5'000'000;
 // (case file, numerics.dx and its line) above `limit` unless `force`.
 void checkParticleBudget(const Scene& scene, bool force, long long limit = kParticleLimit);
 
+// Spacing of a polar body's rings and of the particles along them: dx, or finer where the shape
+// is less than 3·dx across (annulus thickness, disk diameter), so that a thin shell keeps at least
+// 3 particles across its thickness at any resolution (coarse runs of the hull scenes: the shell
+// is then finer than the water around it; mass and h follow each particle's own area).
+double polarSpacing(const Shape& shape, double dx);
+
 // True when `p` lies on the kept side of every symmetry plane of the scene.
 bool keptBySymmetry(const Scene& scene, const Vec2& p);
 
-// Checks that every body is at least 3 particles across (disk diameter, annulus thickness,
-// rectangle's smaller side, over dx). Throws InputError naming the body's case line and key
-// "bodies[<index>]", with the count across.
+// Checks that every square-lattice body is at least 3 particles across (disk diameter, annulus
+// thickness, rectangle's smaller side, over dx); polar bodies always are (polarSpacing). Throws
+// InputError naming the body's case line and key "bodies[<index>]", with the count across.
 void checkBodyResolution(const Scene& scene);
 
 // Builds the particles. Throws InputError for an under-resolved body (checkBodyResolution), two

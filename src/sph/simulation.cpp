@@ -262,6 +262,15 @@ void Simulation<Dim>::gatherSlots() {
     s.rho = P_.rho[i];
     s.V = s.m / s.rho;
     s.c = P_.c[i];
+    // A particle's volume in the pair weights is at most what a smoothing length can resolve,
+    // (h_cap/η)^D, h_cap = h for adaptive-h materials (so the cap equals m/ρ while h follows ρ and
+    // bites once h reaches its bound) and adaptive_h_max_ratio·h0 for the others (water below
+    // ρ0/4, a cavitated mixture). Without it a particle at the density floor carries
+    // V = m/ρ_floor = 1000 V0 and the V² weights of its pairs blow up (coarse charges 5
+    // particles across did). Used in force and energy alike, so conservation stays exact.
+    const double h_cap =
+        mats_[P_.mat[i]].adaptive_h ? P_.h[i] : num_.adaptive_h_max_ratio * P_.h0[i];
+    s.V = std::min(s.V, std::pow(h_cap / num_.h_over_dx, static_cast<double>(Dim)));
     // Total stress σ = S − pI and artificial stress R(σ) live only here (not per particle): for a
     // ghost both follow from its mirrored S and copied p (R is covariant under reflection).
     const Material& mat = mats_[P_.mat[i]];
@@ -484,7 +493,10 @@ void Simulation<Dim>::step() {
   for (std::size_t i = 0; i < n; ++i) {
     P_.x[i] = x_n_[i] + hdt * v_n_[i];
     P_.v[i] = v_n_[i] + hdt * P_.dv[i];
-    P_.rho[i] = rho_n_[i] + hdt * P_.drho[i];
+    // The density floor holds at the predictor's midpoint too: an expanding products particle can
+    // overshoot below zero there (a coarse charge, 5 particles across, did at step 70).
+    P_.rho[i] = std::max(rho_n_[i] + hdt * P_.drho[i],
+                         num_.min_density_ratio * mats_[P_.mat[i]].density0_kg_m3);
     P_.e[i] = e_n_[i] + hdt * P_.de[i];
     P_.S[i] = S_n_[i] + hdt * P_.dS[i];
   }

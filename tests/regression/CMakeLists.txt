@@ -46,3 +46,8 @@ endif()
 undex_regression_test(analysis_smoke_test analysis_smoke_test.cpp)
 target_compile_definitions(analysis_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>")
 add_dependencies(analysis_smoke_test undex)
+# The seven paper scenes at coarse resolution, end to end (cases/*.toml).
+undex_regression_test(paper_scenes_smoke_test paper_scenes_smoke_test.cpp)
+target_compile_definitions(paper_scenes_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
+  UNDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(paper_scenes_smoke_test undex)

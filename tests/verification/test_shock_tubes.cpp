@@ -188,14 +188,18 @@ TEST(Verification, WaterGasShockTubeAtDensityRatio1000) {
   const WaterGasResult standard = runWaterGas(DensityForm::StandardSumMj, true, 2.0e-4);
   std::printf(
       "water-gas: exact p* = %.4e Pa; paper Eq. 6 + density-weighted stress %.4e Pa (%s); "
-      "paper Eq. 6 + own stresses: %s; standard continuity: %s\n",
+      "paper Eq. 6 + own stresses: %s (%.4e Pa); standard continuity: %s\n",
       exact.p_star, paper.p_star_air, paper.blew_up ? "blew up" : "stable",
-      own_stress.blew_up ? "blew up" : "stable", standard.blew_up ? "blew up" : "stable");
+      own_stress.blew_up ? "blew up" : "stable", own_stress.p_star_air,
+      standard.blew_up ? "blew up" : "stable");
   RecordProperty("p_star_relative_error",
                  std::to_string((paper.p_star_air - exact.p_star) / exact.p_star));
   // Recorded findings the defaults rely on: without the Hu & Adams pair stress the first air
-  // particles are blown off the water (negative density); the standard continuity fails too.
-  EXPECT_TRUE(own_stress.blew_up);
+  // particles are blown off the water — since the pair volumes are capped at what h resolves
+  // (Simulation::gatherSlots) this no longer crashes, but the star pressure is then 8.57e5 Pa,
+  // +79 % (measured): far outside the 5 % the default reaches. The standard continuity blows up.
+  EXPECT_TRUE(own_stress.blew_up ||
+              std::abs(own_stress.p_star_air - exact.p_star) > 0.2 * exact.p_star);
   EXPECT_TRUE(standard.blew_up);
   ASSERT_FALSE(paper.blew_up);
   // The tolerance: star pressure within 5 %.
