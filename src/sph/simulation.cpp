@@ -262,14 +262,13 @@ void Simulation<Dim>::gatherSlots() {
     s.rho = P_.rho[i];
     s.V = s.m / s.rho;
     s.c = P_.c[i];
-    // A particle's volume in the pair weights is at most what a smoothing length can resolve,
-    // (h_cap/η)^D, h_cap = h for adaptive-h materials (so the cap equals m/ρ while h follows ρ and
-    // bites once h reaches its bound) and adaptive_h_max_ratio·h0 for the others (water below
-    // ρ0/4, a cavitated mixture). Without it a particle at the density floor carries
-    // V = m/ρ_floor = 1000 V0 and the V² weights of its pairs blow up (coarse charges 5
-    // particles across did). Used in force and energy alike, so conservation stays exact.
-    const double h_cap =
-        mats_[P_.mat[i]].adaptive_h ? P_.h[i] : num_.adaptive_h_max_ratio * P_.h0[i];
+    // A particle's volume in the pair weights is capped at ratio^(2D) V0 (ratio =
+    // adaptive_h_max_ratio; 16 V0 in 2D: products below ρ0/16, cavitated water below ρ0/16),
+    // what a kernel of the largest h would still resolve at a particle spacing of ratio·h. Without
+    // it a particle at the density floor carries V = m/ρ_floor = 1000 V0 and the V² weights of its
+    // pairs blow up (coarse charges 5 particles across did). Used in force and energy alike, so
+    // conservation stays exact; the EOS keeps the particle's own density.
+    const double h_cap = num_.adaptive_h_max_ratio * num_.adaptive_h_max_ratio * P_.h0[i];
     s.V = std::min(s.V, std::pow(h_cap / num_.h_over_dx, static_cast<double>(Dim)));
     // Total stress σ = S − pI and artificial stress R(σ) live only here (not per particle): for a
     // ghost both follow from its mirrored S and copied p (R is covariant under reflection).

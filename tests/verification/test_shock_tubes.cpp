@@ -196,8 +196,8 @@ TEST(Verification, WaterGasShockTubeAtDensityRatio1000) {
                  std::to_string((paper.p_star_air - exact.p_star) / exact.p_star));
   // Recorded findings the defaults rely on: without the Hu & Adams pair stress the first air
   // particles are blown off the water — since the pair volumes are capped at what h resolves
-  // (Simulation::gatherSlots) this no longer crashes, but the star pressure is then 8.57e5 Pa,
-  // +79 % (measured): far outside the 5 % the default reaches. The standard continuity blows up.
+  // (Simulation::gatherSlots) this no longer crashes, but the star pressure is then 9.56e5 Pa,
+  // +99 % (measured): far outside the 5 % the default reaches. The standard continuity blows up.
   EXPECT_TRUE(own_stress.blew_up ||
               std::abs(own_stress.p_star_air - exact.p_star) > 0.2 * exact.p_star);
   EXPECT_TRUE(standard.blew_up);
