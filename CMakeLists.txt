@@ -40,3 +40,10 @@ if(UNDEX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# `undex study` runs the verification problems (tests/verification/problems.hpp, with their exact
+# solutions): available when the tests are configured.
+if(TARGET undex AND TARGET undex_problems)
+  target_sources(undex PRIVATE src/app/study.cpp)
+  target_link_libraries(undex PRIVATE undex_problems)
+  target_compile_definitions(undex PRIVATE UNDEX_WITH_STUDY)
+endif()

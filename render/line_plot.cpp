@@ -16,6 +16,7 @@
 #include <vtkNew.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
+#include <vtkPlotPoints.h>
 #include <vtkRenderer.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
@@ -123,10 +124,14 @@ vtkSmartPointer<vtkImageData> LinePlot::render() const {
     }
     table->AddColumn(x);
     table->AddColumn(y);
-    vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+    vtkPlot* line = chart->AddPlot(s.markers ? vtkChart::POINTS : vtkChart::LINE);
     line->SetInputData(table, 0, 1);
     line->SetColor(rgb[0], rgb[1], rgb[2], 255);
     line->SetWidth(std::max(1.0f, h / 300.0f));
+    if (auto* points = vtkPlotPoints::SafeDownCast(line); points && s.markers) {
+      points->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+      points->SetMarkerSize(std::max(6.0f, h / 50.0f));
+    }
     line->SetLabel(s.name);
     if (dashed) line->GetPen()->SetLineType(vtkPen::DASH_LINE);
   };

@@ -14,6 +14,7 @@ struct PlotSeries {
   std::string name;  // legend entry, e.g. "SPH, point 1"
   std::vector<double> x;
   std::vector<double> y;  // same length as x
+  bool markers = false;   // points (circles), not a line: maps and scatter charts
 };
 
 struct LinePlotOptions {

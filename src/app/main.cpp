@@ -9,6 +9,9 @@
 #include "app/bench.hpp"
 #include "app/report.hpp"
 #include "app/run_case.hpp"
+#ifdef UNDEX_WITH_STUDY
+#include "app/study.hpp"
+#endif
 #include "core/error.hpp"
 #include "render/render_series.hpp"
 
@@ -71,10 +74,26 @@ int main(int argc, char** argv) {
       "analyse", "compute the damage metrics (damage.csv, plots) again from a run's .vtp series");
   analyse->add_option("folder", analyse_dir, "output folder of a run")->required();
 
+#ifdef UNDEX_WITH_STUDY
+  undex::app::StudyOptions study_opts;
+  auto* study = app.add_subcommand(
+      "study",
+      "speed-accuracy: error vs wall time over resolutions and methods; stability: map "
+      "of stable settings (density ratio, CFL, artificial stress)");
+  study->add_option("which", study_opts.which, "speed-accuracy or stability")
+      ->required()
+      ->check(CLI::IsMember({"speed-accuracy", "stability"}));
+  study->add_option("--output", study_opts.output, "output folder")->capture_default_str();
+  study->add_flag("--quick", study_opts.quick, "fewer resolutions");
+#endif
+
   CLI11_PARSE(app, argc, argv);
   opts.frames = !no_frames;
   try {
     if (*check) return undex::app::checkCase(undex::app::loadScene(case_path, opts), opts);
+#ifdef UNDEX_WITH_STUDY
+    if (*study) return undex::app::runStudy(study_opts);
+#endif
     if (*analyse) return undex::app::analyseSeries(analyse_dir);
     if (*bench) return undex::app::runBench(bench_opts);
     if (*rep) return undex::app::writeReport(report_opts);

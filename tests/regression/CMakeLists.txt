@@ -51,3 +51,7 @@ undex_regression_test(paper_scenes_smoke_test paper_scenes_smoke_test.cpp)
 target_compile_definitions(paper_scenes_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
   UNDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(paper_scenes_smoke_test undex)
+# `undex study` (only built with the tests: it runs tests/verification/problems.hpp).
+undex_regression_test(study_smoke_test study_smoke_test.cpp)
+target_compile_definitions(study_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>")
+add_dependencies(study_smoke_test undex)

@@ -1,0 +1,219 @@
+// See study.hpp.
+#include "app/study.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <sstream>
+#include <vector>
+
+#include <fmt/core.h>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "problems.hpp"
+#include "render/line_plot.hpp"
+
+namespace undex::app {
+namespace fs = std::filesystem;
+using verification::Method;
+using verification::ProblemResult;
+
+namespace {
+
+// --- speed versus accuracy --------------------------------------------------------------------
+
+std::vector<Method> speedMethods() {
+  std::vector<Method> m(6);
+  m[0].name = "default";
+  m[1].name = "Wendland C2";
+  m[1].kernel = KernelKind::WendlandC2;
+  m[2].name = "h/dx 1.3";
+  m[2].h_over_dx = 1.3;
+  m[3].name = "fixed h";
+  m[3].adaptive_h = false;
+  m[4].name = "CFL 0.15";
+  m[4].cfl = 0.15;
+  m[5].name = "standard sum m_j";
+  m[5].density = DensityForm::StandardSumMj;
+  return m;
+}
+
+struct Problem {
+  std::string name, error_label;
+  std::vector<double> resolutions;  // cells per unit length, or dx [m]
+  std::function<ProblemResult(double, const Method&)> run;
+};
+
+std::vector<Problem> problems(bool quick) {
+  std::vector<Problem> p;
+  p.push_back({"sod", "L1(rho) outside the contact band",
+               quick ? std::vector<double>{100, 200} : std::vector<double>{100, 200, 400, 800},
+               [](double r, const Method& m) { return verification::sodTube(int(r), m); }});
+  p.push_back({"water_gas", "|p* - exact| / exact (density ratio 1000)",
+               quick ? std::vector<double>{100, 200} : std::vector<double>{100, 200, 400},
+               [](double r, const Method& m) { return verification::waterGasTube(int(r), m); }});
+  p.push_back(
+      {"cj_water", "|p_water - impedance match| / match (TNT CJ products | water)",
+       quick ? std::vector<double>{1e-3, 0.5e-3}
+             : std::vector<double>{1e-3, 0.5e-3, 0.25e-3, 0.125e-3},
+       [](double dx, const Method& m) { return verification::cjProductsIntoWater(dx, m); }});
+  return p;
+}
+
+// Points not beaten in both wall time and error by another point, by increasing time.
+std::vector<std::pair<double, double>> paretoFront(std::vector<std::pair<double, double>> pts) {
+  std::sort(pts.begin(), pts.end());
+  std::vector<std::pair<double, double>> front;
+  double best = INFINITY;
+  for (const auto& [t, e] : pts)
+    if (e < best) front.push_back({t, e}), best = e;
+  return front;
+}
+
+int speedAccuracy(const StudyOptions& o) {
+  std::string csv = "problem,method,resolution,particles,steps,wall_s,error,blew_up,energy_drift\n";
+  for (const Problem& pb : problems(o.quick)) {
+    render::LinePlot plot({.title = "speed vs accuracy: " + pb.name + " (" + pb.error_label + ")",
+                           .x_title = "log10 wall time",
+                           .x_unit = "s",
+                           .y_title = "log10 error",
+                           .y_unit = "-"});
+    std::vector<std::pair<double, double>> all;
+    for (const Method& m : speedMethods()) {
+      render::PlotSeries s{m.name, {}, {}};
+      for (double r : pb.resolutions) {
+        const ProblemResult res = pb.run(r, m);
+        csv += fmt::format("{},{},{},{},{},{:.4g},{:.6g},{},{:.4g}\n", pb.name, m.name, r,
+                           res.particles, res.steps, res.wall_s, std::abs(res.error),
+                           res.blew_up ? 1 : 0, res.energy_drift);
+        fmt::print(
+            "  {:<10} {:<17} {:>8} {:>7} particles {:8.3f} s  error {}\n", pb.name, m.name, r,
+            res.particles, res.wall_s,
+            res.blew_up ? std::string("blew up") : fmt::format("{:.4g}", std::abs(res.error)));
+        std::fflush(stdout);
+        if (res.blew_up || !(std::abs(res.error) > 0.0)) continue;
+        const double lt = std::log10(std::max(res.wall_s, 1e-4)),
+                     le = std::log10(std::abs(res.error));
+        s.x.push_back(lt), s.y.push_back(le);
+        all.push_back({lt, le});
+      }
+      if (!s.x.empty()) plot.addSeries(s);
+    }
+    render::PlotSeries front{"Pareto front", {}, {}};
+    for (const auto& [t, e] : paretoFront(all)) front.x.push_back(t), front.y.push_back(e);
+    if (front.x.size() >= 2) plot.setReference(front);
+    plot.write(o.output / ("speed_accuracy_" + pb.name + ".png"));
+  }
+  io::writeTextAtomically(o.output / "speed_accuracy.csv", csv);
+  fmt::print("undex study: wrote {} and speed_accuracy_*.png\n",
+             (o.output / "speed_accuracy.csv").string());
+  return 0;
+}
+
+// --- stability map ----------------------------------------------------------------------------
+
+// Stable: the run finished (no NaN, no negative density, no collapsed dt: the solver's checks),
+// total energy within 1 % of its start, no interpenetration of the two materials (tubes), and
+// (tension box) no pairing: no two particles closer than half the initial spacing.
+bool stable(const ProblemResult& r, bool pairing_measure) {
+  if (r.blew_up || !std::isfinite(r.energy_drift) || std::abs(r.energy_drift) > 1e-2) return false;
+  if (r.interpenetrated > 0) return false;
+  return !pairing_measure || r.error >= 0.5;
+}
+
+struct Sweep {
+  std::string name, parameter;
+  std::vector<double> values;  // plotted on x as given
+  std::vector<std::string> rows;
+  std::function<ProblemResult(std::size_t row, double value)> run;
+  bool pairing = false;
+};
+
+int stabilityMap(const StudyOptions& o) {
+  std::vector<Sweep> sweeps;
+  {
+    Sweep s{"density_ratio", "log10 density ratio (water | gas)", {0, 1, 2, 3, 3.5}, {}, {}, false};
+    s.rows = {"Eq. 6 + Hu-Adams", "Eq. 6, own stress", "sum m_j + Hu-Adams", "sum m_j, own stress"};
+    s.run = [](std::size_t row, double lg) {
+      Method m;
+      m.h_over_dx = 1.3;
+      m.density = row < 2 ? DensityForm::PaperOwnMass : DensityForm::StandardSumMj;
+      m.density_weighted_stress = row % 2 == 0;
+      return verification::waterGasTube(400, m, 1000.0 / std::pow(10.0, lg));
+    };
+    sweeps.push_back(s);
+  }
+  {
+    Sweep s{"cfl", "CFL factor", {0.1, 0.3, 0.5, 0.8, 1.0, 1.5, 2.0, 3.0}, {}, {}, false};
+    s.rows = {"Sod", "CJ products | water"};
+    s.run = [](std::size_t row, double cfl) {
+      Method m;
+      m.cfl = cfl;
+      return row == 0 ? verification::sodTube(400, m)
+                      : verification::cjProductsIntoWater(0.5e-3, m);
+    };
+    sweeps.push_back(s);
+  }
+  {
+    Sweep s{"tension", "particles across the tension box", {4, 8, 16, 24}, {}, {}, true};
+    s.rows = {"artificial stress", "no artificial stress"};
+    s.run = [](std::size_t row, double across) {
+      return verification::steelTensionBox(int(across), row == 0);
+    };
+    sweeps.push_back(s);
+  }
+  std::string csv =
+      "sweep,row,parameter,stable,blew_up,energy_drift,interpenetrated,error,wall_s\n";
+  for (const Sweep& sw : sweeps) {
+    render::LinePlot plot(
+        {.title = "stability map: " + sw.name + " (rows: settings; black: unstable)",
+         .x_title = sw.parameter,
+         .x_unit = "-",
+         .y_title = "setting (legend, bottom up)",
+         .y_unit = "-"});
+    render::PlotSeries bad{"unstable", {}, {}, true};
+    std::vector<render::PlotSeries> good;
+    for (std::size_t row = 0; row < sw.rows.size(); ++row) {
+      render::PlotSeries g{sw.rows[row] + " (row " + std::to_string(row) + ")", {}, {}, true};
+      for (double v : sw.values) {
+        const ProblemResult r = sw.run(row, v);
+        const bool ok = stable(r, sw.pairing);
+        csv += fmt::format("{},{},{},{},{},{:.4g},{},{:.6g},{:.4g}\n", sw.name, sw.rows[row], v,
+                           ok ? 1 : 0, r.blew_up ? 1 : 0, r.energy_drift, r.interpenetrated,
+                           r.error, r.wall_s);
+        fmt::print("  {:<14} {:<22} {:>6}  {}  drift {:.3g}  mixed {}  error {:.4g}\n", sw.name,
+                   sw.rows[row], v, ok ? "stable  " : "UNSTABLE", r.energy_drift, r.interpenetrated,
+                   r.error);
+        std::fflush(stdout);
+        (ok ? g : bad).x.push_back(v);
+        (ok ? g : bad).y.push_back(double(row));
+      }
+      good.push_back(g);
+    }
+    if (!bad.x.empty()) plot.addSeries(bad);
+    for (auto& g : good)
+      if (!g.x.empty()) plot.addSeries(g);
+    plot.write(o.output / ("stability_" + sw.name + ".png"));
+  }
+  io::writeTextAtomically(o.output / "stability.csv", csv);
+  fmt::print("undex study: wrote {} and stability_*.png\n", (o.output / "stability.csv").string());
+  return 0;
+}
+
+}  // namespace
+
+int runStudy(const StudyOptions& options) {
+  fs::create_directories(options.output);
+  // One thread: the problems are small (100–1600 particles), where OpenMP start-up would
+  // dominate and blur the wall times; it is the single-core cost that is charted.
+  omp_set_num_threads(1);
+  if (options.which == "speed-accuracy") return speedAccuracy(options);
+  if (options.which == "stability") return stabilityMap(options);
+  throw InputError("command line", 0, "study",
+                   "unknown study '" + options.which + "' (speed-accuracy or stability)");
+}
+
+}  // namespace undex::app

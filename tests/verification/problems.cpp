@@ -1,0 +1,195 @@
+// See problems.hpp. The set-ups and error measures are those of the verification tests; their
+// reasoning (why h/dx = 2, how L1 is weighted, where plateaus are read) is in those tests.
+#include "problems.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "case/presets.hpp"
+#include "core/error.hpp"
+#include "riemann.hpp"
+#include "shock.hpp"
+#include "tube1d.hpp"
+
+namespace undex::verification {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Runs `sim` to t_end and fills the cost and energy fields of `r` (SolverError: blew_up).
+// energy_scale: the drift's denominator where E_0 itself is ~0 (a box whose energy is all in
+// the elastic state the EOS holds, not in e or v).
+template <class Sim>
+bool advance(Sim& sim, double t_end, ProblemResult& r, double energy_scale = 0.0) {
+  const double E0 = sim.energy().total();
+  const auto t0 = Clock::now();
+  try {
+    sim.advanceTo(t_end);
+  } catch (const SolverError&) {
+    r.blew_up = true;
+  }
+  r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.steps = sim.stepCount();
+  r.particles = sim.particles().n_real;
+  if (!r.blew_up)
+    r.energy_drift = (sim.energy().total() - E0) / std::max(std::abs(E0), energy_scale);
+  return !r.blew_up;
+}
+
+}  // namespace
+
+void Method::applyTo(Numerics& num) const {
+  num.kernel = kernel;
+  num.density = density;
+  num.density_weighted_stress = density_weighted_stress;
+  num.cfl = cfl;
+  num.h_over_dx = h_over_dx;
+}
+
+Material gas(const char* name, double gamma, double p_inf) {
+  Material m;
+  m.name = name;
+  if (p_inf == 0.0)
+    m.eos = eos::IdealGas{gamma};
+  else
+    m.eos = eos::StiffenedGas{gamma, p_inf};
+  m.adaptive_h = true;  // gases expand and compress by large factors
+  return m;
+}
+
+double specificEnergy(double gamma, double p_inf, double rho, double p) {
+  return (p + gamma * p_inf) / ((gamma - 1.0) * rho);
+}
+
+ProblemResult sodTube(int cells_per_unit, const Method& method) {
+  std::vector<Material> mats = {gas("left", 1.4), gas("right", 1.4)};
+  for (Material& m : mats) m.adaptive_h = method.adaptive_h;
+  Numerics num;
+  num.dx_m = 1.0 / cells_per_unit;
+  method.applyTo(num);
+  num.adaptive_h_max_ratio = 4.0;
+  num.symmetry = {{0, -0.8}, {0, 0.8}};
+  auto init = layTube({{-0.8, 0.0, 0, 1.0, specificEnergy(1.4, 0, 1.0, 1.0), 0.0},
+                       {0.0, 0.8, 1, 0.125, specificEnergy(1.4, 0, 0.125, 0.1), 0.0}},
+                      num.dx_m);
+  ProblemResult res;
+  Simulation<1> sim(mats, num, init);
+  if (!advance(sim, 0.2, res)) return res;
+  const auto exact = exact::solveRiemann({1.0, 0.0, 1.0, 1.4}, {0.125, 0.0, 0.1, 1.4});
+  const Profile pr = profileOf(sim);
+  // L1 as an integral: each particle weighted by half the distance between its neighbours; the
+  // exact solution sampled at the particle positions at the solver's actual time.
+  const double x_contact = exact.u_star * sim.time();
+  const double band = 0.01;
+  double err = 0.0, err_band = 0.0;
+  for (std::size_t k = 1; k + 1 < pr.x.size(); ++k) {
+    if (std::abs(pr.x[k]) >= 0.5) continue;
+    const double w = 0.5 * (pr.x[k + 1] - pr.x[k - 1]);
+    const double e = w * std::abs(pr.rho[k] - exact.sample(pr.x[k] / sim.time()).rho);
+    (std::abs(pr.x[k] - x_contact) < band ? err_band : err) += e;
+  }
+  res.error = err;
+  res.band_error = err_band;
+  return res;
+}
+
+ProblemResult waterGasTube(int cells_per_unit, const Method& method, double gas_density) {
+  std::vector<Material> mats = {gas("water", 4.4, 6e8), gas("air", 1.4)};
+  for (Material& m : mats) m.adaptive_h = method.adaptive_h;
+  Numerics num;
+  num.dx_m = 1.0 / cells_per_unit;
+  method.applyTo(num);
+  num.adaptive_h_max_ratio = 4.0;
+  num.symmetry = {{0, -1.0}, {0, 1.0}};
+  auto init = layTube({{-1.0, 0.0, 0, 1000.0, specificEnergy(4.4, 6e8, 1000.0, 1e9), 0.0},
+                       {0.0, 1.0, 1, gas_density, specificEnergy(1.4, 0, gas_density, 1e5), 0.0}},
+                      num.dx_m);
+  ProblemResult res;
+  Simulation<1> sim(mats, num, init);
+  if (!advance(sim, 2.0e-4, res)) return res;
+  const auto exact =
+      exact::solveRiemann({1000.0, 0.0, 1e9, 4.4, 6e8}, {gas_density, 0.0, 1e5, 1.4, 0.0});
+  const Profile pr = profileOf(sim);
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k)
+    if (pr.mat[k] == 1 && pr.rho[k] > 2.0 * gas_density) sum += pr.p[k], ++count;
+  res.error = count > 0 ? (sum / count - exact.p_star) / exact.p_star : NAN;
+  // Interpenetration: water particles right of the leftmost gas particle (the interface must
+  // stay a clean line; blown-off gas or injected water both show here).
+  double x_gas = INFINITY;
+  for (std::size_t k = 0; k < pr.x.size(); ++k)
+    if (pr.mat[k] == 1) x_gas = std::min(x_gas, pr.x[k]);
+  for (std::size_t k = 0; k < pr.x.size(); ++k)
+    res.interpenetrated += pr.mat[k] == 0 && pr.x[k] > x_gas;
+  return res;
+}
+
+ProblemResult cjProductsIntoWater(double dx_m, const Method& method) {
+  Material tnt = materialPreset("tnt");
+  tnt.adaptive_h = method.adaptive_h;
+  const Material water = materialPreset("water");
+  const auto& jwl = std::get<eos::Jwl>(tnt.eos);
+  const auto exact = exact::detonationIntoMaterial(jwl, std::get<eos::MieGruneisen>(water.eos));
+  Numerics num;
+  num.dx_m = dx_m;
+  method.applyTo(num);
+  auto init = layTube({{-0.05, 0.0, 0, exact.cj.rho, exact.cj.e, exact.cj.u},
+                       {0.0, 0.05, 1, water.density0_kg_m3, water.e0_J_kg, 0.0}},
+                      num.dx_m);
+  DetonationSetup<1> det;
+  det.mode = Detonation::Mode::Instantaneous;
+  ProblemResult res;
+  Simulation<1> sim({tnt, water}, num, init, det);
+  if (!advance(sim, 4e-6, res)) return res;
+  const Profile pr = profileOf(sim);
+  const double x_c = exact.contact.u * sim.time();
+  double sw = 0;
+  int nw = 0;
+  for (std::size_t k = 0; k < pr.x.size(); ++k)
+    if (pr.mat[k] == 1 && pr.x[k] > x_c + 0.002 && pr.x[k] < x_c + 0.008) sw += pr.p[k], ++nw;
+  res.error = nw > 0 ? (sw / nw - exact.contact.p) / exact.contact.p : NAN;
+  return res;
+}
+
+ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl) {
+  Material steel = materialPreset("steel");
+  steel.strength = StrengthModel::Elastic;
+  steel.failure.model = failure::Model::None;
+  steel.artificial_stress = artificial_stress;
+  Numerics num;
+  num.dx_m = 1e-3;
+  num.cfl = cfl;
+  const double L = across * num.dx_m;
+  // Mirror walls on all four sides: the tension cannot relax, as in a periodic box.
+  num.symmetry = {{0, -0.5 * L}, {0, 0.5 * L}, {1, -0.5 * L}, {1, 0.5 * L}};
+  InitialParticles<2> init;
+  for (int i = 0; i < across; ++i)
+    for (int j = 0; j < across; ++j) {
+      // A 1 % dx deterministic jitter seeds the instability (a perfect lattice in uniform
+      // tension stays symmetric whatever the scheme).
+      const double jx = 0.01 * std::sin(12.9898 * i + 78.233 * j);
+      const double jy = 0.01 * std::cos(39.3468 * i + 11.135 * j);
+      init.x.push_back(
+          Vec2((i + 0.5 + jx) * num.dx_m - 0.5 * L, (j + 0.5 + jy) * num.dx_m - 0.5 * L));
+      init.volume.push_back(num.dx_m * num.dx_m);
+      init.mat.push_back(0);
+      init.body.push_back(0);
+      init.rho.push_back(0.9 * steel.density0_kg_m3);  // 10 % dilated: p ≈ −15 GPa
+      init.e.push_back(0.0);
+    }
+  // Elastic energy of the dilation, ½ K δ² · area (K = ρ0 c0²): the drift's scale (E_0 = 0).
+  const double K =
+      steel.density0_kg_m3 * eos::evaluate(steel.eos, steel.density0_kg_m3, 0.0).sound_speed2;
+  ProblemResult res;
+  Simulation<2> sim({steel}, num, init);
+  if (!advance(sim, 50e-6, res, 0.5 * K * 0.01 * L * L)) return res;
+  const auto& P = sim.particles();
+  double dmin = INFINITY;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    for (std::size_t j = i + 1; j < P.n_real; ++j) dmin = std::min(dmin, (P.x[i] - P.x[j]).norm());
+  res.error = dmin / num.dx_m;
+  return res;
+}
+
+}  // namespace undex::verification

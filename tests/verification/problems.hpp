@@ -1,0 +1,61 @@
+// The verification problems as functions of resolution and method, shared by the verification
+// tests (tests/verification/test_*.cpp) and `undex study` (speed versus accuracy, stability map):
+// one problem, one function, each returning its error against the exact solution and its cost.
+#pragma once
+#include <cmath>
+#include <string>
+
+#include "case/scene.hpp"
+#include "materials/material.hpp"
+
+namespace undex::verification {
+
+// The method choices a study varies. Defaults: the solver's defaults, at h/dx = 2 for the 1D
+// problems (the lattice gradient sum is exactly 1 there, see test_shock_tubes.cpp).
+struct Method {
+  std::string name = "default";
+  KernelKind kernel = KernelKind::CubicSpline;
+  DensityForm density = DensityForm::PaperOwnMass;
+  bool density_weighted_stress = true;
+  bool adaptive_h = true;  // for the gases / products that expand
+  double cfl = 0.3;
+  double h_over_dx = 2.0;
+  void applyTo(Numerics& num) const;
+};
+
+struct ProblemResult {
+  double error = NAN;       // the problem's error measure (see each function)
+  double band_error = NAN;  // Sod: L1(ρ) in the contact band alone
+  double wall_s = 0.0;
+  long steps = 0;
+  std::size_t particles = 0;
+  bool blew_up = false;
+  double energy_drift = NAN;  // (E_end − E_0)/|E_0|
+  long interpenetrated = 0;   // two-material tubes: particles on the other material's side
+};
+
+// Ideal (p_inf = 0) or stiffened gas, adaptive h.
+Material gas(const char* name, double gamma, double p_inf = 0.0);
+double specificEnergy(double gamma, double p_inf, double rho, double p);
+
+// Sod (1978) at t = 0.2: error = ∫|ρ − ρ_exact| dx over |x| < 0.5 outside the contact band
+// (±0.01 around u* t), band_error = the same inside it.
+ProblemResult sodTube(int cells_per_unit, const Method& method);
+
+// Stiffened-gas water (1000 kg/m³, 1 GPa) against ideal gas at `gas_density` [kg/m³] and 1e5 Pa,
+// t = 0.2 ms: error = (p*_SPH − p*_exact) / p*_exact (signed), p*_SPH the mean pressure of gas
+// particles compressed above 2× their initial density.
+ProblemResult waterGasTube(int cells_per_unit, const Method& method, double gas_density = 1.0);
+
+// TNT products in the exact CJ state against water at rest (instantaneous burn), t = 4 µs:
+// error = (p_water plateau − p_contact exact) / p_contact exact, signed (exact: 15.21 GPa).
+ProblemResult cjProductsIntoWater(double dx_m, const Method& method);
+
+// Elastic steel in uniform tension in a box of `across` × `across` particles with mirror walls
+// (10 % dilated: p ≈ −15 GPa, which cannot relax), positions jittered by 1 % dx, h/dx = 1.3,
+// for 50 µs (≈ 300 acoustic crossings of a particle spacing): the SPH tensile-instability
+// regime (Swegle et al. 1995: unstable where p·W'' > 0, here q = dx/h = 0.77 > 2/3).
+// error = the smallest particle distance at the end over dx (pairing: clumping particles ≪ 1).
+ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl = 0.3);
+
+}  // namespace undex::verification

@@ -1,0 +1,60 @@
+// The stability findings the defaults rely on (the `undex study stability` map, issue 5), each
+// measured by the solver's own failure checks (NaN, negative density, collapsed dt), the energy
+// drift and particle pairing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "problems.hpp"
+
+using namespace undex;
+using namespace undex::verification;
+
+// Water against gas at density ratios 100 and 1000 (dx = 1/400, h/dx = 1.3): the paper's Eq. 6
+// with the Hu & Adams pair stress holds, with p* within 10 % (measured 8.9 % and 1.1 %); the
+// standard Σ m_j continuity with the same pair stress blows up at both (measured).
+TEST(Stability, PaperFormulationHoldsWhereStandardFailsAtHighDensityRatio) {
+  for (double ratio : {100.0, 1000.0}) {
+    Method paper, standard;
+    paper.h_over_dx = standard.h_over_dx = 1.3;
+    standard.density = DensityForm::StandardSumMj;
+    const ProblemResult p = waterGasTube(400, paper, 1000.0 / ratio);
+    const ProblemResult s = waterGasTube(400, standard, 1000.0 / ratio);
+    std::printf("density ratio %.0f: paper p* error %.4f (%s), standard %s\n", ratio, p.error,
+                p.blew_up ? "blew up" : "ran", s.blew_up ? "blew up" : "ran");
+    ASSERT_FALSE(p.blew_up) << ratio;
+    EXPECT_LT(std::abs(p.error), 0.10) << ratio;
+    EXPECT_LT(std::abs(p.energy_drift), 1e-3) << ratio;
+    EXPECT_TRUE(s.blew_up) << ratio;
+  }
+}
+
+// Steel in uniform tension (10 % dilated, mirror box, 16 × 16 particles, 50 µs): without the
+// artificial stress the particles pair up — the smallest distance falls to 0.017 dx (measured);
+// with it (Monaghan 2000, ε = 0.3, n = 4) it stays 0.89 dx. Bounds: 0.2 and 0.7 dx, halfway in
+// log between the two measured states and the lattice.
+TEST(Stability, ArtificialStressRemovesTensileClumping) {
+  const ProblemResult with = steelTensionBox(16, true);
+  const ProblemResult without = steelTensionBox(16, false);
+  std::printf("tension box: smallest distance %.4f dx with artificial stress, %.4f dx without\n",
+              with.error, without.error);
+  ASSERT_FALSE(with.blew_up || without.blew_up);
+  EXPECT_GT(with.error, 0.7);
+  EXPECT_LT(without.error, 0.2);
+}
+
+// CFL factor beyond the stable limit: Sod at dx = 1/400 runs at 0.5 and blows up at 0.8 and
+// above (measured); the solver's checks stop it (SolverError, `undex run` exit code 3) instead
+// of letting it write NaN.
+TEST(Stability, CflAboveTheStableLimitIsCaught) {
+  Method ok, too_big;
+  ok.cfl = 0.5;
+  too_big.cfl = 1.0;
+  const ProblemResult a = sodTube(400, ok), b = sodTube(400, too_big);
+  std::printf("Sod CFL 0.5: %s (L1 %.4g); CFL 1.0: %s\n", a.blew_up ? "blew up" : "ran", a.error,
+              b.blew_up ? "blew up" : "ran");
+  ASSERT_FALSE(a.blew_up);
+  EXPECT_LT(a.error, 0.0045);  // as accurate as at the default 0.3 (Sod test bound)
+  EXPECT_TRUE(b.blew_up);
+}
