@@ -339,6 +339,13 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
     const EnergyBudget e = sim.energy();
     energy_csv += fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
                               e.kinetic_J, e.internal_J, e.total());
+    // An unstable run can stay finite: its energy tells (numerics.energy_drift_limit).
+    const double drift = (e.total() - E0) / std::abs(E0);
+    if (!(std::abs(drift) <= scene.numerics.energy_drift_limit))
+      throw SolverError(fmt::format(
+          "total energy drifted by {:.3g} of its initial value at step {}, t = {:.6g} s (limit "
+          "{:.3g}, numerics.energy_drift_limit): the run is unstable; reduce numerics.cfl or dx",
+          drift, sim.stepCount(), sim.time(), scene.numerics.energy_drift_limit));
   };
   // Output failures (disk full, unwritable folder) stop the run as OutputError.
   auto observeOrFail = [&]() {

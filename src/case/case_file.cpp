@@ -353,6 +353,7 @@ void parseNumerics(const Reader& top, Scene& scene) {
             "threads",
             "max_steps",
             "dt_floor",
+            "energy_drift_limit",
             "domain",
             "domain_margin"});
   Numerics& nm = scene.numerics;
@@ -398,6 +399,9 @@ void parseNumerics(const Reader& top, Scene& scene) {
       static_cast<long>(r.integer("max_steps", nm.max_steps, 1, std::numeric_limits<long>::max()));
   nm.dt_floor_s = r.quantity("dt_floor", Dimension::Time, nm.dt_floor_s);
   r.require("dt_floor", nm.dt_floor_s > 0.0, "positive", nm.dt_floor_s);
+  nm.energy_drift_limit =
+      r.quantity("energy_drift_limit", Dimension::Dimensionless, nm.energy_drift_limit);
+  r.require("energy_drift_limit", nm.energy_drift_limit > 0.0, "positive", nm.energy_drift_limit);
   if (const toml::table* d = r.optTable("domain")) {
     Reader dr(r.file(), *d, r.keyPath("domain"), {"min", "max"});
     Domain& dom = scene.domain;

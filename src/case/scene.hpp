@@ -87,6 +87,10 @@ struct Numerics {
   double adaptive_h_max_ratio = 2.0;  // h ≤ ratio · h0
   double min_density_ratio = 1e-3;    // ρ ≥ ratio · ρ0 of the material (expanding products)
   double dt_floor_s = 1e-13;          // below this the run is stopped as a blow-up
+  // Total energy (kinetic + internal incl. the explosive's chemical energy) may drift this far
+  // from its start before the run is stopped as unstable: stable runs drift 3e-5 … 7e-4, an
+  // over-large CFL factor can run on to the end with several % (undex study stability).
+  double energy_drift_limit = 0.01;
   std::vector<SymmetryPlane> symmetry;
   int sort_interval = 20;  // steps between cell re-sorts of the particle arrays
   // Skip cell pairs whose particles are all quiescent: every velocity component ≤ tol·c0 and every

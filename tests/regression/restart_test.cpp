@@ -85,10 +85,12 @@ bool waitForFile(pid_t pid, const fs::path& file) {
   return false;
 }
 
-// The uninterrupted reference run, computed once.
+// The uninterrupted reference run, computed once per test process. CTest runs each test in its
+// own process, in parallel: each gets its own folder (a shared one raced).
 const fs::path& referenceRun() {
   static const fs::path dir = [] {
-    const fs::path root = freshDir("reference");
+    const fs::path root = freshDir(std::string("reference_") +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
     const int rc =
         run({"run", kCase.string(), "--output", root.string(), "--threads", "1"}, root / "log.txt");
     EXPECT_EQ(rc, 0) << readFile(root / "log.txt");
@@ -141,9 +143,8 @@ TEST(Restart, SigintWritesCheckpointAndResumeIsBitIdentical) {
   const pid_t pid = spawn({"run", kCase.string(), "--output", root.string(), "--threads", "1"},
                           root / "log1.txt");
   ASSERT_TRUE(waitForFile(pid, out / "checkpoint.h5")) << readFile(root / "log1.txt");
-  // At once: the first checkpoint is at 5 of 60 µs, and the whole run takes only about a second
-  // since quiescent water is skipped; a signal between two periodic checkpoints is still tested,
-  // as SIGINT lands during the steps after the first one.
+  // At once: the first checkpoint is at 5 of 60 µs and the whole run takes only about a second;
+  // SIGINT lands in the steps after it, between two periodic checkpoints.
   kill(pid, SIGINT);
   ASSERT_EQ(waitFor(pid), 130) << "the run ended before the signal; lengthen the case\n"
                                << readFile(root / "log1.txt");
@@ -255,6 +256,22 @@ TEST(Restart, ParticleLeavingTheDomainStopsWithCode3AndDump) {
   const std::string dump = readFile(root / "restart_tiny" / "blowup_neighbourhood.csv");
   EXPECT_EQ(dump.rfind("id,material,body,x_m", 0), 0u);
   EXPECT_GT(std::count(dump.begin(), dump.end(), '\n'), 3);
+}
+
+// CFL factor 1.0, beyond the stable limit: the run stays finite for a while, but its total energy
+// grows (1.15 % by step 19, measured); the energy guard stops it with exit code 3 instead of
+// writing a wrong result to the end (at the default 0.3 the drift is ~1e-4).
+TEST(Restart, OverlargeCflIsStoppedByTheEnergyGuard) {
+  const fs::path root = freshDir("cfl");
+  std::string text = readFile(kCase);
+  text.replace(text.find("[numerics]\n"), 11, "[numerics]\ncfl = 1.0\n");
+  const fs::path c = root / "restart_tiny.toml";
+  std::ofstream(c) << text;
+  const int rc =
+      run({"run", c.string(), "--output", root.string(), "--threads", "1"}, root / "log.txt");
+  const std::string log = readFile(root / "log.txt");
+  EXPECT_EQ(rc, 3) << log;
+  EXPECT_NE(log.find("the run is unstable; reduce numerics.cfl"), std::string::npos) << log;
 }
 
 }  // namespace
