@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages undex builds against, skipping those already present.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config libvtk9-dev libosmesa6-dev libhdf5-dev libeigen3-dev
-      libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev fonts-dejavu-core)
+      libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev libbenchmark-dev
+      fonts-dejavu-core)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

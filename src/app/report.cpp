@@ -166,6 +166,7 @@ class Report {
         runs_.size(), opt_.compare_time_s * 1e3);
     runsTable();
     paperTable();
+    whyTheyDiffer();
     orderings();
     allMetrics();
     freeField();
@@ -244,6 +245,24 @@ class Report {
     md_ << "\n";
   }
 
+  // Why our values differ from the paper's: the modelling choices the comparison rests on.
+  void whyTheyDiffer() {
+    md_ << "## Why ours differ\n\n"
+           "- **Crevasse K** follows the failure model, which the paper does not state: undex "
+           "uses the effective plastic strain criterion with ε_f = 0.3 for hull steel (a failed "
+           "particle carries no shear and no tension; case key `failure`, SCHEMA.md). K scales "
+           "with that threshold and, like any strain-to-failure criterion, with resolution: at "
+           "dx × 4 the shells open over arcs 20–40× wider than at dx = 5 mm.\n"
+           "- **Deflection N** at a point on a breached part of the shell is the displacement "
+           "of its fragments, not a dent (the single hull's point A).\n"
+           "- **Domain**: water farther than 3 m from the charge is not modelled (no wave "
+           "reaches it by 1.6 ms); the paper's particle counts at dx = 5 mm imply a larger "
+           "domain. So the 50, 75 and 100 % interlayer fills are the same model here and 25 % "
+           "nearly so (README, Case files): orderings between them can only come out equal.\n"
+           "- **2D plane strain**: the charge is a line charge of 51.2 kg per metre, as in the "
+           "paper's 2D model; the empirical free-field formulas are for spherical charges.\n\n";
+  }
+
   // Runs of the double hull by fill level, ascending.
   std::vector<const Run*> doubleHulls() const {
     std::vector<const Run*> out;
@@ -261,10 +280,15 @@ class Report {
       vals += fmt::format("{}{} = {}", vals.empty() ? "" : ", ", k, fmtValue(v));
       finite += std::isfinite(v);
     }
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& [k, v] : values)
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
     const std::optional<bool> h = finite < min_cases ? std::nullopt : holds();
-    const std::string verdict = !h   ? "not enough cases run"
-                                : *h ? "**holds**"
-                                     : "**does not hold**";
+    // Equal values (the trimmed fills) neither confirm nor contradict an ordering.
+    const std::string verdict = !h         ? "not enough cases run"
+                                : lo == hi ? "**no difference** (equal values)"
+                                : *h       ? "**holds**"
+                                           : "**does not hold**";
     md_ << fmt::format("| {} | {} | {} | {} |\n", claim, source, vals.empty() ? "—" : vals,
                        verdict);
   }
