@@ -239,21 +239,29 @@ TEST(Restart, FullDiskStopsWithCode4) {
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
 
-TEST(Restart, ParticleLeavingTheDomainStopsWithCode3AndDump) {
-  const fs::path root = freshDir("blowup");
+// Runs the tiny case with `numerics_line` added to its [numerics] table, in a fresh folder
+// `name`; returns the exit code and fills `log`.
+int runTinyWith(const std::string& name, const std::string& numerics_line, std::string& log) {
+  const fs::path root = freshDir(name);
   std::string text = readFile(kCase);
-  // No margin: the water's free surface leaves the initial bounding box as soon as the shock
-  // reaches it.
-  text.replace(text.find("[numerics]\n"), 11, "[numerics]\ndomain_margin = 0\n");
+  text.replace(text.find("[numerics]\n"), 11, "[numerics]\n" + numerics_line + "\n");
   const fs::path c = root / "restart_tiny.toml";
   std::ofstream(c) << text;
   const int rc =
       run({"run", c.string(), "--output", root.string(), "--threads", "1"}, root / "log.txt");
-  const std::string log = readFile(root / "log.txt");
-  EXPECT_EQ(rc, 3) << log;
+  log = readFile(root / "log.txt");
+  return rc;
+}
+
+TEST(Restart, ParticleLeavingTheDomainStopsWithCode3AndDump) {
+  // No margin: the water's free surface leaves the initial bounding box as soon as the shock
+  // reaches it.
+  std::string log;
+  EXPECT_EQ(runTinyWith("blowup", "domain_margin = 0", log), 3) << log;
   EXPECT_NE(log.find("particle left the domain"), std::string::npos) << log;
   EXPECT_NE(log.find("blowup_neighbourhood.csv"), std::string::npos) << log;
-  const std::string dump = readFile(root / "restart_tiny" / "blowup_neighbourhood.csv");
+  const std::string dump = readFile(fs::path(UNDEX_TEST_OUTPUT_DIR) /
+                                    "restart/blowup/restart_tiny/blowup_neighbourhood.csv");
   EXPECT_EQ(dump.rfind("id,material,body,x_m", 0), 0u);
   EXPECT_GT(std::count(dump.begin(), dump.end(), '\n'), 3);
 }
@@ -262,15 +270,8 @@ TEST(Restart, ParticleLeavingTheDomainStopsWithCode3AndDump) {
 // grows (1.15 % by step 19, measured); the energy guard stops it with exit code 3 instead of
 // writing a wrong result to the end (at the default 0.3 the drift is ~1e-4).
 TEST(Restart, OverlargeCflIsStoppedByTheEnergyGuard) {
-  const fs::path root = freshDir("cfl");
-  std::string text = readFile(kCase);
-  text.replace(text.find("[numerics]\n"), 11, "[numerics]\ncfl = 1.0\n");
-  const fs::path c = root / "restart_tiny.toml";
-  std::ofstream(c) << text;
-  const int rc =
-      run({"run", c.string(), "--output", root.string(), "--threads", "1"}, root / "log.txt");
-  const std::string log = readFile(root / "log.txt");
-  EXPECT_EQ(rc, 3) << log;
+  std::string log;
+  EXPECT_EQ(runTinyWith("cfl", "cfl = 1.0", log), 3) << log;
   EXPECT_NE(log.find("the run is unstable; reduce numerics.cfl"), std::string::npos) << log;
 }
 
