@@ -1,6 +1,7 @@
 #include "render/poly_data.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -60,15 +61,26 @@ void setInt(vtkFieldData* fd, const char* name, int value) {
 
 }  // namespace
 
-vtkSmartPointer<vtkPolyData> toPolyData(const ParticleView& view, bool mirror_full_model) {
+vtkSmartPointer<vtkPolyData> toPolyData(const ParticleView& view, bool mirror_full_model,
+                                        ViewData data) {
   const auto n = static_cast<vtkIdType>(view.count);
   if (n > 0 && view.position_m == nullptr) {
     throw std::invalid_argument("toPolyData: ParticleView has particles but no positions");
   }
+  const bool borrow = data == ViewData::Borrow;
+  // VTK's SetArray takes a non-const pointer; with save = 1 it never writes to or frees it.
+  auto fill = [&](auto* array, const auto* values, int components) {
+    array->SetNumberOfComponents(components);
+    if (borrow) {
+      using T = std::remove_const_t<std::remove_pointer_t<decltype(values)>>;
+      array->SetArray(const_cast<T*>(values), components * n, /*save=*/1);
+    } else {
+      array->SetNumberOfTuples(n);
+      std::copy(values, values + components * n, array->GetPointer(0));
+    }
+  };
   vtkNew<vtkDoubleArray> xyz;
-  xyz->SetNumberOfComponents(3);
-  xyz->SetNumberOfTuples(n);
-  std::copy(view.position_m, view.position_m + 3 * n, xyz->GetPointer(0));
+  fill(xyz.GetPointer(), view.position_m, 3);
   vtkNew<vtkPoints> points;
   points->SetData(xyz);
 
@@ -83,9 +95,7 @@ vtkSmartPointer<vtkPolyData> toPolyData(const ParticleView& view, bool mirror_fu
     }
     vtkNew<vtkDoubleArray> array;
     array->SetName(field.name.c_str());
-    array->SetNumberOfComponents(field.components);
-    array->SetNumberOfTuples(n);
-    std::copy(field.data, field.data + field.components * n, array->GetPointer(0));
+    fill(array.GetPointer(), field.data, field.components);
     pd->AddArray(array);
   }
   for (const IntFieldRef& field : view.int_fields) {
@@ -94,8 +104,7 @@ vtkSmartPointer<vtkPolyData> toPolyData(const ParticleView& view, bool mirror_fu
     }
     vtkNew<vtkIntArray> array;
     array->SetName(field.name.c_str());
-    array->SetNumberOfTuples(n);
-    std::copy(field.data, field.data + n, array->GetPointer(0));
+    fill(array.GetPointer(), field.data, 1);
     pd->AddArray(array);
   }
 

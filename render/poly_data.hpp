@@ -25,10 +25,16 @@ inline constexpr const char* kMirrored = "mirrored";  // 1 if the mirror image i
 // Points (double precision, z = 0 in 2D) with one vertex cell each; every view field becomes a
 // vtkDoubleArray point array of the same name and component count (6-component symmetric
 // tensors in the view's order xx yy zz xy yz xz), every int field a vtkIntArray. Field data:
-// see field_data above. The data is copied: the result outlives the view.
+// see field_data above.
+// Copy: the result owns its data and outlives the view. Borrow: the point arrays wrap the view's
+// memory (vtkAOSDataArrayTemplate::SetArray with save = 1, nothing copied or freed), so the result
+// is valid only while the view is (for a Simulation's view: until it advances); it halves the
+// memory an output frame takes (about 200 B per particle saved).
 // With `mirror_full_model` the mirror image about x = 0 is appended (see mirrorAboutYAxis), so a
-// half model on x <= 0 is shown whole.
-vtkSmartPointer<vtkPolyData> toPolyData(const ParticleView& view, bool mirror_full_model = false);
+// half model on x <= 0 is shown whole; the result then owns its data either way.
+enum class ViewData { Copy, Borrow };
+vtkSmartPointer<vtkPolyData> toPolyData(const ParticleView& view, bool mirror_full_model = false,
+                                        ViewData data = ViewData::Copy);
 
 // A copy of `half` followed by its mirror image about the plane x = 0: points x -> -x; in every
 // 3-component point array (vectors) the x component is negated; in every 6-component array

@@ -4,6 +4,7 @@
 // cell pairs skipped (the default: what a run of the scene costs in its first steps).
 #include "app/bench.hpp"
 
+#include <malloc.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -100,6 +101,10 @@ struct Row {
   bool skip = true;
   double wall_s = 0, steps_per_s = 0, particle_steps_per_s = 0, pairs_per_s = 0;
   double pairs_per_particle = 0, bytes_per_particle = 0, output_s = 0;
+  // Peak resident bytes per particle above the empty process, by stage: building the solver (the
+  // lattice and the initial copy live then), stepping, and writing one .vtp frame.
+  double bytes_setup = 0, bytes_steps = 0, bytes_output = 0;
+  double bytes_arrays = 0;  // what the solver's arrays hold (capacities) after the steps
   StepTimings per_step;
 };
 
@@ -132,12 +137,16 @@ int runBench(const BenchOptions& options) {
       for (bool skip : {false, true}) {
         omp_set_num_threads(threads);
         scene.numerics.skip_quiescent = skip;
+        // Give the previous run's freed heap back first, or this run would reuse it unseen.
+        malloc_trim(0);
         const double rss0 = procStatusBytes("VmRSS:");
         resetPeakRss();
         std::unique_ptr<Simulation<2>> sim;
-        // The lattice lives only while the solver is built (not counted in the run's memory).
+        // The lattice lives only while the solver is built.
         sim = std::make_unique<Simulation<2>>(makeSimulation(scene, buildParticles(scene)));
         sim->step();  // first evaluation (set-up) outside the timing
+        const double hwm_setup = procStatusBytes("VmHWM:") - rss0;
+        resetPeakRss();
         const StepTimings t_before = sim->timings();
         std::size_t pair_sum = 0;
         const auto t0 = Clock::now();
@@ -163,6 +172,9 @@ int runBench(const BenchOptions& options) {
                         (ta.pairs - t_before.pairs) * k,
                         (ta.integrate - t_before.integrate) * k,
                         (ta.sort - t_before.sort) * k};
+        const double hwm_steps = procStatusBytes("VmHWM:") - rss0;
+        row.bytes_arrays = double(sim->memoryBytes()) / double(row.particles);
+        resetPeakRss();
         // Output: one .vtp frame of this state through the VTK pipeline.
         const auto t1 = Clock::now();
         {
@@ -170,17 +182,23 @@ int runBench(const BenchOptions& options) {
           fs::remove_all(tmp);
           render::VtpSeriesWriter writer(tmp, {});
           const ParticleView view = sim->view(scene.name, {});
-          writer.write(render::toPolyData(view, false));
+          writer.write(render::toPolyData(view, false, render::ViewData::Borrow));
         }
         row.output_s = since(t1);
         fs::remove_all(options.output / "vtp_probe");
-        row.bytes_per_particle = (procStatusBytes("VmHWM:") - rss0) / double(row.particles);
+        const double hwm_output = procStatusBytes("VmHWM:") - rss0;
+        const double np = double(row.particles);
+        row.bytes_setup = hwm_setup / np, row.bytes_steps = hwm_steps / np;
+        row.bytes_output = hwm_output / np;
+        row.bytes_per_particle = std::max({row.bytes_setup, row.bytes_steps, row.bytes_output});
         fmt::print(
             "{:>8} particles  {} thread(s)  {:<14} {:6.3f} s/step  {:6.3g} particle-steps/s  "
-            "{:6.3g} pairs/s  {:5.1f} pairs/particle  {:4.0f} B/particle  (pairs {:.0f} %)\n",
+            "{:6.3g} pairs/s  {:5.1f} pairs/particle  {:4.0f} B/particle (set-up {:.0f}, steps "
+            "{:.0f} of which arrays {:.0f}, output {:.0f})  (pairs {:.0f} %)\n",
             row.particles, threads, skip ? "skip quiescent" : "all pairs", 1.0 / row.steps_per_s,
             row.particle_steps_per_s, row.pairs_per_s, row.pairs_per_particle,
-            row.bytes_per_particle, 100.0 * row.per_step.pairs * row.steps_per_s);
+            row.bytes_per_particle, row.bytes_setup, row.bytes_steps, row.bytes_arrays,
+            row.bytes_output, 100.0 * row.per_step.pairs * row.steps_per_s);
         std::fflush(stdout);
         rows.push_back(row);
         sim.reset();
@@ -225,16 +243,18 @@ int runBench(const BenchOptions& options) {
         "    {{\"target\": {}, \"particles\": {}, \"threads\": {}, \"skip_quiescent\": {}, "
         "\"wall_s\": {:.4f}, \"s_per_step\": {:.6f}, \"particle_steps_per_s\": {:.4g}, "
         "\"pairs_per_s\": {:.4g}, \"pairs_per_particle\": {:.3f}, \"bytes_per_particle_peak\": "
-        "{:.1f}, \"speedup_vs_1_thread\": {:.3f}, \"floor_s_per_step\": {:.6f}, "
+        "{:.1f}, \"bytes_per_particle_by_stage\": {{\"setup\": {:.1f}, \"steps\": {:.1f}, "
+        "\"output\": {:.1f}, \"solver_arrays\": {:.1f}}}, \"speedup_vs_1_thread\": {:.3f}, "
+        "\"floor_s_per_step\": {:.6f}, "
         "\"measured_over_floor\": {:.2f}, \"phase_s_per_step\": {{\"eos_strength_derived\": "
         "{:.6f}, "
         "\"ghosts\": {:.6f}, \"neighbour_grid\": {:.6f}, \"pair_forces\": {:.6f}, "
         "\"integration_return\": {:.6f}, \"sort\": {:.6f}, \"output_vtp_frame\": {:.6f}}}}}{}\n",
         w.target, w.particles, w.threads, w.skip ? "true" : "false", w.wall_s, step_s,
-        w.particle_steps_per_s, w.pairs_per_s, w.pairs_per_particle, w.bytes_per_particle, speedup,
-        floor_s, step_s / floor_s, w.per_step.eos, w.per_step.ghosts, w.per_step.grid,
-        w.per_step.pairs, w.per_step.integrate, w.per_step.sort, w.output_s,
-        r + 1 < rows.size() ? "," : "");
+        w.particle_steps_per_s, w.pairs_per_s, w.pairs_per_particle, w.bytes_per_particle,
+        w.bytes_setup, w.bytes_steps, w.bytes_output, w.bytes_arrays, speedup, floor_s,
+        step_s / floor_s, w.per_step.eos, w.per_step.ghosts, w.per_step.grid, w.per_step.pairs,
+        w.per_step.integrate, w.per_step.sort, w.output_s, r + 1 < rows.size() ? "," : "");
   }
   js << "  ]\n}\n";
   render::writeTextAtomically(options.output / "bench.json", js.str());

@@ -318,7 +318,8 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
     const ParticleView view = sim.view(scene.name, names);
     if (scene.outputs.vtp || frames) {
       // One VTK pipeline per output: the view becomes vtkPolyData once, for the file and frames.
-      auto poly = render::toPolyData(view, false);
+      auto poly =
+          render::toPolyData(view, false, render::ViewData::Borrow);  // used in this block only
       if (scene.outputs.vtp) series.write(poly);
       if (frames) render::renderFrame(poly, frame_index, out / "frames", render_settings);
       ++frame_index;
@@ -359,6 +360,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
   };
   auto checkpoint = [&]() {
     st.frame_index = static_cast<long>(frame_index);
+    sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
     saveCheckpoint(scene, options, sim, st, damage, progress);
   };
 

@@ -30,7 +30,7 @@
 namespace undex::io {
 
 // Bumped whenever the layout or the meaning of a stored value changes.
-inline constexpr int kCheckpointFormat = 1;
+inline constexpr int kCheckpointFormat = 2;  // 2: rates without L, mu_max, burn
 
 struct Checkpoint {
   // Identity: a checkpoint resumes only under the same format, undex version and case text.

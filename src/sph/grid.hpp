@@ -33,7 +33,7 @@ class CellGrid {
     cell_of_.resize(n);
     cell_start_.assign(ncell + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
-      cell_of_[i] = cellIndex(x[i]);
+      cell_of_[i] = static_cast<std::uint32_t>(cellIndex(x[i]));
       ++cell_start_[cell_of_[i] + 1];
     }
     for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -85,6 +85,16 @@ class CellGrid {
   // Slots [cellBegin(c), cellBegin(c + 1)) of `order()` hold the particles of cell c.
   std::uint32_t cellBegin(std::size_t c) const { return cell_start_[c]; }
 
+  // Frees the arrays (the next build allocates them again).
+  void release() {
+    for (auto* a : {&cell_of_, &cell_start_, &fill_, &order_})
+      std::vector<std::uint32_t>().swap(*a);
+  }
+  std::size_t bytes() const {
+    return 4 *
+           (cell_of_.capacity() + cell_start_.capacity() + fill_.capacity() + order_.capacity());
+  }
+
   // Particle indices in cell order (for physical re-sorting).
   const std::vector<std::uint32_t>& order() const { return order_; }
 
@@ -118,7 +128,7 @@ class CellGrid {
   double cell_size_ = 1.0;
   Vec<Dim> lo_;
   std::int64_t dims_[2] = {1, 1};
-  std::vector<std::int64_t> cell_of_;
+  std::vector<std::uint32_t> cell_of_;  // cell of each particle (cell counts stay below 2^32)
   std::vector<std::uint32_t> cell_start_, fill_, order_;
 };
 

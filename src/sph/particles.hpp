@@ -31,17 +31,15 @@ struct Particles {
   std::vector<double> light_time;  // detonation lighting time [s] (+inf: never; explosive only)
   std::vector<int> id;             // original index, stable across re-sorts
   // --- per-evaluation derived values ---
-  std::vector<double> h;     // current smoothing length [m]
-  std::vector<double> p;     // pressure [Pa]
-  std::vector<double> c;     // signal speed (bulk + shear) [m/s]
-  std::vector<double> burn;  // burn fraction [0, 1] (1 for non-explosives)
-  std::vector<int> failed;   // 1 once failed: no shear, no tension
-  // --- rates ---
-  std::vector<V> dv;
-  std::vector<double> drho, de;
-  std::vector<M> L;            // velocity gradient ∂v_a/∂x_b
-  std::vector<M> dS;           // Jaumann rate of S
-  std::vector<double> mu_max;  // max viscous μ over neighbours (time step)
+  std::vector<double> h;    // current smoothing length [m]
+  std::vector<double> p;    // pressure [Pa]
+  std::vector<double> c;    // signal speed (bulk + shear) [m/s]
+  std::vector<int> failed;  // 1 once failed: no shear, no tension
+  // --- rates of the last evaluation (the predictor of the next step reuses them) ---
+  std::vector<V> dv;                // [m/s²]
+  std::vector<double> drho, de;     // [kg/m³/s], [J/kg/s]
+  std::vector<M> dS;                // Jaumann rate of S [Pa/s]
+  std::vector<double> strain_rate;  // equivalent strain rate (Johnson–Cook rate term) [1/s]
 
   std::size_t size() const { return x.size(); }
 
@@ -49,8 +47,8 @@ struct Particles {
   template <class F>
   void forEachArray(F&& f) {
     f(x), f(v), f(rho), f(e), f(S), f(eps_p), f(damage), f(x0), f(m), f(h0), f(mat), f(body);
-    f(light_time), f(id), f(h), f(p), f(c), f(burn), f(failed), f(dv), f(drho);
-    f(de), f(L), f(dS), f(mu_max);
+    f(light_time), f(id), f(h), f(p), f(c), f(failed), f(dv), f(drho), f(de), f(dS);
+    f(strain_rate);
   }
   template <class F>
   void forEachArray(F&& f) const {
@@ -58,11 +56,21 @@ struct Particles {
   }
   // Names of the arrays in forEachArray order (checkpoint dataset names): keep the two in step.
   static constexpr const char* kArrayNames[] = {
-      "x",      "v",   "rho",  "e",          "S",  "eps_p", "damage", "x0", "m",
-      "h0",     "mat", "body", "light_time", "id", "h",     "p",      "c",  "burn",
-      "failed", "dv",  "drho", "de",         "L",  "dS",    "mu_max"};
+      "x", "v",      "rho", "e",    "S",          "eps_p", "damage",     "x0",
+      "m", "h0",     "mat", "body", "light_time", "id",    "h",          "p",
+      "c", "failed", "dv",  "drho", "de",         "dS",    "strain_rate"};
   void resize(std::size_t n) {
     forEachArray([n](auto& a) { a.resize(n); });
+  }
+  // Room for n particles (real + ghosts) without reallocating; never shrinks.
+  void reserve(std::size_t n) {
+    forEachArray([n](auto& a) { a.reserve(n); });
+  }
+  // Bytes held by the arrays (capacity, not size).
+  std::size_t bytes() const {
+    std::size_t b = 0;
+    forEachArray([&](const auto& a) { b += a.capacity() * sizeof(a[0]); });
+    return b;
   }
 };
 

@@ -139,7 +139,6 @@ void Simulation<Dim>::computeDerived(std::size_t n) {
         burn = 0.0;
       }
     }
-    P_.burn[i] = burn;
     const eos::State st = eos::evaluate(mat.eos, P_.rho[i], P_.e[i]);
     double p = burn * st.pressure_pa;
     p = std::max(p, mat.p_min_pa);
@@ -192,6 +191,9 @@ void Simulation<Dim>::buildGhosts(double hmax) {
     }
   }
   const std::size_t ng = ghost_src_.size();
+  // Room for the ghosts with a margin, so that the ghost count drifting up by a few does not
+  // reallocate every array (libstdc++ doubles the capacity on a growing resize).
+  if (P_.x.capacity() < nr + ng) P_.reserve(nr + ng + ng / 4 + 64);
   P_.resize(nr + ng);
   for (std::size_t g = 0; g < ng; ++g) {
     const std::size_t i = ghost_src_[g], j = nr + g;
@@ -220,7 +222,7 @@ void Simulation<Dim>::buildGhosts(double hmax) {
 }
 
 template <int Dim>
-void Simulation<Dim>::computeRates() {
+void Simulation<Dim>::computeRates(double revert_hdt) {
   auto t0 = Clock::now();
   const std::size_t nr = P_.n_real;
   computeDerived(nr);
@@ -238,8 +240,8 @@ void Simulation<Dim>::computeRates() {
     pairLoop<WendlandC2<Dim>>();
   else
     pairLoop<CubicSpline<Dim>>();
+  scatterRates(revert_hdt);
   timings_.pairs += secondsSince(t0);
-  finishRates();
   P_.resize(nr);  // drop the ghosts (capacity is kept: no allocation per step)
 }
 
@@ -418,50 +420,56 @@ void Simulation<Dim>::pairLoop() {
     }
   }
   pairs_ = pairs;
-  // Scatter the rates of the real particles back (ghost slots are dropped).
+}
+
+template <int Dim>
+void Simulation<Dim>::scatterRates(double revert_hdt) {
+  // One pass over the slots: the rates of the real particles go back to particle order (ghost
+  // slots are dropped), with what follows from them (the Jaumann rate, the strain rate and the
+  // time-step bound), and for the corrector the way back from q* to qⁿ while the old rates are at
+  // hand.
   const auto& order = grid_.order();
   const std::size_t n = P_.size(), nr = P_.n_real;
-#pragma omp parallel for schedule(static)
+  const double alpha = num_.av_alpha, beta = num_.av_beta;
+  const double hdt = revert_hdt;
+  double dt_bound = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : dt_bound)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     if (i >= nr) continue;
     const SlotOut& o = slot_out_[k];
-    P_.dv[i] = o.dv;
-    P_.drho[i] = o.drho;
-    P_.de[i] = o.de;
-    P_.L[i] = o.L;
-    P_.mu_max[i] = o.mu_max;
-  }
-}
-
-template <int Dim>
-void Simulation<Dim>::finishRates() {
-  const std::size_t nr = P_.n_real;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < nr; ++i) {
-    P_.dv[i] /= P_.m[i];
-    P_.de[i] /= P_.m[i];
     const Material& mat = mats_[P_.mat[i]];
-    if (mat.hasStrength() && !P_.failed[i])
-      P_.dS[i] = strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_.S[i], P_.L[i]);
-    else
-      P_.dS[i].setZero();
+    const bool strong = mat.hasStrength() && !P_.failed[i];
+    // Jaumann rate from S* (the state the rates were evaluated at), before S goes back to Sⁿ.
+    const Mat<Dim> dS =
+        strong ? strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_.S[i], o.L) : Mat<Dim>::Zero();
+    if (hdt > 0.0) {
+      // qⁿ = q* − ½dt·q̇ⁿ⁻½ (the predictor's own increments, undone up to round-off).
+      const Vec<Dim> v_n = P_.v[i] - hdt * P_.dv[i];
+      P_.x[i] -= hdt * v_n;
+      P_.v[i] = v_n;
+      P_.e[i] -= hdt * P_.de[i];
+      P_.S[i] -= hdt * P_.dS[i];
+      P_.rho[i] = rho_n_[i];
+    }
+    P_.dv[i] = o.dv / P_.m[i];
+    P_.drho[i] = o.drho;
+    P_.de[i] = o.de / P_.m[i];
+    P_.dS[i] = dS;
+    P_.strain_rate[i] = strong ? strength::equivalentStrainRate<Dim>(o.L) : 0.0;
+    // Monaghan (1992) signal-speed condition with the viscous term, and the force condition.
+    const double h = slot_h_[k], c = P_.c[i];
+    const double dt_cv = h / (c + 0.6 * (alpha * c + beta * o.mu_max));
+    const double a = P_.dv[i].norm();
+    const double dt_f = a > 0.0 ? std::sqrt(h / a) : dt_cv * 1e3;
+    dt_bound = std::min({dt_bound, dt_cv, dt_f});
   }
+  dt_bound_ = dt_bound;
 }
 
 template <int Dim>
 double Simulation<Dim>::nextDt() const {
-  double dt = std::numeric_limits<double>::infinity();
-  const double alpha = num_.av_alpha, beta = num_.av_beta;
-  for (std::size_t i = 0; i < P_.n_real; ++i) {
-    // Monaghan (1992) signal-speed condition with the viscous term, and the force condition.
-    const double c = P_.c[i];
-    const double dt_cv = P_.h[i] / (c + 0.6 * (alpha * c + beta * P_.mu_max[i]));
-    const double a = P_.dv[i].norm();
-    const double dt_f = a > 0.0 ? std::sqrt(P_.h[i] / a) : dt_cv * 1e3;
-    dt = std::min({dt, dt_cv, dt_f});
-  }
-  dt *= num_.cfl;
+  double dt = dt_bound_ * num_.cfl;              // the bound of the last evaluation (scatterRates)
   if (dt_ > 0.0) dt = std::min(dt, 1.25 * dt_);  // gentle growth
   return dt;
 }
@@ -469,7 +477,7 @@ double Simulation<Dim>::nextDt() const {
 template <int Dim>
 void Simulation<Dim>::step() {
   if (!have_rates_) {
-    computeRates();
+    computeRates(0.0);
     have_rates_ = true;
     dt_ = nextDt();
   }
@@ -482,36 +490,33 @@ void Simulation<Dim>::step() {
   auto t0 = Clock::now();
   const std::size_t n = P_.n_real;
   const double dt = dt_;
-  x_n_.assign(P_.x.begin(), P_.x.end());
-  v_n_.assign(P_.v.begin(), P_.v.end());
-  rho_n_.assign(P_.rho.begin(), P_.rho.end());
-  e_n_.assign(P_.e.begin(), P_.e.end());
-  S_n_.assign(P_.S.begin(), P_.S.end());
+  rho_n_.resize(n);
   const double hdt = 0.5 * dt;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    P_.x[i] = x_n_[i] + hdt * v_n_[i];
-    P_.v[i] = v_n_[i] + hdt * P_.dv[i];
+    rho_n_[i] = P_.rho[i];
+    P_.x[i] += hdt * P_.v[i];
+    P_.v[i] += hdt * P_.dv[i];
     // The density floor holds at the predictor's midpoint too: an expanding products particle can
     // overshoot below zero there (a coarse charge, 5 particles across, did at step 70).
     P_.rho[i] = std::max(rho_n_[i] + hdt * P_.drho[i],
                          num_.min_density_ratio * mats_[P_.mat[i]].density0_kg_m3);
-    P_.e[i] = e_n_[i] + hdt * P_.de[i];
-    P_.S[i] = S_n_[i] + hdt * P_.dS[i];
+    P_.e[i] += hdt * P_.de[i];
+    P_.S[i] += hdt * P_.dS[i];
   }
   timings_.integrate += secondsSince(t0);
   const double t_start = time_;
   time_ = t_start + hdt;  // rates at the midpoint (burn fractions use it)
-  computeRates();
+  computeRates(hdt);      // and the particles back at qⁿ
   time_ = t_start;
   t0 = Clock::now();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec<Dim> v_new = v_n_[i] + dt * P_.dv[i];
-    P_.x[i] = x_n_[i] + hdt * (v_n_[i] + v_new);
+    const Vec<Dim> v_new = P_.v[i] + dt * P_.dv[i];
+    P_.x[i] += hdt * (P_.v[i] + v_new);
     P_.v[i] = v_new;
-    P_.rho[i] = rho_n_[i] + dt * P_.drho[i];
-    P_.e[i] = e_n_[i] + dt * P_.de[i];
+    P_.rho[i] += dt * P_.drho[i];
+    P_.e[i] += dt * P_.de[i];
     const Material& mat = mats_[P_.mat[i]];
     // Density floor (AUTODYN-style minimum density): an isolated particle far out in expanding
     // products has too few neighbours for the continuity equation; mass stays on the particle,
@@ -521,9 +526,9 @@ void Simulation<Dim>::step() {
       P_.S[i].setZero();
       continue;
     }
-    P_.S[i] = S_n_[i] + dt * P_.dS[i];
+    P_.S[i] += dt * P_.dS[i];
     if (mat.strength == StrengthModel::Elastic) continue;
-    const double rate = strength::equivalentStrainRate<Dim>(P_.L[i]);
+    const double rate = P_.strain_rate[i];
     // Temperature from the heat above the reference state (JC thermal softening and damage).
     const double T =
         mat.jc.T_room_K + std::max(P_.e[i] - mat.e0_J_kg, 0.0) / mat.heat_capacity_J_kgK;
@@ -593,7 +598,7 @@ void Simulation<Dim>::sortParticles() {
     using T = typename std::decay_t<decltype(a)>::value_type;
     std::vector<T> tmp(n);
     for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
-    a.swap(tmp);
+    std::copy(tmp.begin(), tmp.end(), a.begin());  // not swap: `a` keeps its room for ghosts
   });
 }
 
@@ -638,15 +643,31 @@ double Simulation<Dim>::samplePressure(const Vec<Dim>& point) const {
 }
 
 template <int Dim>
+void Simulation<Dim>::releaseScratch() {
+  auto release = [](auto& a) { std::decay_t<decltype(a)>().swap(a); };
+  release(slot_x_), release(slot_h_), release(slot_in_), release(slot_out_), release(cell_active_);
+  release(rho_n_);
+  grid_.release();
+}
+
+template <int Dim>
+std::size_t Simulation<Dim>::memoryBytes() const {
+  auto b = [](const auto& a) { return a.capacity() * sizeof(a[0]); };
+  return P_.bytes() + grid_.bytes() + b(ghost_src_) + b(ghost_mask_) + b(slot_x_) + b(slot_h_) +
+         b(slot_in_) + b(slot_out_) + b(cell_active_) + b(rho_n_) + b(vb_pos_) + b(vb_vel_) +
+         b(vb_disp_) + b(vb_sig_) + b(vb_vm_);
+}
+
+template <int Dim>
 ParticleView Simulation<Dim>::view(const std::string& case_name,
                                    const std::vector<std::string>& body_names) {
+  releaseScratch();
   const std::size_t n = P_.n_real;
   vb_pos_.assign(3 * n, 0.0);
   vb_vel_.assign(3 * n, 0.0);
   vb_disp_.assign(3 * n, 0.0);
   vb_sig_.assign(6 * n, 0.0);
-  vb_p_.resize(n), vb_rho_.resize(n), vb_e_.resize(n), vb_eps_.resize(n), vb_vm_.resize(n);
-  vb_dmg_.resize(n), vb_h_.resize(n), vb_mat_.resize(n), vb_body_.resize(n), vb_failed_.resize(n);
+  vb_vm_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (int d = 0; d < Dim; ++d) {
       vb_pos_[3 * i + d] = P_.x[i][d];
@@ -661,16 +682,7 @@ ParticleView Simulation<Dim>::view(const std::string& case_name,
     vb_sig_[6 * i + 1] = (Dim >= 2 ? S(Dim - 1, Dim - 1) : s_out) - p;
     vb_sig_[6 * i + 2] = s_out - p;
     if constexpr (Dim == 2) vb_sig_[6 * i + 3] = S(0, 1);
-    vb_p_[i] = p;
-    vb_rho_[i] = P_.rho[i];
-    vb_e_[i] = P_.e[i];
-    vb_eps_[i] = P_.eps_p[i];
     vb_vm_[i] = strength::vonMises<Dim>(S);
-    vb_dmg_[i] = P_.damage[i];
-    vb_h_[i] = P_.h[i];
-    vb_mat_[i] = P_.mat[i];
-    vb_body_[i] = P_.body[i];
-    vb_failed_[i] = P_.failed[i];
   }
   ParticleView pv;
   pv.count = n;
@@ -678,18 +690,14 @@ ParticleView Simulation<Dim>::view(const std::string& case_name,
   pv.time_s = time_;
   pv.step = step_;
   pv.position_m = vb_pos_.data();
-  pv.fields = {{"pressure_Pa", 1, vb_p_.data()},
-               {"density_kg_m3", 1, vb_rho_.data()},
-               {"velocity_m_s", 3, vb_vel_.data()},
-               {"displacement_m", 3, vb_disp_.data()},
-               {"internal_energy_J_kg", 1, vb_e_.data()},
-               {"plastic_strain", 1, vb_eps_.data()},
-               {"von_mises_Pa", 1, vb_vm_.data()},
-               {"stress_Pa", 6, vb_sig_.data()},
-               {"damage", 1, vb_dmg_.data()},
-               {"smoothing_length_m", 1, vb_h_.data()}};
+  // Scalars and integers straight from the particle arrays (no copy).
+  pv.fields = {{"pressure_Pa", 1, P_.p.data()},          {"density_kg_m3", 1, P_.rho.data()},
+               {"velocity_m_s", 3, vb_vel_.data()},      {"displacement_m", 3, vb_disp_.data()},
+               {"internal_energy_J_kg", 1, P_.e.data()}, {"plastic_strain", 1, P_.eps_p.data()},
+               {"von_mises_Pa", 1, vb_vm_.data()},       {"stress_Pa", 6, vb_sig_.data()},
+               {"damage", 1, P_.damage.data()},          {"smoothing_length_m", 1, P_.h.data()}};
   pv.int_fields = {
-      {"material_id", vb_mat_.data()}, {"body_id", vb_body_.data()}, {"failed", vb_failed_.data()}};
+      {"material_id", P_.mat.data()}, {"body_id", P_.body.data()}, {"failed", P_.failed.data()}};
   for (const auto& m : mats_) pv.material_names.push_back(m.name);
   pv.body_names = body_names;
   pv.particle_spacing_m = num_.dx_m;

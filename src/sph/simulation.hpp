@@ -89,19 +89,32 @@ class Simulation {
   // SPH interpolation (Shepard-normalised) of pressure at a point; NaN if no particle is near.
   double samplePressure(const Vec<Dim>& point) const;
 
-  // Fill a read-only view for observers (buffers live in this object until the next call).
+  // Fill a read-only view for observers; valid until the simulation next advances. Scalar and
+  // integer fields point straight at the particle arrays; positions, vectors and the stress tensor
+  // (padded to 3D) live in buffers of this object. Frees the pair working set first (see
+  // releaseScratch), so an output frame costs no more than a pair-loop evaluation does.
   ParticleView view(const std::string& case_name, const std::vector<std::string>& body_names);
+
+  // Frees the pair-loop working set and the cell grid (about 230 B per particle in 2D); the next
+  // evaluation rebuilds both. For output and checkpoint times, not for every step.
+  void releaseScratch();
+  // Bytes held by the solver's arrays (capacities), for the benchmark's memory account.
+  std::size_t memoryBytes() const;
 
  private:
   void initialize(const InitialParticles<Dim>& init);
-  void computeDerived(std::size_t n);  // p, c, σ, R, h for real particles
+  void computeDerived(std::size_t n);  // p, c, S (zeroed without strength), h for real particles
   double maxSmoothingLength() const;   // over the real particles
   void buildGhosts(double hmax);
-  void computeRates();  // fills dv, drho, de, L and the next dt
-  void gatherSlots();   // pair-loop working set in cell order, and the active cells
+  // Fills dv, drho, de, dS and the strain rate, and the time-step bound of this evaluation. With
+  // revert_hdt > 0 (the corrector's evaluation at the midpoint q*), the real particles are also
+  // taken back to qⁿ = q* − revert_hdt·q̇(previous rates) as the rates are replaced (ρⁿ comes from
+  // rho_n_), so the step needs no saved copy of x, v, e and S.
+  void computeRates(double revert_hdt);
+  void gatherSlots();  // pair-loop working set in cell order, and the active cells
   template <class Kernel>
   void pairLoop();
-  void finishRates();
+  void scatterRates(double revert_hdt);  // slot sums → per-particle rates (and qⁿ, see above)
   void sortParticles();
   void checkState() const;
   double nextDt() const;
@@ -123,8 +136,8 @@ class Simulation {
   };
   struct SlotOut {  // accumulated rates
     Vec<Dim> dv = Vec<Dim>::Zero();
-    double drho = 0.0, de = 0.0, mu_max = 0.0;
-    Mat<Dim> L = Mat<Dim>::Zero();
+    double drho = 0.0, de = 0.0, mu_max = 0.0;  // mu_max: max viscous μ over neighbours [m/s]
+    Mat<Dim> L = Mat<Dim>::Zero();              // velocity gradient ∂v_a/∂x_b [1/s]
   };
   std::vector<Vec<Dim>> slot_x_;
   std::vector<double> slot_h_;
@@ -133,18 +146,15 @@ class Simulation {
   std::vector<unsigned char> cell_active_;     // cell holds a non-quiescent particle
   std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]
   double time_ = 0.0, dt_ = 0.0;
+  double dt_bound_ = 0.0;  // min over particles of the signal and force bounds (before CFL) [s]
   long step_ = 0;
   bool have_rates_ = false;
   std::size_t pairs_ = 0;
   StepTimings timings_;
-  // saved qⁿ
-  std::vector<Vec<Dim>> x_n_, v_n_;
-  std::vector<double> rho_n_, e_n_;
-  std::vector<Mat<Dim>> S_n_;
-  // view buffers
-  std::vector<double> vb_pos_, vb_p_, vb_rho_, vb_vel_, vb_disp_, vb_e_, vb_eps_, vb_vm_, vb_sig_,
-      vb_dmg_, vb_h_;
-  std::vector<int> vb_mat_, vb_body_, vb_failed_;
+  // ρⁿ: the predictor's density floor makes ρ* − ½dt·ρ̇ differ from ρⁿ, so ρⁿ alone is saved.
+  std::vector<double> rho_n_;
+  // view buffers (3D-padded positions, velocity, displacement, stress; von Mises)
+  std::vector<double> vb_pos_, vb_vel_, vb_disp_, vb_sig_, vb_vm_;
 };
 
 extern template class Simulation<1>;

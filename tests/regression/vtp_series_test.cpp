@@ -127,6 +127,32 @@ TEST(VtpSeries, RoundTripThreeStepsExactly) {
   }
 }
 
+// Borrowed arrays are the view's own memory (nothing copied), and the file written from them is
+// byte-identical to the one written from a copy: borrowing saves memory and changes no output.
+TEST(VtpSeries, BorrowedViewWritesTheSameBytesAsACopy) {
+  const fs::path dir = freshDir("borrow");
+  SyntheticState state(1, 2.5e-5, 42);
+  const ParticleView view = state.view();
+  auto copied = toPolyData(view, false, ViewData::Copy);
+  auto borrowed = toPolyData(view, false, ViewData::Borrow);
+  expectSameAsView(view, borrowed);
+  for (const FieldRef& f : view.fields) {
+    EXPECT_EQ(borrowed->GetPointData()->GetArray(f.name.c_str())->GetVoidPointer(0),
+              static_cast<const void*>(f.data))
+        << f.name;
+    EXPECT_NE(copied->GetPointData()->GetArray(f.name.c_str())->GetVoidPointer(0),
+              static_cast<const void*>(f.data))
+        << f.name;
+  }
+  writeVtp(copied, dir / "copied.vtp");
+  writeVtp(borrowed, dir / "borrowed.vtp");
+  const std::string a = slurp(dir / "copied.vtp"), b = slurp(dir / "borrowed.vtp");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "sizes " << a.size() << " vs " << b.size();
+  borrowed = nullptr;  // releasing the borrowed arrays must not free the view's memory
+  EXPECT_EQ(view.fields.front().data[0], state.view().fields.front().data[0]);
+}
+
 TEST(VtpSeries, MirrorDoublesCountAndFlipsSigns) {
   SyntheticState state(1, 1e-4, 5);
   const ParticleView view = state.view();
