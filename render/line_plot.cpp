@@ -136,13 +136,21 @@ vtkSmartPointer<vtkImageData> LinePlot::render() const {
     if (dashed) line->GetPen()->SetLineType(vtkPen::DASH_LINE);
   };
   for (std::size_t i = 0; i < series_.size(); ++i) {
-    addLine(series_[i], colours[i % palette], false);
+    const int c = series_[i].colour >= 0 ? series_[i].colour : static_cast<int>(i);
+    addLine(series_[i], colours[c % palette], false);
   }
   for (const Reference& r : references_) {
     static const unsigned char black[3] = {0, 0, 0};
     addLine(r.series, r.colour_of_series < 0 ? black : colours[r.colour_of_series % palette], true);
   }
 
+  auto fix = [](vtkAxis* axis, const double range[2]) {
+    if (!(range[0] < range[1])) return;  // NaN or empty: automatic
+    axis->SetBehavior(vtkAxis::FIXED);
+    axis->SetRange(range[0], range[1]);
+  };
+  fix(x_axis, options_.x_range);
+  fix(y_axis, options_.y_range);
   chart->SetShowLegend(true);
   chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
   chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);

@@ -1,5 +1,6 @@
 // Probe plots (pressure histories, crevasse and deflection curves) as PNG + CSV.
 #pragma once
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@ struct PlotSeries {
   std::vector<double> x;
   std::vector<double> y;  // same length as x
   bool markers = false;   // points (circles), not a line: maps and scatter charts
+  int colour = -1;        // palette index (see addSeries); -1: by the series' order
 };
 
 struct LinePlotOptions {
@@ -25,6 +27,10 @@ struct LinePlotOptions {
   std::string y_unit;   // e.g. "MPa"
   int width_px = 800;
   int height_px = 600;
+  // Fixed axis ranges {min, max} (both given, min < max); otherwise VTK's automatic range, which
+  // puts points at the very edge (maps: give room around the markers and for the legend).
+  double x_range[2] = {NAN, NAN};
+  double y_range[2] = {NAN, NAN};
 };
 
 // A vtkChartXY in a vtkContextView on the offscreen context. Values are plotted as given: pass

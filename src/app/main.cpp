@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"speed-accuracy", "stability"}));
   study->add_option("--output", study_opts.output, "output folder")->capture_default_str();
   study->add_flag("--quick", study_opts.quick, "fewer resolutions");
+  study->add_option("--only", study_opts.only,
+                    "run only these problems (sod, water_gas, cj_water, free_field_2d) or sweeps "
+                    "(density_ratio, cfl, tension, shell)");
 #endif
 
   CLI11_PARSE(app, argc, argv);

@@ -26,7 +26,7 @@ namespace {
 // --- speed versus accuracy --------------------------------------------------------------------
 
 std::vector<Method> speedMethods() {
-  std::vector<Method> m(6);
+  std::vector<Method> m(7);
   m[0].name = "default";
   m[1].name = "Wendland C2";
   m[1].kernel = KernelKind::WendlandC2;
@@ -38,6 +38,8 @@ std::vector<Method> speedMethods() {
   m[4].cfl = 0.15;
   m[5].name = "standard sum m_j";
   m[5].density = DensityForm::StandardSumMj;
+  m[6].name = "float32 pairs";
+  m[6].pair_precision = PairPrecision::Float32;
   return m;
 }
 
@@ -60,7 +62,19 @@ std::vector<Problem> problems(bool quick) {
        quick ? std::vector<double>{1e-3, 0.5e-3}
              : std::vector<double>{1e-3, 0.5e-3, 0.25e-3, 0.125e-3},
        [](double dx, const Method& m) { return verification::cjProductsIntoWater(dx, m); }});
+  // 2D: the paper's free field (the methods' h/dx 2 is the 1D problems' choice; "h/dx 1.3" is
+  // the 2D default). Paper resolution is dx = 10 mm.
+  p.push_back({"free_field_2d", "mean |p_peak / p_1D - 1| at 1.5, 2 m",
+               quick ? std::vector<double>{0.04} : std::vector<double>{0.04, 0.02, 0.01},
+               [](double dx, const Method& m) {
+                 return verification::freeFieldLineCharge(
+                     std::string(UNDEX_SOURCE_DIR) + "/cases/free_field.toml", dx, m);
+               }});
   return p;
+}
+
+bool selected(const StudyOptions& o, const std::string& name) {
+  return o.only.empty() || std::find(o.only.begin(), o.only.end(), name) != o.only.end();
 }
 
 // Points not beaten in both wall time and error by another point, by increasing time.
@@ -76,6 +90,7 @@ std::vector<std::pair<double, double>> paretoFront(std::vector<std::pair<double,
 int speedAccuracy(const StudyOptions& o) {
   std::string csv = "problem,method,resolution,particles,steps,wall_s,error,blew_up,energy_drift\n";
   for (const Problem& pb : problems(o.quick)) {
+    if (!selected(o, pb.name)) continue;
     render::LinePlot plot({.title = "speed vs accuracy: " + pb.name + " (" + pb.error_label + ")",
                            .x_title = "log10 wall time",
                            .x_unit = "s",
@@ -100,6 +115,7 @@ int speedAccuracy(const StudyOptions& o) {
         s.x.push_back(lt), s.y.push_back(le);
         all.push_back({lt, le});
       }
+      s.markers = s.x.size() < 2;  // a single resolution is a point, not a line
       if (!s.x.empty()) plot.addSeries(s);
     }
     render::PlotSeries front{"Pareto front", {}, {}};
@@ -117,11 +133,13 @@ int speedAccuracy(const StudyOptions& o) {
 
 // Stable: the run finished (no NaN, no negative density, no collapsed dt: the solver's checks),
 // total energy within 1 % of its start, no interpenetration of the two materials (tubes), and
-// (tension box) no pairing: no two particles closer than half the initial spacing.
-bool stable(const ProblemResult& r, bool pairing_measure) {
+// (solids) no pairing, no two particles closer than half the initial spacing, and no crack, no
+// particle whose nearest neighbour is more than 1.5 spacings away.
+bool stable(const ProblemResult& r) {
   if (r.blew_up || !std::isfinite(r.energy_drift) || std::abs(r.energy_drift) > 1e-2) return false;
   if (r.interpenetrated > 0) return false;
-  return !pairing_measure || r.error >= 0.5;
+  if (std::isfinite(r.min_distance_dx) && r.min_distance_dx < 0.5) return false;
+  return !(std::isfinite(r.max_gap_dx) && r.max_gap_dx > 1.5);
 }
 
 struct Sweep {
@@ -129,13 +147,15 @@ struct Sweep {
   std::vector<double> values;  // plotted on x as given
   std::vector<std::string> rows;
   std::function<ProblemResult(std::size_t row, double value)> run;
-  bool pairing = false;
+  // Where finite: a stable run whose |error| exceeds this is drawn apart as "inaccurate" (the
+  // shell sweep: a plate whose bending period is that far off does not bend like a plate).
+  double accuracy_bound = NAN;
 };
 
 int stabilityMap(const StudyOptions& o) {
   std::vector<Sweep> sweeps;
   {
-    Sweep s{"density_ratio", "log10 density ratio (water | gas)", {0, 1, 2, 3, 3.5}, {}, {}, false};
+    Sweep s{"density_ratio", "log10 density ratio (water | gas)", {0, 1, 2, 3, 3.5}, {}, {}};
     s.rows = {"Eq. 6 + Hu-Adams", "Eq. 6, own stress", "sum m_j + Hu-Adams", "sum m_j, own stress"};
     s.run = [](std::size_t row, double lg) {
       Method m;
@@ -147,7 +167,7 @@ int stabilityMap(const StudyOptions& o) {
     sweeps.push_back(s);
   }
   {
-    Sweep s{"cfl", "CFL factor", {0.1, 0.3, 0.5, 0.8, 1.0, 1.5, 2.0, 3.0}, {}, {}, false};
+    Sweep s{"cfl", "CFL factor", {0.1, 0.3, 0.5, 0.8, 1.0, 1.5, 2.0, 3.0}, {}, {}};
     s.rows = {"Sod", "CJ products | water"};
     s.run = [](std::size_t row, double cfl) {
       Method m;
@@ -158,42 +178,74 @@ int stabilityMap(const StudyOptions& o) {
     sweeps.push_back(s);
   }
   {
-    Sweep s{"tension", "particles across the tension box", {4, 8, 16, 24}, {}, {}, true};
+    Sweep s{"tension", "particles across the tension box", {4, 8, 16, 24}, {}, {}};
     s.rows = {"artificial stress", "no artificial stress"};
     s.run = [](std::size_t row, double across) {
       return verification::steelTensionBox(int(across), row == 0);
     };
     sweeps.push_back(s);
   }
+  {
+    // Resolution across a thin shell: the hull plates of the paper scenes are 4–6 particles
+    // thick at dx = 5 mm. The CSV's error column is the bending-period error (see problems.hpp).
+    Sweep s{"shell", "particles across a vibrating steel plate", {1, 2, 3, 4, 6, 8}, {}, {}};
+    s.rows = {"art. stress, 5 m/s", "none, 5 m/s", "art. stress + gradient corr., 5 m/s",
+              "art. stress, 200 m/s", "none, 200 m/s"};
+    s.run = [](std::size_t row, double across) {
+      const bool art = row == 0 || row == 2 || row == 3;
+      return verification::steelPlateBending(int(across), art, row == 2, row < 3 ? 5.0 : 200.0);
+    };
+    s.accuracy_bound = 0.25;
+    sweeps.push_back(s);
+  }
   std::string csv =
-      "sweep,row,parameter,stable,blew_up,energy_drift,interpenetrated,error,wall_s\n";
+      "sweep,row,parameter,stable,blew_up,energy_drift,interpenetrated,error,min_distance_dx,"
+      "max_gap_dx,wall_s\n";
   for (const Sweep& sw : sweeps) {
-    render::LinePlot plot(
-        {.title = "stability map: " + sw.name + " (rows: settings; black: unstable)",
-         .x_title = sw.parameter,
-         .x_unit = "-",
-         .y_title = "setting (legend, bottom up)",
-         .y_unit = "-"});
-    render::PlotSeries bad{"unstable", {}, {}, true};
+    if (!selected(o, sw.name)) continue;
+    // Room around the markers, and above the rows for the legend (one line per entry).
+    const auto [vmin, vmax] = std::minmax_element(sw.values.begin(), sw.values.end());
+    const double span = std::max(*vmax - *vmin, 1e-9), rows = double(sw.rows.size());
+    render::LinePlotOptions po{
+        .title = "stability map: " + sw.name + " (rows: settings; black: unstable)",
+        .x_title = sw.parameter,
+        .x_unit = "-",
+        .y_title = "setting (legend, bottom up)",
+        .y_unit = "-"};
+    po.x_range[0] = *vmin - 0.06 * span, po.x_range[1] = *vmax + 0.06 * span;
+    po.y_range[0] = -0.5, po.y_range[1] = rows - 0.5 + 0.45 * (rows + 2);
+    render::LinePlot plot(po);
+    render::PlotSeries bad{"unstable", {}, {}, true, 0};  // black
+    render::PlotSeries poor{
+        "stable, |error| > " + fmt::format("{:g}", sw.accuracy_bound), {}, {}, true, 7};  // brown
     std::vector<render::PlotSeries> good;
     for (std::size_t row = 0; row < sw.rows.size(); ++row) {
-      render::PlotSeries g{sw.rows[row] + " (row " + std::to_string(row) + ")", {}, {}, true};
+      render::PlotSeries g{sw.rows[row] + " (row " + std::to_string(row) + ")",
+                           {},
+                           {},
+                           true,
+                           int(row % 6) + 1};  // red, blue, green, ... by row
       for (double v : sw.values) {
         const ProblemResult r = sw.run(row, v);
-        const bool ok = stable(r, sw.pairing);
-        csv += fmt::format("{},{},{},{},{},{:.4g},{},{:.6g},{:.4g}\n", sw.name, sw.rows[row], v,
-                           ok ? 1 : 0, r.blew_up ? 1 : 0, r.energy_drift, r.interpenetrated,
-                           r.error, r.wall_s);
-        fmt::print("  {:<14} {:<22} {:>6}  {}  drift {:.3g}  mixed {}  error {:.4g}\n", sw.name,
-                   sw.rows[row], v, ok ? "stable  " : "UNSTABLE", r.energy_drift, r.interpenetrated,
-                   r.error);
+        const bool ok = stable(r);
+        csv += fmt::format("{},{},{},{},{},{:.4g},{},{:.6g},{:.4g},{:.4g},{:.4g}\n", sw.name,
+                           sw.rows[row], v, ok ? 1 : 0, r.blew_up ? 1 : 0, r.energy_drift,
+                           r.interpenetrated, r.error, r.min_distance_dx, r.max_gap_dx, r.wall_s);
+        fmt::print(
+            "  {:<14} {:<22} {:>6}  {}  drift {:.3g}  mixed {}  error {:.4g}  nearest {:.3g} dx  "
+            "gap {:.3g} dx\n",
+            sw.name, sw.rows[row], v, ok ? "stable  " : "UNSTABLE", r.energy_drift,
+            r.interpenetrated, r.error, r.min_distance_dx, r.max_gap_dx);
         std::fflush(stdout);
-        (ok ? g : bad).x.push_back(v);
-        (ok ? g : bad).y.push_back(double(row));
+        const bool accurate = !(std::abs(r.error) > sw.accuracy_bound);  // NaN bound: always
+        render::PlotSeries& dest = !ok ? bad : accurate ? g : poor;
+        dest.x.push_back(v);
+        dest.y.push_back(double(row));
       }
       good.push_back(g);
     }
     if (!bad.x.empty()) plot.addSeries(bad);
+    if (!poor.x.empty()) plot.addSeries(poor);
     for (auto& g : good)
       if (!g.x.empty()) plot.addSeries(g);
     plot.write(o.output / ("stability_" + sw.name + ".png"));

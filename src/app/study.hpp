@@ -4,13 +4,15 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace undex::app {
 
 struct StudyOptions {
   std::string which;  // "speed-accuracy" or "stability"
   std::filesystem::path output = "output/study";
-  bool quick = false;  // fewer resolutions (for the smoke test)
+  bool quick = false;             // fewer resolutions (for the smoke test)
+  std::vector<std::string> only;  // problems (speed-accuracy) or sweeps (stability); empty: all
 };
 
 int runStudy(const StudyOptions& options);

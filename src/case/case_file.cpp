@@ -340,6 +340,8 @@ void parseNumerics(const Reader& top, Scene& scene) {
             "kernel",
             "density",
             "density_weighted_stress",
+            "pair_precision",
+            "gradient_correction",
             "cfl",
             "av_alpha",
             "av_beta",
@@ -369,6 +371,10 @@ void parseNumerics(const Reader& top, Scene& scene) {
                : density == "paper_volume" ? DensityForm::PaperVolume
                                            : DensityForm::PaperOwnMass;
   nm.density_weighted_stress = r.boolean("density_weighted_stress", nm.density_weighted_stress);
+  nm.pair_precision = r.choice("pair_precision", {"float64", "float32"}, "float64") == "float32"
+                          ? PairPrecision::Float32
+                          : PairPrecision::Float64;
+  nm.gradient_correction = r.boolean("gradient_correction", nm.gradient_correction);
   nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
   r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);
   nm.av_alpha = r.quantity("av_alpha", Dimension::Dimensionless, nm.av_alpha);

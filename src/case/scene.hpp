@@ -64,6 +64,10 @@ enum class KernelKind { CubicSpline, WendlandC2 };
 // Continuity equation: the paper's Eq. 6 (dρ_i/dt = m_i Σ v_ij·∇W), the paper's Eq. 3 before its
 // equal-volume step (dρ_i/dt = ρ_i Σ V_j v_ij·∇W), or the standard dρ_i/dt = Σ m_j v_ij·∇W.
 enum class DensityForm { PaperOwnMass, PaperVolume, StandardSumMj };
+// Arithmetic of the pair loop (the solver's other arithmetic, the state and its integration are
+// double either way): float32 halves the pair working set (about 100 B per particle less) and its
+// memory traffic; `undex study speed-accuracy` charts what it costs in accuracy.
+enum class PairPrecision { Float64, Float32 };
 
 struct SymmetryPlane {
   int axis = 0;  // 0: plane x = offset (normal along x); 1: plane y = offset
@@ -76,6 +80,11 @@ struct Numerics {
   double h_over_dx = 1.3;
   KernelKind kernel = KernelKind::CubicSpline;
   DensityForm density = DensityForm::PaperOwnMass;
+  PairPrecision pair_precision = PairPrecision::Float64;
+  // Materials with strength: the velocity gradient normalised by M_i = −Σ (w_i/V_i) x_ij ⊗ ∇W
+  // (Randles & Libersky 1996), exact for linear fields at free surfaces. Off by default (the
+  // paper's scheme); `undex study stability --only shell` charts what it does to a thin plate.
+  bool gradient_correction = false;
   // Pair stress: each particle's own (false) or the Hu & Adams (2006) density-weighted average.
   bool density_weighted_stress = true;
   double av_alpha = 1.0, av_beta = 2.0;  // Monaghan artificial viscosity

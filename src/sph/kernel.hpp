@@ -1,7 +1,11 @@
 // Smoothing kernels with support radius 2h, dimension-generic. W [1/m^Dim], dW/dr [1/m^(Dim+1)].
+// Templated on the scalar type R (double; float for the float32 pair loop,
+// numerics.pair_precision); R is named, never deduced (Kernel::template derivative<float>(r, h));
+// with the default double every operation is the double one.
 #pragma once
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 namespace undex {
 
@@ -15,30 +19,33 @@ struct CubicSpline {
     if constexpr (Dim == 2) return 10.0 / (7.0 * std::numbers::pi);
     return 1.0 / std::numbers::pi;
   }
-  static double hPow(double h) {
+  template <class R>
+  static R hPow(R h) {
     if constexpr (Dim == 1) return h;
     if constexpr (Dim == 2) return h * h;
     return h * h * h;
   }
-  static double value(double r, double h) {
-    const double q = r / h;
-    const double s = sigma() / hPow(h);
-    if (q < 1.0) return s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    if (q < 2.0) {
-      const double t = 2.0 - q;
-      return s * 0.25 * t * t * t;
+  template <class R = double>
+  static R value(std::type_identity_t<R> r, std::type_identity_t<R> h) {
+    const R q = r / h;
+    const R s = R(sigma()) / hPow(h);
+    if (q < R(1)) return s * (R(1) - R(1.5) * q * q + R(0.75) * q * q * q);
+    if (q < R(2)) {
+      const R t = R(2) - q;
+      return s * R(0.25) * t * t * t;
     }
-    return 0.0;
+    return R(0);
   }
-  static double derivative(double r, double h) {
-    const double q = r / h;
-    const double s = sigma() / (hPow(h) * h);
-    if (q < 1.0) return s * (-3.0 * q + 2.25 * q * q);
-    if (q < 2.0) {
-      const double t = 2.0 - q;
-      return s * (-0.75 * t * t);
+  template <class R = double>
+  static R derivative(std::type_identity_t<R> r, std::type_identity_t<R> h) {
+    const R q = r / h;
+    const R s = R(sigma()) / (hPow(h) * h);
+    if (q < R(1)) return s * (R(-3) * q + R(2.25) * q * q);
+    if (q < R(2)) {
+      const R t = R(2) - q;
+      return s * (R(-0.75) * t * t);
     }
-    return 0.0;
+    return R(0);
   }
 };
 
@@ -47,24 +54,26 @@ struct CubicSpline {
 template <int Dim>
 struct WendlandC2 {
   static constexpr double kSupport = 2.0;
-  static double value(double r, double h) {
-    const double s = 0.5 * r / h;
-    if (s >= 1.0) return 0.0;
-    const double t = 1.0 - s;
-    if constexpr (Dim == 1) return 5.0 / (8.0 * h) * t * t * t * (3.0 * s + 1.0);
+  template <class R = double>
+  static R value(std::type_identity_t<R> r, std::type_identity_t<R> h) {
+    const R s = R(0.5) * r / h;
+    if (s >= R(1)) return R(0);
+    const R t = R(1) - s;
+    if constexpr (Dim == 1) return R(5) / (R(8) * h) * t * t * t * (R(3) * s + R(1));
     if constexpr (Dim == 2)
-      return 7.0 / (4.0 * std::numbers::pi * h * h) * t * t * t * t * (4.0 * s + 1.0);
-    return 21.0 / (16.0 * std::numbers::pi * h * h * h) * t * t * t * t * (4.0 * s + 1.0);
+      return R(7) / (R(4 * std::numbers::pi) * h * h) * t * t * t * t * (R(4) * s + R(1));
+    return R(21) / (R(16 * std::numbers::pi) * h * h * h) * t * t * t * t * (R(4) * s + R(1));
   }
-  static double derivative(double r, double h) {
-    const double s = 0.5 * r / h;
-    if (s >= 1.0) return 0.0;
-    const double t = 1.0 - s;
+  template <class R = double>
+  static R derivative(std::type_identity_t<R> r, std::type_identity_t<R> h) {
+    const R s = R(0.5) * r / h;
+    if (s >= R(1)) return R(0);
+    const R t = R(1) - s;
     // dW/dr = dW/ds · 1/(2h)
-    if constexpr (Dim == 1) return 5.0 / (8.0 * h) * (-12.0 * s * t * t) / (2.0 * h);
+    if constexpr (Dim == 1) return R(5) / (R(8) * h) * (R(-12) * s * t * t) / (R(2) * h);
     if constexpr (Dim == 2)
-      return 7.0 / (4.0 * std::numbers::pi * h * h) * (-20.0 * s * t * t * t) / (2.0 * h);
-    return 21.0 / (16.0 * std::numbers::pi * h * h * h) * (-20.0 * s * t * t * t) / (2.0 * h);
+      return R(7) / (R(4 * std::numbers::pi) * h * h) * (R(-20) * s * t * t * t) / (R(2) * h);
+    return R(21) / (R(16 * std::numbers::pi) * h * h * h) * (R(-20) * s * t * t * t) / (R(2) * h);
   }
 };
 

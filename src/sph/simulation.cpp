@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/LU>  // determinant, inverse (gradient correction)
+
 #include "core/error.hpp"
 #include "sph/kernel.hpp"
 
@@ -236,34 +238,42 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
   grid_.build(P_.x, n, 2.0 * hmax);
   timings_.grid += secondsSince(t0);
   t0 = Clock::now();
-  if (num_.kernel == KernelKind::WendlandC2)
-    pairLoop<WendlandC2<Dim>>();
-  else
-    pairLoop<CubicSpline<Dim>>();
-  scatterRates(revert_hdt);
+  const bool wendland = num_.kernel == KernelKind::WendlandC2;
+  if (num_.pair_precision == PairPrecision::Float32) {
+    wendland ? pairLoop<WendlandC2<Dim>, float>() : pairLoop<CubicSpline<Dim>, float>();
+    scatterRates<float>(revert_hdt);
+  } else {
+    wendland ? pairLoop<WendlandC2<Dim>, double>() : pairLoop<CubicSpline<Dim>, double>();
+    scatterRates<double>(revert_hdt);
+  }
   timings_.pairs += secondsSince(t0);
   P_.resize(nr);  // drop the ghosts (capacity is kept: no allocation per step)
 }
 
 template <int Dim>
+template <class R>
 void Simulation<Dim>::gatherSlots() {
   const std::size_t n = P_.size(), nr = P_.n_real;
   const auto& order = grid_.order();
+  auto& slot_in = slotIn<R>();
+  auto& slot_out = slotOut<R>();
   slot_x_.resize(n);
   slot_h_.resize(n);
-  slot_in_.resize(n);
-  slot_out_.resize(n);
+  slot_in.resize(n);
+  slot_out.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     slot_x_[k] = P_.x[i];
     slot_h_[k] = P_.h[i];
-    SlotIn& s = slot_in_[k];
-    s.v = P_.v[i];
-    s.m = P_.m[i];
-    s.rho = P_.rho[i];
-    s.V = s.m / s.rho;
-    s.c = P_.c[i];
+    SlotIn<R>& s = slot_in[k];
+    const Vec<Dim> v = P_.v[i];
+    const double m = P_.m[i], rho = P_.rho[i];
+    double V = m / rho;
+    s.v = v.template cast<R>();
+    s.m = R(m);
+    s.rho = R(rho);
+    s.c = R(P_.c[i]);
     // A particle's volume in the pair weights is capped at ratio^(2D) V0 (ratio =
     // adaptive_h_max_ratio; 16 V0 in 2D: products below ρ0/16, cavitated water below ρ0/16),
     // what a kernel of the largest h would still resolve at a particle spacing of ratio·h. Without
@@ -271,27 +281,29 @@ void Simulation<Dim>::gatherSlots() {
     // pairs blow up (coarse charges 5 particles across did). Used in force and energy alike, so
     // conservation stays exact; the EOS keeps the particle's own density.
     const double h_cap = num_.adaptive_h_max_ratio * num_.adaptive_h_max_ratio * P_.h0[i];
-    s.V = std::min(s.V, std::pow(h_cap / num_.h_over_dx, static_cast<double>(Dim)));
+    V = std::min(V, std::pow(h_cap / num_.h_over_dx, static_cast<double>(Dim)));
+    s.V = R(V);
     // Total stress σ = S − pI and artificial stress R(σ) live only here (not per particle): for a
     // ghost both follow from its mirrored S and copied p (R is covariant under reflection).
     const Material& mat = mats_[P_.mat[i]];
     const bool strong = mat.hasStrength() && !P_.failed[i];
-    s.sigma = P_.S[i] - P_.p[i] * Mat<Dim>::Identity();
-    if (strong && mat.artificial_stress)
-      s.art = artificialStress<Dim>(s.sigma, num_.artificial_stress_eps);
-    else
-      s.art.setZero();
+    const Mat<Dim> sigma = P_.S[i] - P_.p[i] * Mat<Dim>::Identity();
+    const Mat<Dim> art = strong && mat.artificial_stress
+                             ? artificialStress<Dim>(sigma, num_.artificial_stress_eps)
+                             : Mat<Dim>::Zero();
+    s.sigma = sigma.template cast<R>();
+    s.art = art.template cast<R>();
     unsigned char f = 0;
     if (strong) f |= kStrength;
-    if (s.art.squaredNorm() > 0.0) f |= kArtStress;
+    if (art.squaredNorm() > 0.0) f |= kArtStress;
     if (i >= nr) f |= kGhost;
     // Quiescent: (nearly) at rest and stress-free, so every term of a pair of two such particles
     // vanishes or is negligible: v_ij ≈ 0 (continuity, viscosity, L) and σ ≈ R ≈ 0 (force).
-    const bool quiet = s.v.cwiseAbs().maxCoeff() <= quiet_v_[P_.mat[i]] &&
-                       s.sigma.cwiseAbs().maxCoeff() <= quiet_sigma_[P_.mat[i]];
+    const bool quiet = v.cwiseAbs().maxCoeff() <= quiet_v_[P_.mat[i]] &&
+                       sigma.cwiseAbs().maxCoeff() <= quiet_sigma_[P_.mat[i]];
     if (!quiet) f |= kActive;
     s.flags = f;
-    slot_out_[k] = SlotOut{};
+    slot_out[k] = SlotOut<R>{};
   }
   if (!num_.skip_quiescent) return;  // the pair loop then visits every cell pair
   const std::size_t ncell = grid_.cellCount();
@@ -299,38 +311,42 @@ void Simulation<Dim>::gatherSlots() {
 #pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < ncell; ++c)
     for (std::uint32_t k = grid_.cellBegin(c); k < grid_.cellBegin(c + 1); ++k)
-      if (slot_in_[k].flags & kActive) {
+      if (slot_in[k].flags & kActive) {
         cell_active_[c] = 1;
         break;
       }
 }
 
 template <int Dim>
-template <class Kernel>
+template <class Kernel, class R>
 void Simulation<Dim>::pairLoop() {
-  gatherSlots();
+  using VecR = Eigen::Matrix<R, Dim, 1>;
+  using MatR = Eigen::Matrix<R, Dim, Dim>;
+  gatherSlots<R>();
+  auto& slot_in = slotIn<R>();
+  auto& slot_out = slotOut<R>();
   const DensityForm form = num_.density;
   const bool density_weighted = num_.density_weighted_stress;
-  const double alpha = num_.av_alpha, beta = num_.av_beta;
-  const double an = num_.artificial_stress_n;
-  const double inv_hdx = 1.0 / num_.h_over_dx;
+  const R alpha = R(num_.av_alpha), beta = R(num_.av_beta);
+  const R an = R(num_.artificial_stress_n);
+  const R inv_hdx = R(1.0 / num_.h_over_dx);
+  const bool correct = num_.gradient_correction;
   // One pair (slots k, l) within the kernel support: returns whether it interacted.
-  auto interact = [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2,
-                      double hij) -> bool {
-    const SlotIn& A = slot_in_[k];
-    const SlotIn& B = slot_in_[l];
+  auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij) -> bool {
+    const SlotIn<R>& A = slot_in[k];
+    const SlotIn<R>& B = slot_in[l];
     if (A.flags & B.flags & kGhost) return false;  // ghost–ghost pairs act on no real particle
-    SlotOut& oa = slot_out_[k];
-    SlotOut& ob = slot_out_[l];
-    const double r = std::sqrt(r2);
-    const Vec<Dim> gradW = dx * (Kernel::derivative(r, hij) / r);
-    const Vec<Dim> vij = A.v - B.v;
-    const double vdot = vij.dot(gradW);
-    const double mi = A.m, mj = B.m;
-    const double Vi = A.V, Vj = B.V;
+    SlotOut<R>& oa = slot_out[k];
+    SlotOut<R>& ob = slot_out[l];
+    const R r = std::sqrt(r2);
+    const VecR gradW = dx * (Kernel::template derivative<R>(r, hij) / r);
+    const VecR vij = A.v - B.v;
+    const R vdot = vij.dot(gradW);
+    const R mi = A.m, mj = B.m;
+    const R Vi = A.V, Vj = B.V;
     // Continuity: paper Eq. 6 (own mass m_i Σ v_ij·∇W), paper Eq. 3 (ρ_i Σ V_j v_ij·∇W, no
     // neighbour mass either) or the standard Σ m_j v_ij·∇W.
-    double wi, wj;  // own-stress weights of the momentum/energy pair, see below
+    R wi, wj;  // own-stress weights of the momentum/energy pair, see below
     if (form == DensityForm::PaperOwnMass) {
       oa.drho += mi * vdot;
       ob.drho += mj * vdot;
@@ -346,21 +362,21 @@ void Simulation<Dim>::pairLoop() {
     }
     // Monaghan artificial viscosity as a viscous pressure q_ij = ρ̄(−α c̄ μ + β μ²) [Pa], so that
     // it enters the volume form exactly like p (V_i V_j q ≈ m_i m_j Π_ij of Monaghan 1992).
-    double q = 0.0;
-    const double xv = vij.dot(dx);
-    if (xv < 0.0) {
-      const double mu = hij * xv / (r2 + 0.01 * hij * hij);
-      const double cbar = 0.5 * (A.c + B.c);
-      const double rhobar = 0.5 * (A.rho + B.rho);
+    R q = R(0);
+    const R xv = vij.dot(dx);
+    if (xv < R(0)) {
+      const R mu = hij * xv / (r2 + R(0.01) * hij * hij);
+      const R cbar = R(0.5) * (A.c + B.c);
+      const R rhobar = R(0.5) * (A.rho + B.rho);
       q = rhobar * (-alpha * cbar * mu + beta * mu * mu);
-      const double amu = -mu;
+      const R amu = -mu;
       oa.mu_max = std::max(oa.mu_max, amu);
       ob.mu_max = std::max(ob.mu_max, amu);
     }
-    Mat<Dim> si = A.sigma, sj = B.sigma;
+    MatR si = A.sigma, sj = B.sigma;
     if ((A.flags | B.flags) & kArtStress) {
-      const double f = Kernel::value(r, hij) / Kernel::value(hij * inv_hdx, hij);
-      const double fn = std::pow(f, an);
+      const R f = Kernel::template value<R>(r, hij) / Kernel::template value<R>(hij * inv_hdx, hij);
+      const R fn = std::pow(f, an);
       si += fn * A.art;
       sj += fn * B.art;
     }
@@ -371,27 +387,33 @@ void Simulation<Dim>::pairLoop() {
     // F_ij = (w_i σ_i + w_j σ_j)∇W − V_i V_j q ∇W conserves momentum exactly; m_i ė_i =
     // −w_i v_ij·σ_i∇W (+ half the viscous work) conserves energy exactly and is ė_i = σ_i:L_i/ρ_i
     // with the velocity gradient L_i = −Σ (w_i/V_i) v_ij⊗∇W that matches the continuity equation.
-    const double vv = Vi * Vj;
+    const R vv = Vi * Vj;
     if (density_weighted) {
       // Hu & Adams (2006) inter-particle average σ̃ = (ρ_j σ_i + ρ_i σ_j)/(ρ_i + ρ_j), weights
       // (V_i² + V_j²): the pair sees the contact stress, not the sum, across a density jump.
-      const double inv = 1.0 / (A.rho + B.rho);
-      const Mat<Dim> sbar = (B.rho * inv) * si + (A.rho * inv) * sj;
-      const double wsum = Vi * Vi + Vj * Vj;
-      wi = wj = 0.5 * wsum;
+      const R inv = R(1) / (A.rho + B.rho);
+      const MatR sbar = (B.rho * inv) * si + (A.rho * inv) * sj;
+      const R wsum = Vi * Vi + Vj * Vj;
+      wi = wj = R(0.5) * wsum;
       si = sbar, sj = sbar;
     }
-    const Vec<Dim> si_g = si * gradW, sj_g = sj * gradW;
-    const Vec<Dim> F = wi * si_g + wj * sj_g - (vv * q) * gradW;
+    const VecR si_g = si * gradW, sj_g = sj * gradW;
+    const VecR F = wi * si_g + wj * sj_g - (vv * q) * gradW;
     oa.dv += F;
     ob.dv -= F;
-    const double visc = 0.5 * vv * q * vdot;
+    const R visc = R(0.5) * vv * q * vdot;
     oa.de += -wi * vij.dot(si_g) + visc;
     ob.de += -wj * vij.dot(sj_g) + visc;
     if ((A.flags | B.flags) & kStrength) {
-      const Mat<Dim> vg = vij * gradW.transpose();
-      oa.L -= (wi / Vi) * vg;
-      ob.L -= (wj / Vj) * vg;
+      const MatR vg = vij * gradW.transpose();
+      const R ai = wi / Vi, aj = wj / Vj;
+      oa.L -= ai * vg;
+      ob.L -= aj * vg;
+      if (correct) {  // the same sum with x_ij for v_ij: M_i (see scatterRates)
+        const MatR xg = dx * gradW.transpose();
+        oa.M -= ai * xg;
+        ob.M -= aj * xg;
+      }
     }
     return true;
   };
@@ -414,7 +436,10 @@ void Simulation<Dim>::pairLoop() {
                               const double hij = 0.5 * (slot_h_[k] + slot_h_[l]);
                               const double supp = Kernel::kSupport * hij;
                               if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
-                              local += interact(k, l, dx, r2, hij);
+                              if constexpr (std::is_same_v<R, double>)
+                                local += interact(k, l, dx, r2, hij);
+                              else
+                                local += interact(k, l, dx.template cast<R>(), R(r2), R(hij));
                             });
       pairs += local;
     }
@@ -423,6 +448,7 @@ void Simulation<Dim>::pairLoop() {
 }
 
 template <int Dim>
+template <class R>
 void Simulation<Dim>::scatterRates(double revert_hdt) {
   // One pass over the slots: the rates of the real particles go back to particle order (ghost
   // slots are dropped), with what follows from them (the Jaumann rate, the strain rate and the
@@ -437,12 +463,23 @@ void Simulation<Dim>::scatterRates(double revert_hdt) {
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     if (i >= nr) continue;
-    const SlotOut& o = slot_out_[k];
+    const SlotOut<R>& so = slotOut<R>()[k];
+    const Vec<Dim> o_dv = so.dv.template cast<double>();
+    Mat<Dim> o_L = so.L.template cast<double>();
+    const double o_drho = so.drho, o_de = so.de, o_mu_max = so.mu_max;
     const Material& mat = mats_[P_.mat[i]];
     const bool strong = mat.hasStrength() && !P_.failed[i];
+    if (strong && num_.gradient_correction) {
+      // Normalised velocity gradient (Randles & Libersky 1996; Bonet & Lok 1999): L_i M_i⁻¹ with
+      // M_i = −Σ_j (w_i/V_i) x_ij ⊗ ∇W_ij, so that a linear velocity field gives its exact
+      // gradient also where the kernel support is cut by a free surface (M ≈ I inside). Where
+      // the support is nearly empty (det M < 0.1: a fragment of a few particles) L stays raw.
+      const Mat<Dim> M = so.M.template cast<double>();
+      if (M.determinant() >= 0.1) o_L = o_L * M.inverse();
+    }
     // Jaumann rate from S* (the state the rates were evaluated at), before S goes back to Sⁿ.
     const Mat<Dim> dS =
-        strong ? strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_.S[i], o.L) : Mat<Dim>::Zero();
+        strong ? strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_.S[i], o_L) : Mat<Dim>::Zero();
     if (hdt > 0.0) {
       // qⁿ = q* − ½dt·q̇ⁿ⁻½ (the predictor's own increments, undone up to round-off).
       const Vec<Dim> v_n = P_.v[i] - hdt * P_.dv[i];
@@ -452,14 +489,14 @@ void Simulation<Dim>::scatterRates(double revert_hdt) {
       P_.S[i] -= hdt * P_.dS[i];
       P_.rho[i] = rho_n_[i];
     }
-    P_.dv[i] = o.dv / P_.m[i];
-    P_.drho[i] = o.drho;
-    P_.de[i] = o.de / P_.m[i];
+    P_.dv[i] = o_dv / P_.m[i];
+    P_.drho[i] = o_drho;
+    P_.de[i] = o_de / P_.m[i];
     P_.dS[i] = dS;
-    P_.strain_rate[i] = strong ? strength::equivalentStrainRate<Dim>(o.L) : 0.0;
+    P_.strain_rate[i] = strong ? strength::equivalentStrainRate<Dim>(o_L) : 0.0;
     // Monaghan (1992) signal-speed condition with the viscous term, and the force condition.
     const double h = slot_h_[k], c = P_.c[i];
-    const double dt_cv = h / (c + 0.6 * (alpha * c + beta * o.mu_max));
+    const double dt_cv = h / (c + 0.6 * (alpha * c + beta * o_mu_max));
     const double a = P_.dv[i].norm();
     const double dt_f = a > 0.0 ? std::sqrt(h / a) : dt_cv * 1e3;
     dt_bound = std::min({dt_bound, dt_cv, dt_f});
@@ -645,7 +682,8 @@ double Simulation<Dim>::samplePressure(const Vec<Dim>& point) const {
 template <int Dim>
 void Simulation<Dim>::releaseScratch() {
   auto release = [](auto& a) { std::decay_t<decltype(a)>().swap(a); };
-  release(slot_x_), release(slot_h_), release(slot_in_), release(slot_out_), release(cell_active_);
+  release(slot_x_), release(slot_h_), release(slot_in_), release(slot_out_), release(slot_in_f_);
+  release(slot_out_f_), release(cell_active_);
   release(rho_n_);
   grid_.release();
 }
@@ -654,8 +692,8 @@ template <int Dim>
 std::size_t Simulation<Dim>::memoryBytes() const {
   auto b = [](const auto& a) { return a.capacity() * sizeof(a[0]); };
   return P_.bytes() + grid_.bytes() + b(ghost_src_) + b(ghost_mask_) + b(slot_x_) + b(slot_h_) +
-         b(slot_in_) + b(slot_out_) + b(cell_active_) + b(rho_n_) + b(vb_pos_) + b(vb_vel_) +
-         b(vb_disp_) + b(vb_sig_) + b(vb_vm_);
+         b(slot_in_) + b(slot_out_) + b(slot_in_f_) + b(slot_out_f_) + b(cell_active_) + b(rho_n_) +
+         b(vb_pos_) + b(vb_vel_) + b(vb_disp_) + b(vb_sig_) + b(vb_vm_);
 }
 
 template <int Dim>

@@ -13,6 +13,7 @@
 #pragma once
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "case/scene.hpp"
@@ -111,9 +112,12 @@ class Simulation {
   // taken back to qⁿ = q* − revert_hdt·q̇(previous rates) as the rates are replaced (ρⁿ comes from
   // rho_n_), so the step needs no saved copy of x, v, e and S.
   void computeRates(double revert_hdt);
+  // The pair loop in scalar type R (double, or float for numerics.pair_precision = float32):
+  template <class R>
   void gatherSlots();  // pair-loop working set in cell order, and the active cells
-  template <class Kernel>
+  template <class Kernel, class R>
   void pairLoop();
+  template <class R>
   void scatterRates(double revert_hdt);  // slot sums → per-particle rates (and qⁿ, see above)
   void sortParticles();
   void checkState() const;
@@ -128,21 +132,42 @@ class Simulation {
   std::vector<int> ghost_mask_;         // which symmetry planes reflect each ghost (bits)
   // Pair-loop working set, gathered in cell order (slot k holds particle grid_.order()[k]) at each
   // evaluation: the neighbour test streams through positions and h, the pair through one record.
+  // Positions and h stay double in both precisions: x_k − x_l is taken before any rounding to
+  // float, so a float pair loop sees the separation to float precision, not the position.
+  template <class R>
   struct SlotIn {
-    Vec<Dim> v;
-    double m, rho, V, c;  // mass, density, volume m/ρ, signal speed
-    Mat<Dim> sigma, art;  // total stress, artificial stress
+    Eigen::Matrix<R, Dim, 1> v;
+    R m, rho, V, c;                         // mass, density, volume m/ρ, signal speed
+    Eigen::Matrix<R, Dim, Dim> sigma, art;  // total stress, artificial stress
     unsigned char flags;
   };
+  template <class R>
   struct SlotOut {  // accumulated rates
-    Vec<Dim> dv = Vec<Dim>::Zero();
-    double drho = 0.0, de = 0.0, mu_max = 0.0;  // mu_max: max viscous μ over neighbours [m/s]
-    Mat<Dim> L = Mat<Dim>::Zero();              // velocity gradient ∂v_a/∂x_b [1/s]
+    Eigen::Matrix<R, Dim, 1> dv = Eigen::Matrix<R, Dim, 1>::Zero();
+    R drho = 0, de = 0, mu_max = 0;  // mu_max: max viscous μ over neighbours [m/s]
+    Eigen::Matrix<R, Dim, Dim> L = Eigen::Matrix<R, Dim, Dim>::Zero();  // ∂v_a/∂x_b [1/s]
+    Eigen::Matrix<R, Dim, Dim> M = Eigen::Matrix<R, Dim, Dim>::Zero();  // gradient_correction
   };
   std::vector<Vec<Dim>> slot_x_;
   std::vector<double> slot_h_;
-  std::vector<SlotIn> slot_in_;
-  std::vector<SlotOut> slot_out_;
+  std::vector<SlotIn<double>> slot_in_;  // one precision's pair is in use, the other empty
+  std::vector<SlotOut<double>> slot_out_;
+  std::vector<SlotIn<float>> slot_in_f_;
+  std::vector<SlotOut<float>> slot_out_f_;
+  template <class R>
+  auto& slotIn() {
+    if constexpr (std::is_same_v<R, float>)
+      return slot_in_f_;
+    else
+      return slot_in_;
+  }
+  template <class R>
+  auto& slotOut() {
+    if constexpr (std::is_same_v<R, float>)
+      return slot_out_f_;
+    else
+      return slot_out_;
+  }
   std::vector<unsigned char> cell_active_;     // cell holds a non-quiescent particle
   std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]
   double time_ = 0.0, dt_ = 0.0;

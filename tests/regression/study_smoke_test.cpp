@@ -30,10 +30,11 @@ TEST(StudySmoke, SpeedAccuracyQuickWritesCsvAndCharts) {
     ++rows;
     blew_up += line.substr(line.rfind(',', line.rfind(',') - 1) + 1, 1) == "1";
   }
-  // 3 problems × 6 methods × 2 resolutions; only the standard form on the water–gas tube
-  // (density ratio 1000) blows up (2 rows).
-  EXPECT_EQ(rows, 36);
+  // 3 tube problems × 7 methods × 2 resolutions, and the 2D free field × 7 methods at one
+  // (dx 40 mm); only the standard form on the water–gas tube (density ratio 1000) blows up
+  // (2 rows).
+  EXPECT_EQ(rows, 3 * 7 * 2 + 7);
   EXPECT_EQ(blew_up, 2);
-  for (const char* p : {"sod", "water_gas", "cj_water"})
+  for (const char* p : {"sod", "water_gas", "cj_water", "free_field_2d"})
     EXPECT_TRUE(fs::exists(out / (std::string("speed_accuracy_") + p + ".png"))) << p;
 }

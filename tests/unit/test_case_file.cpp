@@ -192,6 +192,8 @@ std::vector<BadCase> badCases() {
        "did you mean 'materials'?"},
       {"unknown key in numerics", edit("dx = \"5 mm\"", "dx = \"5 mm\"\nkernal = \"wendland_c2\""),
        5, "numerics.kernal", "did you mean 'kernel'?"},
+      {"bad pair precision", edit("dx = \"5 mm\"", "dx = \"5 mm\"\npair_precision = \"half\""), 5,
+       "numerics.pair_precision", "float32"},
       {"unknown key in body", edit("radius = \"0.5 m\"", "raduis = \"0.5 m\""), 19,
        "bodies[1].raduis", "did you mean 'radius'?"},
       {"unknown key in material", edit("preset = \"water\"", "preset = \"water\"\nc00 = 1500"), 10,
@@ -423,13 +425,14 @@ TEST(CaseFile, OverridesAndOptions) {
 
   const std::string t3 = edit("dx = \"5 mm\"",
                               "dx = \"5 mm\"\nkernel = \"wendland_c2\"\ndensity = \"standard\"\n"
-                              "density_weighted_stress = false\n"
+                              "density_weighted_stress = false\npair_precision = \"float32\"\n"
                               "sort_interval = 5\nthreads = 2\nmax_steps = 1000") +
                          "mirror = true\npressure_region = {min = [-1, -1], max = [0, 1]}\n";
   sc = parseCase(t3, "o.toml");
   EXPECT_EQ(sc.numerics.kernel, KernelKind::WendlandC2);
   EXPECT_EQ(sc.numerics.density, DensityForm::StandardSumMj);
   EXPECT_FALSE(sc.numerics.density_weighted_stress);
+  EXPECT_EQ(sc.numerics.pair_precision, PairPrecision::Float32);
   EXPECT_EQ(sc.numerics.sort_interval, 5);
   EXPECT_EQ(sc.numerics.threads, 2);
   EXPECT_EQ(sc.numerics.max_steps, 1000);

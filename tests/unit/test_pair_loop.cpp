@@ -44,8 +44,10 @@ TEST(CellGrid, HalfStencilVisitsEveryPairWithinTheCellSizeOnce) {
 
 // A TNT disk off-centre in a water square with a symmetry plane, programmed burn: after 40 steps
 // the shock has crossed part of the water, so both quiescent and active cells exist throughout.
-Simulation<2> smallBlast(bool skip_quiescent, double tolerance = 0.0) {
+Simulation<2> smallBlast(bool skip_quiescent, double tolerance = 0.0,
+                         PairPrecision precision = PairPrecision::Float64) {
   Numerics num;
+  num.pair_precision = precision;
   num.dx_m = 2e-3;
   num.skip_quiescent = skip_quiescent;
   num.quiescent_tolerance = tolerance;
@@ -113,6 +115,79 @@ TEST(PairLoop, DefaultQuiescentThresholdsChangeTheShockNegligibly) {
   EXPECT_LT(dp, 1e-6 * p_peak);
   EXPECT_LT(dv, 1e-6 * v_peak);
   EXPECT_LT(skip.pairCount(), all.pairCount());  // water ahead of the front is skipped
+}
+
+// float32 pair arithmetic on the same blast, 60 steps (the shock at ~6 GPa): pressure and velocity
+// agree with the float64 run to 1e-5 of their peaks (measured 1.6e-7 for both; float's epsilon is
+// 6e-8, a rate carries ~10 pair terms, 120 evaluations of it accumulate), and total energy is
+// conserved as well as in float64 (the pair terms stay antisymmetric in any precision).
+TEST(PairLoop, Float32PairsAgreeWithFloat64) {
+  Simulation<2> d = smallBlast(true, 1e-9), f = smallBlast(true, 1e-9, PairPrecision::Float32);
+  const double E0d = d.energy().total(), E0f = f.energy().total();
+  for (int s = 0; s < 60; ++s) d.step(), f.step();
+  const auto &A = d.particles(), &B = f.particles();
+  double p_peak = 0, dp = 0, v_peak = 0, dv = 0;
+  for (std::size_t i = 0; i < A.n_real; ++i) {
+    ASSERT_EQ(A.id[i], B.id[i]);
+    p_peak = std::max(p_peak, std::abs(A.p[i]));
+    dp = std::max(dp, std::abs(A.p[i] - B.p[i]));
+    v_peak = std::max(v_peak, A.v[i].norm());
+    dv = std::max(dv, (A.v[i] - B.v[i]).norm());
+  }
+  const double drift_d = (d.energy().total() - E0d) / E0d;
+  const double drift_f = (f.energy().total() - E0f) / E0f;
+  std::printf(
+      "float32 vs float64, 60 steps: max |dp| %.3g of %.4g Pa, max |dv| %.3g of %.4g m/s, "
+      "energy drift %.3g vs %.3g\n",
+      dp, p_peak, dv, v_peak, drift_f, drift_d);
+  EXPECT_GT(p_peak, 1e9);
+  EXPECT_GT(dp, 0.0);            // the float path really ran
+  EXPECT_LT(dp, 1e-5 * p_peak);  // measured 1.6e-7 of the peak, both
+  EXPECT_LT(dv, 1e-5 * v_peak);
+  EXPECT_LT(std::abs(drift_f - drift_d), 1e-5);
+}
+
+// Gradient correction (Numerics::gradient_correction): a steel block, 8 × 6 particles, free on
+// all sides, in simple shear v = (γ y, 0). The equivalent strain rate is γ/√3 everywhere; the raw
+// SPH gradient loses up to half of it where the surface cuts the kernel support; the corrected
+// one is exact to round-off at every particle (the normalisation reproduces linear fields).
+TEST(PairLoop, GradientCorrectionMakesTheVelocityGradientExactAtFreeSurfaces) {
+  auto block = [](bool correct) {
+    Numerics num;
+    num.dx_m = 1e-3;
+    num.gradient_correction = correct;
+    // No artificial viscosity: it is the one force at t = 0 (the block starts stress-free), and
+    // it would bend the linear field before the midpoint evaluation that the test reads.
+    num.av_alpha = num.av_beta = 0.0;
+    Material steel = materialPreset("steel");
+    steel.strength = StrengthModel::Elastic;
+    InitialParticles<2> init;
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 6; ++j) {
+        const Vec2 x(i * num.dx_m, j * num.dx_m);
+        init.x.push_back(x);
+        init.v.push_back(Vec2(10.0 * x.y(), 0.0));  // γ = 10 /s
+        init.volume.push_back(num.dx_m * num.dx_m);
+        init.mat.push_back(0);
+        init.body.push_back(0);
+      }
+    Simulation<2> sim({steel}, num, init);
+    sim.step();
+    return sim;
+  };
+  const double exact = 10.0 / std::sqrt(3.0);
+  const Simulation<2> raw = block(false), corrected = block(true);
+  double worst_raw = 0, worst_corrected = 0;
+  for (std::size_t i = 0; i < raw.particles().n_real; ++i) {
+    worst_raw = std::max(worst_raw, std::abs(raw.particles().strain_rate[i] / exact - 1));
+    worst_corrected =
+        std::max(worst_corrected, std::abs(corrected.particles().strain_rate[i] / exact - 1));
+  }
+  std::printf("simple shear: worst strain-rate error raw %.3g, corrected %.3g\n", worst_raw,
+              worst_corrected);
+  EXPECT_GT(worst_raw, 0.2);
+  // The midpoint lattice is x + ½dt·v, in which simple shear is still exactly linear (A² = 0).
+  EXPECT_LT(worst_corrected, 1e-9);
 }
 
 }  // namespace

@@ -4,11 +4,16 @@
 
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
+#include "analysis/free_field.hpp"
+#include "case/case_file.hpp"
 #include "case/presets.hpp"
 #include "core/error.hpp"
+#include "geometry/lattice.hpp"
 #include "riemann.hpp"
 #include "shock.hpp"
+#include "sph/scene_setup.hpp"
 #include "tube1d.hpp"
 
 namespace undex::verification {
@@ -44,6 +49,7 @@ void Method::applyTo(Numerics& num) const {
   num.density_weighted_stress = density_weighted_stress;
   num.cfl = cfl;
   num.h_over_dx = h_over_dx;
+  num.pair_precision = pair_precision;
 }
 
 Material gas(const char* name, double gamma, double p_inf) {
@@ -152,6 +158,48 @@ ProblemResult cjProductsIntoWater(double dx_m, const Method& method) {
   return res;
 }
 
+ProblemResult freeFieldLineCharge(const std::string& case_path, double dx_m, const Method& method,
+                                  double end_time_s) {
+  Scene scene = loadCase(case_path);
+  scene.numerics.dx_m = dx_m;
+  method.applyTo(scene.numerics);
+  for (Material& m : scene.materials)
+    if (m.explosive) m.adaptive_h = method.adaptive_h;
+  const analysis::LineCharge charge = analysis::lineChargeOf(scene);
+  struct Point {
+    Vec2 x;
+    double ref, peak = 0.0;
+  };
+  std::vector<Point> points;
+  for (const Probe& p : scene.probes)
+    if (p.quantity == "pressure") {
+      const double r = (p.position_m - charge.center_m).norm();
+      points.push_back({p.position_m, analysis::lineChargeReference(r).p_peak_programmed_pa});
+    }
+  ProblemResult res;
+  Simulation<2> sim = makeSimulation(scene, buildParticles(scene));
+  const double E0 = sim.energy().total();
+  const auto t0 = Clock::now();
+  try {
+    while (sim.time() < end_time_s * (1.0 - 1e-12)) {
+      sim.advanceTo(std::min(sim.time() + 2e-6, end_time_s));
+      for (Point& p : points) p.peak = std::max(p.peak, sim.samplePressure(p.x));
+    }
+  } catch (const SolverError&) {
+    res.blew_up = true;
+  }
+  res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  res.steps = sim.stepCount();
+  res.particles = sim.particles().n_real;
+  if (res.blew_up) return res;
+  res.energy_drift = (sim.energy().total() - E0) / std::abs(E0);
+  double sum = 0.0;
+  for (const Point& p : points) sum += std::abs(p.peak - p.ref) / p.ref;
+  res.error = points.empty() ? NAN : sum / double(points.size());
+  if (!points.empty()) res.band_error = (points[0].peak - points[0].ref) / points[0].ref;
+  return res;
+}
+
 ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl) {
   Material steel = materialPreset("steel");
   steel.strength = StrengthModel::Elastic;
@@ -189,6 +237,73 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl) {
   for (std::size_t i = 0; i < P.n_real; ++i)
     for (std::size_t j = i + 1; j < P.n_real; ++j) dmin = std::min(dmin, (P.x[i] - P.x[j]).norm());
   res.error = dmin / num.dx_m;
+  res.min_distance_dx = res.error;
+  return res;
+}
+
+ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradient_correction,
+                                double v0) {
+  Material steel = materialPreset("steel");
+  steel.strength = StrengthModel::Elastic;
+  steel.failure.model = failure::Model::None;
+  steel.artificial_stress = artificial_stress;
+  const double t = 8e-3, L = 10.0 * t;
+  Numerics num;
+  num.dx_m = t / across;
+  num.gradient_correction = gradient_correction;
+  num.symmetry = {{0, -0.5 * L}, {0, 0.5 * L}};
+  const int along = 10 * across;
+  InitialParticles<2> init;
+  const double kPi = std::numbers::pi;
+  for (int i = 0; i < along; ++i)
+    for (int j = 0; j < across; ++j) {
+      const Vec2 x((i + 0.5) * num.dx_m - 0.5 * L, (j + 0.5) * num.dx_m - 0.5 * t);
+      init.x.push_back(x);
+      init.v.push_back(Vec2(0.0, v0 * std::cos(2.0 * kPi * x.x() / L)));
+      init.volume.push_back(num.dx_m * num.dx_m);
+      init.mat.push_back(0);
+      init.body.push_back(0);
+    }
+  // Reference: plane-strain modulus E' = E/(1 − ν²) from K = ρ0 c0² and G.
+  const double rho = steel.density0_kg_m3, G = steel.shear_modulus_pa;
+  const double K = rho * eos::evaluate(steel.eos, rho, steel.e0_J_kg).sound_speed2;
+  const double E = 9.0 * K * G / (3.0 * K + G), nu = (3.0 * K - 2.0 * G) / (2.0 * (3.0 * K + G));
+  const double Ep = E / (1.0 - nu * nu);
+  const double k = 2.0 * kPi / L, r = t / std::sqrt(12.0);
+  const double omega_eb = k * k * r * std::sqrt(Ep / rho);
+  const double omega = omega_eb / std::sqrt(1.0 + k * k * r * r * (1.0 + Ep / (5.0 / 6.0 * G)));
+  const double T = 2.0 * kPi / omega;
+  ProblemResult res;
+  Simulation<2> sim({steel}, num, init);
+  const double E0 = sim.energy().total();
+  double ke_min = INFINITY, t_min = 0.0;
+  const auto t0 = Clock::now();
+  try {
+    while (sim.time() < 0.5 * T) {
+      sim.step();
+      const double ke = sim.energy().kinetic_J;
+      if (ke < ke_min) ke_min = ke, t_min = sim.time();
+    }
+  } catch (const SolverError&) {
+    res.blew_up = true;
+  }
+  res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  res.steps = sim.stepCount();
+  res.particles = sim.particles().n_real;
+  if (res.blew_up) return res;
+  res.energy_drift = (sim.energy().total() - E0) / std::abs(E0);
+  res.error = (t_min - 0.25 * T) / (0.25 * T);
+  const auto& P = sim.particles();
+  double dmin = INFINITY, gap = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    double nearest = INFINITY;
+    for (std::size_t j = 0; j < P.n_real; ++j)
+      if (j != i) nearest = std::min(nearest, (P.x[i] - P.x[j]).norm());
+    dmin = std::min(dmin, nearest);
+    gap = std::max(gap, nearest);
+  }
+  res.min_distance_dx = dmin / num.dx_m;
+  res.max_gap_dx = gap / num.dx_m;
   return res;
 }
 

@@ -20,6 +20,7 @@ struct Method {
   bool adaptive_h = true;  // for the gases / products that expand
   double cfl = 0.3;
   double h_over_dx = 2.0;
+  PairPrecision pair_precision = PairPrecision::Float64;
   void applyTo(Numerics& num) const;
 };
 
@@ -30,8 +31,10 @@ struct ProblemResult {
   long steps = 0;
   std::size_t particles = 0;
   bool blew_up = false;
-  double energy_drift = NAN;  // (E_end − E_0)/|E_0|
-  long interpenetrated = 0;   // two-material tubes: particles on the other material's side
+  double energy_drift = NAN;     // (E_end − E_0)/|E_0|
+  long interpenetrated = 0;      // two-material tubes: particles on the other material's side
+  double min_distance_dx = NAN;  // solids: smallest particle distance at the end / dx (pairing)
+  double max_gap_dx = NAN;       // solids: largest nearest-neighbour distance / dx (a crack)
 };
 
 // Ideal (p_inf = 0) or stiffened gas, adaptive h.
@@ -51,11 +54,32 @@ ProblemResult waterGasTube(int cells_per_unit, const Method& method, double gas_
 // error = (p_water plateau − p_contact exact) / p_contact exact, signed (exact: 15.21 GPa).
 ProblemResult cjProductsIntoWater(double dx_m, const Method& method);
 
+// The paper's free field in 2D (cases/free_field.toml at `case_path`: TNT line charge R0 = 0.1 m,
+// programmed burn, water disk of 2.5 m, half model) at particle spacing dx_m, to `end_time_s`
+// (1.25 ms: the shock has passed 2.0 m, ~1.1 ms): error = mean over the two probes (1.5 m,
+// 2.0 m) of |p_peak − p_ref| / p_ref, p_ref the converged 1D cylindrical Lagrangian solution
+// (analysis::lineChargeReference, programmed burn: 319.5 / 244.6 MPa); peaks read every 2 µs.
+// band_error holds the signed error at 1.5 m alone.
+ProblemResult freeFieldLineCharge(const std::string& case_path, double dx_m, const Method& method,
+                                  double end_time_s = 1.25e-3);
+
 // Elastic steel in uniform tension in a box of `across` × `across` particles with mirror walls
 // (10 % dilated: p ≈ −15 GPa, which cannot relax), positions jittered by 1 % dx, h/dx = 1.3,
 // for 50 µs (≈ 300 acoustic crossings of a particle spacing): the SPH tensile-instability
 // regime (Swegle et al. 1995: unstable where p·W'' > 0, here q = dx/h = 0.77 > 2/3).
 // error = the smallest particle distance at the end over dx (pairing: clumping particles ≪ 1).
 ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl = 0.3);
+
+// A thin elastic steel plate (plane strain) `across` particles thick (t = 8 mm, dx = t/across),
+// 10 t long between two mirror planes, set vibrating in its first mode of wavelength L: v_y =
+// v0 cos(2πx/L), v0 = 5 m/s (peak bending stress ≈ 0.3 GPa, elastic). Runs half a period.
+// error = (t_KE,min − T/4)/(T/4), the time of the first kinetic-energy minimum against the
+// quarter period of the Timoshenko beam (Euler–Bernoulli with the first-order shear and rotary
+// inertia correction, κ = 5/6): a plate too thinly resolved does not bend like a plate.
+// min_distance_dx / max_gap_dx: pairing / a crack opening through the thickness.
+// With gradient_correction the velocity gradient is normalised (Numerics::gradient_correction).
+// v0: the velocity amplitude [m/s] (50 m/s: peak bending stress ≈ 3 GPa, still elastic here).
+ProblemResult steelPlateBending(int across, bool artificial_stress,
+                                bool gradient_correction = false, double v0 = 5.0);
 
 }  // namespace undex::verification

@@ -58,3 +58,27 @@ TEST(Stability, CflAboveTheStableLimitIsCaught) {
   EXPECT_LT(a.error, 0.0045);  // as accurate as at the default 0.3 (Sod test bound)
   EXPECT_TRUE(b.blew_up);
 }
+
+// A thin steel plate vibrating in its first mode between two mirror planes (problems.hpp): SPH
+// plates bend too softly when thinly resolved, and converge to the Timoshenko beam. Measured
+// (default scheme, no artificial stress) period errors: 46 % at 2 particles across, 32 % at 4,
+// 16.5 % at 8, 2.9 % at 16. Bounds: monotone decrease over 2 → 4 → 8, and 16 across within 6 %
+// (twice the measured error; the Timoshenko first-order correction itself is ~1 % at kt = 0.63).
+// The paper scenes' hull plates are 5.6 particles thick: their bending is ~25 % too soft.
+TEST(Stability, ThinPlateBendingConvergesToBeamTheory) {
+  double previous = INFINITY;
+  for (int across : {2, 4, 8}) {
+    const ProblemResult r = steelPlateBending(across, false);
+    std::printf("plate %d across: period error %.4f, drift %.3g, nearest %.3f dx\n", across,
+                r.error, r.energy_drift, r.min_distance_dx);
+    ASSERT_FALSE(r.blew_up);
+    EXPECT_GT(r.error, 0.0) << across;  // too soft, never too stiff
+    EXPECT_LT(r.error, previous) << across;
+    EXPECT_LT(std::abs(r.energy_drift), 1e-3) << across;
+    EXPECT_GT(r.min_distance_dx, 0.9) << across;
+    previous = r.error;
+  }
+  const ProblemResult fine = steelPlateBending(16, false);
+  std::printf("plate 16 across: period error %.4f\n", fine.error);
+  EXPECT_LT(std::abs(fine.error), 0.06);
+}
