@@ -13,6 +13,7 @@ struct BenchOptions {
   std::vector<long> sizes = {50000, 200000, 700000};
   std::vector<int> threads = {1, 2};
   int steps = 100;
+  std::vector<std::string> precisions = {"float64"};  // pair-loop arithmetic, see pair_precision
   std::filesystem::path output = "output/bench";
 };
 

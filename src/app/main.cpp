@@ -56,6 +56,11 @@ int main(int argc, char** argv) {
   bench->add_option("--sizes", bench_opts.sizes, "particle counts")->capture_default_str();
   bench->add_option("--threads", bench_opts.threads, "thread counts")->capture_default_str();
   bench->add_option("--steps", bench_opts.steps, "steps per run")->capture_default_str();
+  bench
+      ->add_option("--pair-precision", bench_opts.precisions,
+                   "pair-loop arithmetic (float64, float32; several: one run each)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"float64", "float32"}));
   bench->add_option("--output", bench_opts.output, "output folder")->capture_default_str();
   undex::app::ReportOptions report_opts;
   auto* rep = app.add_subcommand(

@@ -331,6 +331,8 @@ void Simulation<Dim>::pairLoop() {
   const R an = R(num_.artificial_stress_n);
   const R inv_hdx = R(1.0 / num_.h_over_dx);
   const bool correct = num_.gradient_correction;
+  auto& slot_M = slotM<R>();
+  if (correct) slot_M.assign(slot_in.size(), MatR::Zero());
   // One pair (slots k, l) within the kernel support: returns whether it interacted.
   auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij) -> bool {
     const SlotIn<R>& A = slot_in[k];
@@ -411,8 +413,8 @@ void Simulation<Dim>::pairLoop() {
       ob.L -= aj * vg;
       if (correct) {  // the same sum with x_ij for v_ij: M_i (see scatterRates)
         const MatR xg = dx * gradW.transpose();
-        oa.M -= ai * xg;
-        ob.M -= aj * xg;
+        slot_M[k] -= ai * xg;
+        slot_M[l] -= aj * xg;
       }
     }
     return true;
@@ -474,7 +476,7 @@ void Simulation<Dim>::scatterRates(double revert_hdt) {
       // M_i = −Σ_j (w_i/V_i) x_ij ⊗ ∇W_ij, so that a linear velocity field gives its exact
       // gradient also where the kernel support is cut by a free surface (M ≈ I inside). Where
       // the support is nearly empty (det M < 0.1: a fragment of a few particles) L stays raw.
-      const Mat<Dim> M = so.M.template cast<double>();
+      const Mat<Dim> M = slotM<R>()[k].template cast<double>();
       if (M.determinant() >= 0.1) o_L = o_L * M.inverse();
     }
     // Jaumann rate from S* (the state the rates were evaluated at), before S goes back to Sⁿ.
@@ -683,7 +685,7 @@ template <int Dim>
 void Simulation<Dim>::releaseScratch() {
   auto release = [](auto& a) { std::decay_t<decltype(a)>().swap(a); };
   release(slot_x_), release(slot_h_), release(slot_in_), release(slot_out_), release(slot_in_f_);
-  release(slot_out_f_), release(cell_active_);
+  release(slot_out_f_), release(slot_M_), release(slot_M_f_), release(cell_active_);
   release(rho_n_);
   grid_.release();
 }
@@ -692,8 +694,9 @@ template <int Dim>
 std::size_t Simulation<Dim>::memoryBytes() const {
   auto b = [](const auto& a) { return a.capacity() * sizeof(a[0]); };
   return P_.bytes() + grid_.bytes() + b(ghost_src_) + b(ghost_mask_) + b(slot_x_) + b(slot_h_) +
-         b(slot_in_) + b(slot_out_) + b(slot_in_f_) + b(slot_out_f_) + b(cell_active_) + b(rho_n_) +
-         b(vb_pos_) + b(vb_vel_) + b(vb_disp_) + b(vb_sig_) + b(vb_vm_);
+         b(slot_in_) + b(slot_out_) + b(slot_in_f_) + b(slot_out_f_) + b(slot_M_) + b(slot_M_f_) +
+         b(cell_active_) + b(rho_n_) + b(vb_pos_) + b(vb_vel_) + b(vb_disp_) + b(vb_sig_) +
+         b(vb_vm_);
 }
 
 template <int Dim>

@@ -146,7 +146,6 @@ class Simulation {
     Eigen::Matrix<R, Dim, 1> dv = Eigen::Matrix<R, Dim, 1>::Zero();
     R drho = 0, de = 0, mu_max = 0;  // mu_max: max viscous μ over neighbours [m/s]
     Eigen::Matrix<R, Dim, Dim> L = Eigen::Matrix<R, Dim, Dim>::Zero();  // ∂v_a/∂x_b [1/s]
-    Eigen::Matrix<R, Dim, Dim> M = Eigen::Matrix<R, Dim, Dim>::Zero();  // gradient_correction
   };
   std::vector<Vec<Dim>> slot_x_;
   std::vector<double> slot_h_;
@@ -154,6 +153,16 @@ class Simulation {
   std::vector<SlotOut<double>> slot_out_;
   std::vector<SlotIn<float>> slot_in_f_;
   std::vector<SlotOut<float>> slot_out_f_;
+  // M_i of the gradient correction, per slot; sized only while numerics.gradient_correction is on.
+  std::vector<Eigen::Matrix<double, Dim, Dim>> slot_M_;
+  std::vector<Eigen::Matrix<float, Dim, Dim>> slot_M_f_;
+  template <class R>
+  auto& slotM() {
+    if constexpr (std::is_same_v<R, float>)
+      return slot_M_f_;
+    else
+      return slot_M_;
+  }
   template <class R>
   auto& slotIn() {
     if constexpr (std::is_same_v<R, float>)
