@@ -64,13 +64,21 @@ std::vector<Problem> problems(bool quick) {
        [](double dx, const Method& m) { return verification::cjProductsIntoWater(dx, m); }});
   // 2D: the paper's free field (the methods' h/dx 2 is the 1D problems' choice; "h/dx 1.3" is
   // the 2D default). Paper resolution is dx = 10 mm.
-  p.push_back({"free_field_2d", "mean |p_peak / p_1D - 1| at 1.5, 2 m",
+  p.push_back({"free_field_2d", "mean |p_peak / p_1D - 1|",
                quick ? std::vector<double>{0.04} : std::vector<double>{0.04, 0.02, 0.01},
                [](double dx, const Method& m) {
                  return verification::freeFieldLineCharge(
                      std::string(UNDEX_SOURCE_DIR) + "/cases/free_field.toml", dx, m);
                }});
   return p;
+}
+
+// A CSV cell: quoted (quotes doubled) when it holds a comma or a quote (RFC 4180).
+std::string csvCell(const std::string& text) {
+  if (text.find_first_of(",\"") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 bool selected(const StudyOptions& o, const std::string& name) {
@@ -101,7 +109,7 @@ int speedAccuracy(const StudyOptions& o) {
       render::PlotSeries s{m.name, {}, {}};
       for (double r : pb.resolutions) {
         const ProblemResult res = pb.run(r, m);
-        csv += fmt::format("{},{},{},{},{},{:.4g},{:.6g},{},{:.4g}\n", pb.name, m.name, r,
+        csv += fmt::format("{},{},{},{},{},{:.4g},{:.6g},{},{:.4g}\n", pb.name, csvCell(m.name), r,
                            res.particles, res.steps, res.wall_s, std::abs(res.error),
                            res.blew_up ? 1 : 0, res.energy_drift);
         fmt::print(
@@ -189,8 +197,8 @@ int stabilityMap(const StudyOptions& o) {
     // Resolution across a thin shell: the hull plates of the paper scenes are 4–6 particles
     // thick at dx = 5 mm. The CSV's error column is the bending-period error (see problems.hpp).
     Sweep s{"shell", "particles across a vibrating steel plate", {1, 2, 3, 4, 6, 8}, {}, {}};
-    s.rows = {"art. stress, 5 m/s", "none, 5 m/s", "art. stress + gradient corr., 5 m/s",
-              "art. stress, 200 m/s", "none, 200 m/s"};
+    s.rows = {"art. stress (5 m/s)", "none (5 m/s)", "art. stress + gradient corr. (5 m/s)",
+              "art. stress (200 m/s)", "none (200 m/s)"};
     s.run = [](std::size_t row, double across) {
       const bool art = row == 0 || row == 2 || row == 3;
       return verification::steelPlateBending(int(across), art, row == 2, row < 3 ? 5.0 : 200.0);
@@ -229,7 +237,7 @@ int stabilityMap(const StudyOptions& o) {
         const ProblemResult r = sw.run(row, v);
         const bool ok = stable(r);
         csv += fmt::format("{},{},{},{},{},{:.4g},{},{:.6g},{:.4g},{:.4g},{:.4g}\n", sw.name,
-                           sw.rows[row], v, ok ? 1 : 0, r.blew_up ? 1 : 0, r.energy_drift,
+                           csvCell(sw.rows[row]), v, ok ? 1 : 0, r.blew_up ? 1 : 0, r.energy_drift,
                            r.interpenetrated, r.error, r.min_distance_dx, r.max_gap_dx, r.wall_s);
         fmt::print(
             "  {:<14} {:<22} {:>6}  {}  drift {:.3g}  mixed {}  error {:.4g}  nearest {:.3g} dx  "
