@@ -426,6 +426,7 @@ TEST(CaseFile, OverridesAndOptions) {
   const std::string t3 = edit("dx = \"5 mm\"",
                               "dx = \"5 mm\"\nkernel = \"wendland_c2\"\ndensity = \"standard\"\n"
                               "density_weighted_stress = false\npair_precision = \"float32\"\n"
+                              "gradient_correction = true\n"
                               "sort_interval = 5\nthreads = 2\nmax_steps = 1000") +
                          "mirror = true\npressure_region = {min = [-1, -1], max = [0, 1]}\n";
   sc = parseCase(t3, "o.toml");
@@ -433,6 +434,7 @@ TEST(CaseFile, OverridesAndOptions) {
   EXPECT_EQ(sc.numerics.density, DensityForm::StandardSumMj);
   EXPECT_FALSE(sc.numerics.density_weighted_stress);
   EXPECT_EQ(sc.numerics.pair_precision, PairPrecision::Float32);
+  EXPECT_TRUE(sc.numerics.gradient_correction);
   EXPECT_EQ(sc.numerics.sort_interval, 5);
   EXPECT_EQ(sc.numerics.threads, 2);
   EXPECT_EQ(sc.numerics.max_steps, 1000);

@@ -152,10 +152,11 @@ TEST(PairLoop, Float32PairsAgreeWithFloat64) {
 // SPH gradient loses up to half of it where the surface cuts the kernel support; the corrected
 // one is exact to round-off at every particle (the normalisation reproduces linear fields).
 TEST(PairLoop, GradientCorrectionMakesTheVelocityGradientExactAtFreeSurfaces) {
-  auto block = [](bool correct) {
+  auto block = [](bool correct, PairPrecision precision = PairPrecision::Float64) {
     Numerics num;
     num.dx_m = 1e-3;
     num.gradient_correction = correct;
+    num.pair_precision = precision;
     // No artificial viscosity: it is the one force at t = 0 (the block starts stress-free), and
     // it would bend the linear field before the midpoint evaluation that the test reads.
     num.av_alpha = num.av_beta = 0.0;
@@ -177,14 +178,17 @@ TEST(PairLoop, GradientCorrectionMakesTheVelocityGradientExactAtFreeSurfaces) {
   };
   const double exact = 10.0 / std::sqrt(3.0);
   const Simulation<2> raw = block(false), corrected = block(true);
-  double worst_raw = 0, worst_corrected = 0;
+  const Simulation<2> corrected_f32 = block(true, PairPrecision::Float32);
+  double worst_raw = 0, worst_corrected = 0, worst_f32 = 0;
   for (std::size_t i = 0; i < raw.particles().n_real; ++i) {
     worst_raw = std::max(worst_raw, std::abs(raw.particles().strain_rate[i] / exact - 1));
     worst_corrected =
         std::max(worst_corrected, std::abs(corrected.particles().strain_rate[i] / exact - 1));
+    worst_f32 = std::max(worst_f32, std::abs(corrected_f32.particles().strain_rate[i] / exact - 1));
   }
-  std::printf("simple shear: worst strain-rate error raw %.3g, corrected %.3g\n", worst_raw,
-              worst_corrected);
+  std::printf("simple shear: worst strain-rate error raw %.3g, corrected %.3g (float32 %.3g)\n",
+              worst_raw, worst_corrected, worst_f32);
+  EXPECT_LT(worst_f32, 1e-5);  // float's 6e-8 times the ~10-term sums and a 2×2 inverse
   EXPECT_GT(worst_raw, 0.2);
   // The midpoint lattice is x + ½dt·v, in which simple shear is still exactly linear (A² = 0).
   EXPECT_LT(worst_corrected, 1e-9);
