@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #ifndef UNDEX_EXE
 #error "define UNDEX_EXE (path of the undex executable)"
@@ -37,4 +38,55 @@ TEST(StudySmoke, SpeedAccuracyQuickWritesCsvAndCharts) {
   EXPECT_EQ(blew_up, 2);
   for (const char* p : {"sod", "water_gas", "cj_water", "free_field_2d"})
     EXPECT_TRUE(fs::exists(out / (std::string("speed_accuracy_") + p + ".png"))) << p;
+}
+
+// A CSV line split at commas outside quotes (RFC 4180 quoting, as the study writes it).
+std::vector<std::string> csvCells(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') {
+      cells.back() += '"', ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      cells.emplace_back();
+    } else {
+      cells.back() += c;
+    }
+  }
+  return cells;
+}
+
+// `undex study stability` end to end (about 10 s): every CSV row has all 11 cells (row names such
+// as "Eq. 6, own stress" are quoted), each sweep's map is written, and the map holds both verdicts
+// (the tension box without artificial stress pairs; the shell sweep is stable throughout).
+TEST(StudySmoke, StabilityWritesParseableCsvAndMaps) {
+  const fs::path out = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_stability";
+  fs::remove_all(out);
+  const std::string cmd =
+      std::string("env -u DISPLAY ") + UNDEX_EXE + " study stability --output " + out.string() +
+      " > " + (fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_stability.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(out / "stability.csv");
+  std::string line;
+  std::getline(in, line);
+  ASSERT_EQ(csvCells(line).size(), 11u) << line;
+  int rows = 0, unstable = 0, shell_unstable = 0;
+  bool quoted_row = false;
+  while (std::getline(in, line)) {
+    const auto cells = csvCells(line);
+    ASSERT_EQ(cells.size(), 11u) << line;
+    ++rows;
+    unstable += cells[3] == "0";
+    shell_unstable += cells[0] == "shell" && cells[3] == "0";
+    quoted_row |= cells[1] == "Eq. 6, own stress";
+  }
+  EXPECT_EQ(rows, 4 * 5 + 2 * 8 + 2 * 4 + 5 * 6);  // density ratio, CFL, tension, shell
+  EXPECT_TRUE(quoted_row);
+  EXPECT_GT(unstable, 0);
+  EXPECT_EQ(shell_unstable, 0);
+  for (const char* s : {"density_ratio", "cfl", "tension", "shell"})
+    EXPECT_TRUE(fs::exists(out / (std::string("stability_") + s + ".png"))) << s;
 }
