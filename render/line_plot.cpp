@@ -21,6 +21,8 @@
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
 
+#include "io/csv.hpp"
+
 #include "render/atomic_file.hpp"
 #include "render/image_io.hpp"
 #include "render/offscreen_context.hpp"
@@ -38,18 +40,6 @@ std::string number(double v) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
-}
-
-// CSV cells may not contain the separator or quotes unescaped.
-std::string csvCell(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out(1, '"');
-  for (char c : text) {
-    out += c;
-    if (c == '"') out += c;  // quotes are doubled
-  }
-  out += '"';
-  return out;
 }
 
 void checkSeries(const PlotSeries& s) {
@@ -173,8 +163,8 @@ std::string LinePlot::csvText() const {
 
   std::string text;
   if (shared_x) {
-    text += csvCell(x_head);
-    for (const auto* c : curves) text += fmt::format(",{}", csvCell(c->name + ": " + y_head));
+    text += io::csvCell(x_head);
+    for (const auto* c : curves) text += fmt::format(",{}", io::csvCell(c->name + ": " + y_head));
     text += "\n";
     for (std::size_t i = 0; i < curves.front()->x.size(); ++i) {
       text += number(curves.front()->x[i]);
@@ -185,8 +175,8 @@ std::string LinePlot::csvText() const {
   }
   std::size_t rows = 0;
   for (std::size_t k = 0; k < curves.size(); ++k) {
-    text += fmt::format("{}{},{}", k ? "," : "", csvCell(curves[k]->name + ": " + x_head),
-                        csvCell(curves[k]->name + ": " + y_head));
+    text += fmt::format("{}{},{}", k ? "," : "", io::csvCell(curves[k]->name + ": " + x_head),
+                        io::csvCell(curves[k]->name + ": " + y_head));
     rows = std::max(rows, curves[k]->x.size());
   }
   text += "\n";

@@ -109,6 +109,82 @@ struct Row {
   StepTimings per_step;
 };
 
+// One bench configuration: build the scaled scene, time `options.steps` steps, write one frame,
+// and account for the memory of each stage.
+Row measure(const Scene& scaled, long target, int threads, const std::string& precision, bool skip,
+            const BenchOptions& options) {
+  omp_set_num_threads(threads);
+  Scene scene = scaled;
+  scene.numerics.skip_quiescent = skip;
+  scene.numerics.pair_precision =
+      precision == "float32" ? PairPrecision::Float32 : PairPrecision::Float64;
+  // Give the previous run's freed heap back first, or this run would reuse it unseen.
+  malloc_trim(0);
+  const double rss0 = procStatusBytes("VmRSS:");
+  resetPeakRss();
+  std::unique_ptr<Simulation<2>> sim;
+  // The lattice lives only while the solver is built.
+  sim = std::make_unique<Simulation<2>>(makeSimulation(scene, buildParticles(scene)));
+  sim->step();  // first evaluation (set-up) outside the timing
+  const double hwm_setup = procStatusBytes("VmHWM:") - rss0;
+  resetPeakRss();
+  const StepTimings t_before = sim->timings();
+  std::size_t pair_sum = 0;
+  const auto t0 = Clock::now();
+  for (int s = 0; s < options.steps; ++s) {
+    sim->step();
+    pair_sum += sim->pairCount();
+  }
+  Row row;
+  row.wall_s = since(t0);
+  row.target = target;
+  row.particles = sim->particles().n_real;
+  row.threads = threads;
+  row.skip = skip;
+  row.precision = precision;
+  row.steps_per_s = options.steps / row.wall_s;
+  row.particle_steps_per_s = double(row.particles) * options.steps / row.wall_s;
+  row.pairs_per_s = double(pair_sum) / row.wall_s;
+  row.pairs_per_particle = double(pair_sum) / options.steps / double(row.particles);
+  const StepTimings& ta = sim->timings();
+  const double k = 1.0 / options.steps;
+  row.per_step = {(ta.eos - t_before.eos) * k,
+                  (ta.ghosts - t_before.ghosts) * k,
+                  (ta.grid - t_before.grid) * k,
+                  (ta.pairs - t_before.pairs) * k,
+                  (ta.integrate - t_before.integrate) * k,
+                  (ta.sort - t_before.sort) * k};
+  const double hwm_steps = procStatusBytes("VmHWM:") - rss0;
+  row.bytes_arrays = double(sim->memoryBytes()) / double(row.particles);
+  resetPeakRss();
+  // Output: one .vtp frame of this state through the VTK pipeline.
+  const auto t1 = Clock::now();
+  {
+    const fs::path tmp = options.output / "vtp_probe";
+    fs::remove_all(tmp);
+    render::VtpSeriesWriter writer(tmp, {});
+    const ParticleView view = sim->view(scene.name, {});
+    writer.write(render::toPolyData(view, false, render::ViewData::Borrow));
+  }
+  row.output_s = since(t1);
+  fs::remove_all(options.output / "vtp_probe");
+  const double hwm_output = procStatusBytes("VmHWM:") - rss0;
+  const double np = double(row.particles);
+  row.bytes_setup = hwm_setup / np, row.bytes_steps = hwm_steps / np;
+  row.bytes_output = hwm_output / np;
+  row.bytes_per_particle = std::max({row.bytes_setup, row.bytes_steps, row.bytes_output});
+  fmt::print(
+      "{:>8} particles  {} thread(s)  {} {:<14} {:6.3f} s/step  {:6.3g} particle-steps/s  "
+      "{:6.3g} pairs/s  {:5.1f} pairs/particle  {:4.0f} B/particle (set-up {:.0f}, steps "
+      "{:.0f} of which arrays {:.0f}, output {:.0f})  (pairs {:.0f} %)\n",
+      row.particles, threads, precision, skip ? "skip quiescent" : "all pairs",
+      1.0 / row.steps_per_s, row.particle_steps_per_s, row.pairs_per_s, row.pairs_per_particle,
+      row.bytes_per_particle, row.bytes_setup, row.bytes_steps, row.bytes_arrays, row.bytes_output,
+      100.0 * row.per_step.pairs * row.steps_per_s);
+  std::fflush(stdout);
+  return row;
+}
+
 }  // namespace
 
 int runBench(const BenchOptions& options) {
@@ -137,76 +213,7 @@ int runBench(const BenchOptions& options) {
     for (int threads : options.threads)
       for (const std::string& precision : options.precisions)
         for (bool skip : {false, true}) {
-          omp_set_num_threads(threads);
-          scene.numerics.skip_quiescent = skip;
-          scene.numerics.pair_precision =
-              precision == "float32" ? PairPrecision::Float32 : PairPrecision::Float64;
-          // Give the previous run's freed heap back first, or this run would reuse it unseen.
-          malloc_trim(0);
-          const double rss0 = procStatusBytes("VmRSS:");
-          resetPeakRss();
-          std::unique_ptr<Simulation<2>> sim;
-          // The lattice lives only while the solver is built.
-          sim = std::make_unique<Simulation<2>>(makeSimulation(scene, buildParticles(scene)));
-          sim->step();  // first evaluation (set-up) outside the timing
-          const double hwm_setup = procStatusBytes("VmHWM:") - rss0;
-          resetPeakRss();
-          const StepTimings t_before = sim->timings();
-          std::size_t pair_sum = 0;
-          const auto t0 = Clock::now();
-          for (int s = 0; s < options.steps; ++s) {
-            sim->step();
-            pair_sum += sim->pairCount();
-          }
-          Row row;
-          row.wall_s = since(t0);
-          row.target = target;
-          row.particles = sim->particles().n_real;
-          row.threads = threads;
-          row.skip = skip;
-          row.precision = precision;
-          row.steps_per_s = options.steps / row.wall_s;
-          row.particle_steps_per_s = double(row.particles) * options.steps / row.wall_s;
-          row.pairs_per_s = double(pair_sum) / row.wall_s;
-          row.pairs_per_particle = double(pair_sum) / options.steps / double(row.particles);
-          const StepTimings& ta = sim->timings();
-          const double k = 1.0 / options.steps;
-          row.per_step = {(ta.eos - t_before.eos) * k,
-                          (ta.ghosts - t_before.ghosts) * k,
-                          (ta.grid - t_before.grid) * k,
-                          (ta.pairs - t_before.pairs) * k,
-                          (ta.integrate - t_before.integrate) * k,
-                          (ta.sort - t_before.sort) * k};
-          const double hwm_steps = procStatusBytes("VmHWM:") - rss0;
-          row.bytes_arrays = double(sim->memoryBytes()) / double(row.particles);
-          resetPeakRss();
-          // Output: one .vtp frame of this state through the VTK pipeline.
-          const auto t1 = Clock::now();
-          {
-            const fs::path tmp = options.output / "vtp_probe";
-            fs::remove_all(tmp);
-            render::VtpSeriesWriter writer(tmp, {});
-            const ParticleView view = sim->view(scene.name, {});
-            writer.write(render::toPolyData(view, false, render::ViewData::Borrow));
-          }
-          row.output_s = since(t1);
-          fs::remove_all(options.output / "vtp_probe");
-          const double hwm_output = procStatusBytes("VmHWM:") - rss0;
-          const double np = double(row.particles);
-          row.bytes_setup = hwm_setup / np, row.bytes_steps = hwm_steps / np;
-          row.bytes_output = hwm_output / np;
-          row.bytes_per_particle = std::max({row.bytes_setup, row.bytes_steps, row.bytes_output});
-          fmt::print(
-              "{:>8} particles  {} thread(s)  {} {:<14} {:6.3f} s/step  {:6.3g} particle-steps/s  "
-              "{:6.3g} pairs/s  {:5.1f} pairs/particle  {:4.0f} B/particle (set-up {:.0f}, steps "
-              "{:.0f} of which arrays {:.0f}, output {:.0f})  (pairs {:.0f} %)\n",
-              row.particles, threads, precision, skip ? "skip quiescent" : "all pairs",
-              1.0 / row.steps_per_s, row.particle_steps_per_s, row.pairs_per_s,
-              row.pairs_per_particle, row.bytes_per_particle, row.bytes_setup, row.bytes_steps,
-              row.bytes_arrays, row.bytes_output, 100.0 * row.per_step.pairs * row.steps_per_s);
-          std::fflush(stdout);
-          rows.push_back(row);
-          sim.reset();
+          rows.push_back(measure(scene, target, threads, precision, skip, options));
         }
   }
 

@@ -15,6 +15,7 @@
 #include "analysis/free_field.hpp"
 #include "case/case_file.hpp"
 #include "core/error.hpp"
+#include "io/csv.hpp"
 #include "render/atomic_file.hpp"
 #include "render/line_plot.hpp"
 
@@ -23,15 +24,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream ss(line);
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
 
 double toNumber(const std::string& s) {
   try {
@@ -116,9 +108,9 @@ Run loadRun(const fs::path& folder) {
   if (std::ifstream d(folder / "damage.csv"); d) {
     std::string line;
     std::getline(d, line);
-    const std::vector<std::string> head = splitCsv(line);
+    const std::vector<std::string> head = io::splitCsvLine(line);
     while (std::getline(d, line)) {
-      const std::vector<std::string> cells = splitCsv(line);
+      const std::vector<std::string> cells = io::splitCsvLine(line);
       if (cells.size() != head.size()) continue;
       const double t = toNumber(cells[0]);
       for (std::size_t c = 1; c < head.size(); ++c) {
@@ -131,7 +123,7 @@ Run loadRun(const fs::path& folder) {
     std::string line;
     std::getline(p, line);  // probe,quantity,time_s,value_SI
     while (std::getline(p, line)) {
-      const std::vector<std::string> cells = splitCsv(line);
+      const std::vector<std::string> cells = io::splitCsvLine(line);
       if (cells.size() != 4 || cells[1] != "pressure") continue;
       r.probes[cells[0]].t.push_back(toNumber(cells[2]));
       r.probes[cells[0]].v.push_back(toNumber(cells[3]));

@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 #include "problems.hpp"
 #include "render/line_plot.hpp"
 
@@ -73,14 +74,6 @@ std::vector<Problem> problems(bool quick) {
   return p;
 }
 
-// A CSV cell: quoted (quotes doubled) when it holds a comma or a quote (RFC 4180).
-std::string csvCell(const std::string& text) {
-  if (text.find_first_of(",\"") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 bool selected(const StudyOptions& o, const std::string& name) {
   return o.only.empty() || std::find(o.only.begin(), o.only.end(), name) != o.only.end();
 }
@@ -109,8 +102,8 @@ int speedAccuracy(const StudyOptions& o) {
       render::PlotSeries s{m.name, {}, {}};
       for (double r : pb.resolutions) {
         const ProblemResult res = pb.run(r, m);
-        csv += fmt::format("{},{},{},{},{},{:.4g},{:.6g},{},{:.4g}\n", pb.name, csvCell(m.name), r,
-                           res.particles, res.steps, res.wall_s, std::abs(res.error),
+        csv += fmt::format("{},{},{},{},{},{:.4g},{:.6g},{},{:.4g}\n", pb.name, io::csvCell(m.name),
+                           r, res.particles, res.steps, res.wall_s, std::abs(res.error),
                            res.blew_up ? 1 : 0, res.energy_drift);
         fmt::print(
             "  {:<10} {:<17} {:>8} {:>7} particles {:8.3f} s  error {}\n", pb.name, m.name, r,
@@ -236,9 +229,10 @@ int stabilityMap(const StudyOptions& o) {
       for (double v : sw.values) {
         const ProblemResult r = sw.run(row, v);
         const bool ok = stable(r);
-        csv += fmt::format("{},{},{},{},{},{:.4g},{},{:.6g},{:.4g},{:.4g},{:.4g}\n", sw.name,
-                           csvCell(sw.rows[row]), v, ok ? 1 : 0, r.blew_up ? 1 : 0, r.energy_drift,
-                           r.interpenetrated, r.error, r.min_distance_dx, r.max_gap_dx, r.wall_s);
+        csv +=
+            fmt::format("{},{},{},{},{},{:.4g},{},{:.6g},{:.4g},{:.4g},{:.4g}\n", sw.name,
+                        io::csvCell(sw.rows[row]), v, ok ? 1 : 0, r.blew_up ? 1 : 0, r.energy_drift,
+                        r.interpenetrated, r.error, r.min_distance_dx, r.max_gap_dx, r.wall_s);
         fmt::print(
             "  {:<14} {:<22} {:>6}  {}  drift {:.3g}  mixed {}  error {:.4g}  nearest {:.3g} dx  "
             "gap {:.3g} dx\n",

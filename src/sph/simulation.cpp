@@ -255,8 +255,8 @@ template <class R>
 void Simulation<Dim>::gatherSlots() {
   const std::size_t n = P_.size(), nr = P_.n_real;
   const auto& order = grid_.order();
-  auto& slot_in = slotIn<R>();
-  auto& slot_out = slotOut<R>();
+  auto& slot_in = slots<R>().in;
+  auto& slot_out = slots<R>().out;
   slot_x_.resize(n);
   slot_h_.resize(n);
   slot_in.resize(n);
@@ -323,15 +323,15 @@ void Simulation<Dim>::pairLoop() {
   using VecR = Eigen::Matrix<R, Dim, 1>;
   using MatR = Eigen::Matrix<R, Dim, Dim>;
   gatherSlots<R>();
-  auto& slot_in = slotIn<R>();
-  auto& slot_out = slotOut<R>();
+  auto& slot_in = slots<R>().in;
+  auto& slot_out = slots<R>().out;
   const DensityForm form = num_.density;
   const bool density_weighted = num_.density_weighted_stress;
   const R alpha = R(num_.av_alpha), beta = R(num_.av_beta);
   const R an = R(num_.artificial_stress_n);
   const R inv_hdx = R(1.0 / num_.h_over_dx);
   const bool correct = num_.gradient_correction;
-  auto& slot_M = slotM<R>();
+  auto& slot_M = slots<R>().M;
   if (correct) slot_M.assign(slot_in.size(), MatR::Zero());
   // One pair (slots k, l) within the kernel support: returns whether it interacted.
   auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij) -> bool {
@@ -460,12 +460,13 @@ void Simulation<Dim>::scatterRates(double revert_hdt) {
   const std::size_t n = P_.size(), nr = P_.n_real;
   const double alpha = num_.av_alpha, beta = num_.av_beta;
   const double hdt = revert_hdt;
+  const SlotSet<R>& set = slots<R>();
   double dt_bound = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) reduction(min : dt_bound)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     if (i >= nr) continue;
-    const SlotOut<R>& so = slotOut<R>()[k];
+    const SlotOut<R>& so = set.out[k];
     const Vec<Dim> o_dv = so.dv.template cast<double>();
     Mat<Dim> o_L = so.L.template cast<double>();
     const double o_drho = so.drho, o_de = so.de, o_mu_max = so.mu_max;
@@ -476,7 +477,7 @@ void Simulation<Dim>::scatterRates(double revert_hdt) {
       // M_i = −Σ_j (w_i/V_i) x_ij ⊗ ∇W_ij, so that a linear velocity field gives its exact
       // gradient also where the kernel support is cut by a free surface (M ≈ I inside). Where
       // the support is nearly empty (det M < 0.1: a fragment of a few particles) L stays raw.
-      const Mat<Dim> M = slotM<R>()[k].template cast<double>();
+      const Mat<Dim> M = set.M[k].template cast<double>();
       if (M.determinant() >= 0.1) o_L = o_L * M.inverse();
     }
     // Jaumann rate from S* (the state the rates were evaluated at), before S goes back to Sⁿ.
@@ -684,8 +685,8 @@ double Simulation<Dim>::samplePressure(const Vec<Dim>& point) const {
 template <int Dim>
 void Simulation<Dim>::releaseScratch() {
   auto release = [](auto& a) { std::decay_t<decltype(a)>().swap(a); };
-  release(slot_x_), release(slot_h_), release(slot_in_), release(slot_out_), release(slot_in_f_);
-  release(slot_out_f_), release(slot_M_), release(slot_M_f_), release(cell_active_);
+  release(slot_x_), release(slot_h_), release(cell_active_);
+  slots64_.release(), slots32_.release();
   release(rho_n_);
   grid_.release();
 }
@@ -694,9 +695,8 @@ template <int Dim>
 std::size_t Simulation<Dim>::memoryBytes() const {
   auto b = [](const auto& a) { return a.capacity() * sizeof(a[0]); };
   return P_.bytes() + grid_.bytes() + b(ghost_src_) + b(ghost_mask_) + b(slot_x_) + b(slot_h_) +
-         b(slot_in_) + b(slot_out_) + b(slot_in_f_) + b(slot_out_f_) + b(slot_M_) + b(slot_M_f_) +
-         b(cell_active_) + b(rho_n_) + b(vb_pos_) + b(vb_vel_) + b(vb_disp_) + b(vb_sig_) +
-         b(vb_vm_);
+         slots64_.bytes() + slots32_.bytes() + b(cell_active_) + b(rho_n_) + b(vb_pos_) +
+         b(vb_vel_) + b(vb_disp_) + b(vb_sig_) + b(vb_vm_);
 }
 
 template <int Dim>

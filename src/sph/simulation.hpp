@@ -149,33 +149,28 @@ class Simulation {
   };
   std::vector<Vec<Dim>> slot_x_;
   std::vector<double> slot_h_;
-  std::vector<SlotIn<double>> slot_in_;  // one precision's pair is in use, the other empty
-  std::vector<SlotOut<double>> slot_out_;
-  std::vector<SlotIn<float>> slot_in_f_;
-  std::vector<SlotOut<float>> slot_out_f_;
-  // M_i of the gradient correction, per slot; sized only while numerics.gradient_correction is on.
-  std::vector<Eigen::Matrix<double, Dim, Dim>> slot_M_;
-  std::vector<Eigen::Matrix<float, Dim, Dim>> slot_M_f_;
+  // The per-slot records of one precision; the solver's precision has its set in use, the other
+  // stays empty.
   template <class R>
-  auto& slotM() {
-    if constexpr (std::is_same_v<R, float>)
-      return slot_M_f_;
-    else
-      return slot_M_;
-  }
+  struct SlotSet {
+    std::vector<SlotIn<R>> in;
+    std::vector<SlotOut<R>> out;
+    // M_i of the gradient correction; sized only while numerics.gradient_correction is on.
+    std::vector<Eigen::Matrix<R, Dim, Dim>> M;
+    void release() { *this = SlotSet{}; }
+    std::size_t bytes() const {
+      return in.capacity() * sizeof(SlotIn<R>) + out.capacity() * sizeof(SlotOut<R>) +
+             M.capacity() * sizeof(M[0]);
+    }
+  };
+  SlotSet<double> slots64_;
+  SlotSet<float> slots32_;
   template <class R>
-  auto& slotIn() {
+  SlotSet<R>& slots() {
     if constexpr (std::is_same_v<R, float>)
-      return slot_in_f_;
+      return slots32_;
     else
-      return slot_in_;
-  }
-  template <class R>
-  auto& slotOut() {
-    if constexpr (std::is_same_v<R, float>)
-      return slot_out_f_;
-    else
-      return slot_out_;
+      return slots64_;
   }
   std::vector<unsigned char> cell_active_;     // cell holds a non-quiescent particle
   std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]

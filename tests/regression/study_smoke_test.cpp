@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "io/csv.hpp"
+
 #ifndef UNDEX_EXE
 #error "define UNDEX_EXE (path of the undex executable)"
 #endif
@@ -40,25 +42,6 @@ TEST(StudySmoke, SpeedAccuracyQuickWritesCsvAndCharts) {
     EXPECT_TRUE(fs::exists(out / (std::string("speed_accuracy_") + p + ".png"))) << p;
 }
 
-// A CSV line split at commas outside quotes (RFC 4180 quoting, as the study writes it).
-std::vector<std::string> csvCells(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') {
-      cells.back() += '"', ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      cells.emplace_back();
-    } else {
-      cells.back() += c;
-    }
-  }
-  return cells;
-}
-
 // `undex study stability` end to end (about 10 s): every CSV row has all 11 cells (row names such
 // as "Eq. 6, own stress" are quoted), each sweep's map is written, and the map holds both verdicts
 // (the tension box without artificial stress pairs; the shell sweep is stable throughout).
@@ -72,11 +55,11 @@ TEST(StudySmoke, StabilityWritesParseableCsvAndMaps) {
   std::ifstream in(out / "stability.csv");
   std::string line;
   std::getline(in, line);
-  ASSERT_EQ(csvCells(line).size(), 11u) << line;
+  ASSERT_EQ(undex::io::splitCsvLine(line).size(), 11u) << line;
   int rows = 0, unstable = 0, shell_unstable = 0;
   bool quoted_row = false;
   while (std::getline(in, line)) {
-    const auto cells = csvCells(line);
+    const auto cells = undex::io::splitCsvLine(line);
     ASSERT_EQ(cells.size(), 11u) << line;
     ++rows;
     unstable += cells[3] == "0";

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "analysis/free_field.hpp"
@@ -23,13 +24,22 @@ using Clock = std::chrono::steady_clock;
 
 // Runs `sim` to t_end and fills the cost and energy fields of `r` (SolverError: blew_up).
 // energy_scale: the drift's denominator where E_0 itself is ~0 (a box whose energy is all in
-// the elastic state the EOS holds, not in e or v).
+// the elastic state the EOS holds, not in e or v). With `observe`, it is called after every
+// `every_s` of simulated time (0: after every step).
 template <class Sim>
-bool advance(Sim& sim, double t_end, ProblemResult& r, double energy_scale = 0.0) {
+bool advance(Sim& sim, double t_end, ProblemResult& r, double energy_scale = 0.0,
+             const std::function<void()>& observe = {}, double every_s = 0.0) {
   const double E0 = sim.energy().total();
   const auto t0 = Clock::now();
   try {
-    sim.advanceTo(t_end);
+    if (!observe) sim.advanceTo(t_end);
+    while (observe && sim.time() < t_end * (1.0 - 1e-12)) {
+      if (every_s > 0.0)
+        sim.advanceTo(std::min(sim.time() + every_s, t_end));
+      else
+        sim.step();
+      observe();
+    }
   } catch (const SolverError&) {
     r.blew_up = true;
   }
@@ -178,21 +188,10 @@ ProblemResult freeFieldLineCharge(const std::string& case_path, double dx_m, con
     }
   ProblemResult res;
   Simulation<2> sim = makeSimulation(scene, buildParticles(scene));
-  const double E0 = sim.energy().total();
-  const auto t0 = Clock::now();
-  try {
-    while (sim.time() < end_time_s * (1.0 - 1e-12)) {
-      sim.advanceTo(std::min(sim.time() + 2e-6, end_time_s));
-      for (Point& p : points) p.peak = std::max(p.peak, sim.samplePressure(p.x));
-    }
-  } catch (const SolverError&) {
-    res.blew_up = true;
-  }
-  res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  res.steps = sim.stepCount();
-  res.particles = sim.particles().n_real;
-  if (res.blew_up) return res;
-  res.energy_drift = (sim.energy().total() - E0) / std::abs(E0);
+  const auto sample = [&] {
+    for (Point& p : points) p.peak = std::max(p.peak, sim.samplePressure(p.x));
+  };
+  if (!advance(sim, end_time_s, res, 0.0, sample, 2e-6)) return res;
   double sum = 0.0;
   for (const Point& p : points) sum += std::abs(p.peak - p.ref) / p.ref;
   res.error = points.empty() ? NAN : sum / double(points.size());
@@ -275,23 +274,12 @@ ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradien
   const double T = 2.0 * kPi / omega;
   ProblemResult res;
   Simulation<2> sim({steel}, num, init);
-  const double E0 = sim.energy().total();
   double ke_min = INFINITY, t_min = 0.0;
-  const auto t0 = Clock::now();
-  try {
-    while (sim.time() < 0.5 * T) {
-      sim.step();
-      const double ke = sim.energy().kinetic_J;
-      if (ke < ke_min) ke_min = ke, t_min = sim.time();
-    }
-  } catch (const SolverError&) {
-    res.blew_up = true;
-  }
-  res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  res.steps = sim.stepCount();
-  res.particles = sim.particles().n_real;
-  if (res.blew_up) return res;
-  res.energy_drift = (sim.energy().total() - E0) / std::abs(E0);
+  const auto track = [&] {
+    const double ke = sim.energy().kinetic_J;
+    if (ke < ke_min) ke_min = ke, t_min = sim.time();
+  };
+  if (!advance(sim, 0.5 * T, res, 0.0, track)) return res;
   res.error = (t_min - 0.25 * T) / (0.25 * T);
   const auto& P = sim.particles();
   double dmin = INFINITY, gap = 0.0;
