@@ -68,13 +68,33 @@ render::RenderSettings renderSettingsFor(const Scene& scene) {
 }
 
 // Probe histories: pressure (SPH interpolation at a fixed point) or displacement of the
-// particle nearest the probe at t = 0.
+// particle nearest the probe at t = 0, sampled every output.probe_interval (default: every step).
 struct ProbeTrack {
   std::string name, quantity;
   Vec2 point;
   int particle_id = -1;
+  // Where the tracked particle was last found in the particle arrays. The solver re-sorts them
+  // by cell every numerics.sort_interval steps; between sorts this index stays valid, so a
+  // sample is O(1) and the particle is searched for again only after a sort moved it. Not part
+  // of the state (a resumed run finds it again).
+  std::size_t index = 0;
   std::vector<double> t_s, value;
 };
+
+// The tracked particle's displacement |x − x0|; NaN if it is gone (it cannot be: particles are
+// kept).
+double trackedDisplacement(ProbeTrack& t, const Particles<2>& P) {
+  if (t.index >= P.n_real || P.id[t.index] != t.particle_id) {
+    t.index = P.n_real;
+    for (std::size_t i = 0; i < P.n_real; ++i)
+      if (P.id[i] == t.particle_id) {
+        t.index = i;
+        break;
+      }
+    if (t.index >= P.n_real) return NAN;
+  }
+  return (P.x[t.index] - P.x0[t.index]).norm();
+}
 
 std::string fmtDuration(double s) {
   if (!std::isfinite(s)) return "?";
@@ -170,6 +190,7 @@ struct DriverState {
   std::vector<ProbeTrack> probes;
   std::string energy_csv;
   long next_output = 1;  // index of the next output time (interval multiples)
+  long next_probe = 1;   // with output.probe_interval: index of the next probe sample time
   long frame_index = 0;
   EnergyGuard energy;                // initial total energy and the drift's scale
   double next_checkpoint_sim = 0.0;  // simulated time of the next every_sim checkpoint
@@ -178,7 +199,7 @@ struct DriverState {
 std::vector<ProbeTrack> makeProbes(const Scene& scene, const Simulation<2>& sim) {
   std::vector<ProbeTrack> probes;
   for (const Probe& p : scene.probes) {
-    ProbeTrack t{p.name, p.quantity, p.position_m, -1, {}, {}};
+    ProbeTrack t{p.name, p.quantity, p.position_m, -1, 0, {}, {}};
     if (p.quantity == "displacement") {
       // From x0, which a checkpoint keeps: a resumed run finds the same particle.
       const auto& P = sim.particles();
@@ -196,6 +217,7 @@ std::vector<ProbeTrack> makeProbes(const Scene& scene, const Simulation<2>& sim)
 void storeDriver(const DriverState& d, const analysis::DamageTracker& damage, io::Checkpoint& c) {
   for (const auto& [name, values] : damage.state()) c.series["damage." + name] = values;
   c.integers["next_output"] = d.next_output;
+  c.integers["next_probe"] = d.next_probe;
   c.integers["frame_index"] = d.frame_index;
   c.integers["probe_count"] = static_cast<std::int64_t>(d.probes.size());
   c.reals["E0"] = d.energy.initialTotal();
@@ -208,8 +230,8 @@ void storeDriver(const DriverState& d, const analysis::DamageTracker& damage, io
   }
 }
 
-void loadDriver(const io::Checkpoint& c, const fs::path& path, DriverState& d,
-                analysis::DamageTracker& damage) {
+void loadDriver(const io::Checkpoint& c, const fs::path& path, double time, double probe_interval,
+                DriverState& d, analysis::DamageTracker& damage) {
   auto need = [&](const auto& map, const std::string& key) -> const auto& {
     const auto it = map.find(key);
     if (it == map.end())
@@ -219,6 +241,11 @@ void loadDriver(const io::Checkpoint& c, const fs::path& path, DriverState& d,
   if (need(c.integers, "probe_count") != static_cast<std::int64_t>(d.probes.size()))
     throw InputError(path.string(), 0, "driver/probe_count", "does not match the case's probes");
   d.next_output = static_cast<long>(need(c.integers, "next_output"));
+  // Newer than the first format-2 checkpoints; only used with output.probe_interval.
+  if (const auto np = c.integers.find("next_probe"); np != c.integers.end())
+    d.next_probe = static_cast<long>(np->second);
+  else if (probe_interval > 0.0)
+    d.next_probe = static_cast<long>(std::floor(time / probe_interval + 1e-9)) + 1;
   d.frame_index = static_cast<long>(need(c.integers, "frame_index"));
   // energy_scale is newer than format 2's first checkpoints: without it, |E0| (the old scale).
   const double E0 = need(c.reals, "E0");
@@ -302,7 +329,8 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
   Progress progress{out};
   const CheckpointSettings& ck = scene.checkpoint;
   if (resume) {
-    loadDriver(*resume, out / "checkpoint.h5", st, damage);
+    loadDriver(*resume, out / "checkpoint.h5", sim.time(), scene.outputs.probe_interval_s, st,
+               damage);
     // Outputs written after the checkpoint (before the interruption) are written again.
     series.dropEntriesAfter(sim.time());
     progress.have_checkpoint = true;
@@ -333,18 +361,6 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
       if (frames) render::renderFrame(poly, frame_index, out / "frames", render_settings);
       ++frame_index;
     }
-    const auto& P = sim.particles();
-    for (ProbeTrack& t : probes) {
-      double v = NAN;
-      if (t.quantity == "pressure") {
-        v = sim.samplePressure(t.point);
-      } else {
-        for (std::size_t i = 0; i < P.n_real; ++i)
-          if (P.id[i] == t.particle_id) v = (P.x[i] - P.x0[i]).norm();
-      }
-      t.t_s.push_back(sim.time());
-      t.value.push_back(v);
-    }
     damage.observe(sim.time(), sim.particles());
     const EnergyBudget e = sim.energy();
     energy_csv += fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
@@ -371,6 +387,19 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
       throw OutputError(e.what());
     }
   };
+  // Probes: one samplePressure or one tracked particle each; after every step by default.
+  auto sampleProbes = [&]() {
+    for (ProbeTrack& t : probes) {
+      t.t_s.push_back(sim.time());
+      t.value.push_back(t.quantity == "pressure" ? sim.samplePressure(t.point)
+                                                 : trackedDisplacement(t, sim.particles()));
+    }
+  };
+  const double probe_interval = scene.outputs.probe_interval_s;
+  auto probesDue = [&]() {
+    return probe_interval <= 0.0 || sim.time() >= st.next_probe * probe_interval * (1 - 1e-9) ||
+           sim.time() >= scene.numerics.end_time_s;
+  };
   auto checkpoint = [&]() {
     st.frame_index = static_cast<long>(frame_index);
     sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
@@ -385,11 +414,19 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
   int code = 0;
   StopSignals stop_signals;
   try {
-    if (!resume) observeOrFail();
+    if (!resume) {
+      sampleProbes();
+      observeOrFail();
+    }
     while (sim.time() < t_end * (1 - 1e-12) && sim.stepCount() < scene.numerics.max_steps) {
       sim.step();
       damage.afterStep(sim.particles());  // peak pressures for the σ_A/σ_B partition
       checkInsideDomain(sim, domain);
+      if (probesDue()) {
+        sampleProbes();
+        if (probe_interval > 0.0)
+          st.next_probe = static_cast<long>(std::floor(sim.time() / probe_interval + 1e-9)) + 1;
+      }
       if (sim.time() >= st.next_output * interval * (1 - 1e-9) || sim.time() >= t_end) {
         observeOrFail();
         st.next_output = static_cast<long>(std::floor(sim.time() / interval + 1e-9)) + 1;

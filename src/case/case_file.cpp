@@ -1046,8 +1046,8 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
   const toml::table* t = top.optTable("output");
   if (!t) return;
   Reader r(top.file(), *t, "output",
-           {"interval", "vtp", "frames", "mirror", "pressure_region", "pressure_range",
-            "strain_region", "strain_range", "image_size", "montage_times"});
+           {"interval", "probe_interval", "vtp", "frames", "mirror", "pressure_region",
+            "pressure_range", "strain_region", "strain_range", "image_size", "montage_times"});
   if (auto v = r.optPositive("interval", Dimension::Time)) {
     o.interval_s = *v;
     if (o.interval_s > end)
@@ -1057,6 +1057,13 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
       r.fail("interval",
              "end_time / interval = " + std::to_string(std::llround(end / o.interval_s)) +
                  " outputs, more than 100000; lengthen the interval");
+  }
+  if (auto v = r.optPositive("probe_interval", Dimension::Time)) {
+    o.probe_interval_s = *v;
+    if (o.probe_interval_s > end)
+      r.fail("probe_interval", "probe interval " + fmtNum(o.probe_interval_s) +
+                                   " s is longer than end_time " + fmtNum(end) +
+                                   " s; leave it out to sample the probes after every step");
   }
   o.vtp = r.boolean("vtp", o.vtp);
   o.frames = r.boolean("frames", o.frames);

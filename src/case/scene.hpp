@@ -140,6 +140,10 @@ struct RenderRegion {
 
 struct Outputs {
   double interval_s = 1e-5;
+  // Probes are sampled every probe_interval_s of simulated time (the first step at or after each
+  // multiple, as the outputs); 0: after every solver step (the default: a shock's rise at a
+  // pressure probe is shorter than an output interval).
+  double probe_interval_s = 0.0;
   bool vtp = true;
   bool frames = true;
   bool mirror_full_model = false;

@@ -48,6 +48,12 @@ if(TARGET undex)
   add_dependencies(user_input_test undex)
   target_compile_definitions(user_input_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>")
 endif()
+# What `undex run` writes besides the state: probe sampling, the revolved r–z series, plate metrics.
+undex_regression_test(run_outputs_test run_outputs_test.cpp)
+target_link_libraries(run_outputs_test PRIVATE undex_solver)
+target_compile_definitions(run_outputs_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
+  UNDEX_RESTART_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases" UNDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(run_outputs_test undex)
 # End to end: `undex run` and `undex report` on tiny cases (src/analysis, src/app/report.cpp).
 undex_regression_test(analysis_smoke_test analysis_smoke_test.cpp)
 target_compile_definitions(analysis_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>")

@@ -345,6 +345,16 @@ std::vector<BadCase> badCases() {
        edit("point = [0, 0]", "point = [0.01, 0]")
            .replace(kBase.find("symmetry = [\"x=0\"]"), 18, "geometry = \"axisymmetric\""),
        22, "detonation.point", "off the axis"},
+      // [output] probe_interval.
+      {"probe interval zero",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nprobe_interval = 0"), 28,
+       "output.probe_interval", "must be positive"},
+      {"probe interval wrong unit",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nprobe_interval = \"1 mm\""), 28,
+       "output.probe_interval", "expected a time"},
+      {"probe interval beyond end",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nprobe_interval = \"1 ms\""), 28,
+       "output.probe_interval", "longer than end_time"},
       {"material table not a table",
        edit("[materials.water]\npreset = \"water\"", "[materials]\nwater = 3"), 9,
        "materials.water", "expected a table"},
@@ -482,6 +492,15 @@ TEST(CaseFile, OverridesAndOptions) {
   const std::string t4 = edit("[detonation]\npoint = [0, 0]", "");
   sc = parseCase(t4, "o.toml");
   EXPECT_EQ(sc.detonation.mode, Detonation::Mode::None);
+}
+
+// [output] probe_interval (default 0: every step).
+TEST(CaseFile, ProbeInterval) {
+  Scene sc = parseCase(kBase, "o.toml");
+  EXPECT_EQ(sc.outputs.probe_interval_s, 0.0);
+  sc = parseCase(edit("interval = \"10 us\"", "interval = \"10 us\"\nprobe_interval = \"0.5 us\""),
+                 "o.toml");
+  EXPECT_DOUBLE_EQ(sc.outputs.probe_interval_s, 0.5e-6);
 }
 
 // Errors found when the scene is built rather than parsed: overlapping bodies and particle

@@ -1,0 +1,173 @@
+// What `undex run` writes besides the solver's state, end to end on tiny cases: probes sampled
+// after every step (or every output.probe_interval).
+// Seconds each on one thread; label regression.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+#include <omp.h>
+
+#include "case/case_file.hpp"
+#include "geometry/lattice.hpp"
+#include "run_undex.hpp"
+#include "sph/scene_setup.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using undex::test::readFile;
+using undex::test::run;
+
+const fs::path kTinyCase = fs::path(UNDEX_RESTART_CASES) / "restart_tiny.toml";
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(UNDEX_TEST_OUTPUT_DIR) / "run_outputs" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// `text` with `line` added after the (unique) line `after`.
+std::string withLine(std::string text, const std::string& after, const std::string& line) {
+  const std::size_t at = text.find(after + "\n");
+  EXPECT_NE(at, std::string::npos) << after;
+  EXPECT_EQ(text.find(after + "\n", at + 1), std::string::npos) << after;
+  text.insert(at + after.size() + 1, line + "\n");
+  return text;
+}
+
+// Runs the case text `text` (written as <dir>/<file>) with `args` into <dir>; returns the run
+// folder <dir>/<case name>.
+fs::path runCase(const fs::path& dir, const std::string& file, const std::string& text,
+                 const std::string& name, std::vector<std::string> args = {}) {
+  const fs::path c = dir / file;
+  std::ofstream(c) << text;
+  std::vector<std::string> all = {"run", c.string(), "--output", dir.string(), "--threads", "1"};
+  all.insert(all.end(), args.begin(), args.end());
+  const int rc = run(all, dir / "log.txt");
+  EXPECT_EQ(rc, 0) << readFile(dir / "log.txt");
+  return dir / name;
+}
+
+struct Sample {
+  double t, v;
+  std::string line;  // as written: "name,quantity,time,value"
+};
+// probes.csv by probe name.
+std::map<std::string, std::vector<Sample>> readProbes(const fs::path& csv) {
+  std::map<std::string, std::vector<Sample>> out;
+  std::istringstream in(readFile(csv));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "probe,quantity,time_s,value_SI");
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    EXPECT_EQ(f.size(), 4u) << line;
+    if (f.size() == 4) out[f[0]].push_back({std::stod(f[2]), std::stod(f[3]), line});
+  }
+  return out;
+}
+
+// Last step number of energy.csv (time_s,step,...).
+long lastStep(const fs::path& csv) {
+  std::istringstream in(readFile(csv));
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  const std::size_t a = last.find(',');
+  return std::stol(last.substr(a + 1, last.find(',', a + 1) - a - 1));
+}
+
+double peak(const std::vector<Sample>& s) {
+  double m = -INFINITY;
+  for (const Sample& x : s) m = std::max(m, x.v);
+  return m;
+}
+
+// Default: a sample after every solver step (and at t = 0); with probe_interval = the output
+// interval (5 us), one at each output time — which are the same steps' samples, line for line,
+// since sampling does not touch the state. The pressure probe 15 mm from the 15 mm charge's
+// surface sees the shock rise within one output interval: the step-by-step peak is higher.
+TEST(ProbeSampling, EveryStepByDefaultAndEveryIntervalWhenGiven) {
+  const std::string text = readFile(kTinyCase);
+  const fs::path every = runCase(freshDir("every_step"), "tiny.toml", text, "restart_tiny");
+  const fs::path at_outputs =
+      runCase(freshDir("at_outputs"), "tiny.toml",
+              withLine(text, "interval = \"5 us\"", "probe_interval = \"5 us\""), "restart_tiny");
+  const auto fine = readProbes(every / "probes.csv"),
+             coarse = readProbes(at_outputs / "probes.csv");
+  ASSERT_EQ(fine.size(), 2u);
+  ASSERT_EQ(coarse.size(), 2u);
+  const long steps = lastStep(every / "energy.csv");
+  EXPECT_GT(steps, 100);
+  for (const char* name : {"p30", "d40"}) {
+    SCOPED_TRACE(name);
+    const auto& f = fine.at(name);
+    const auto& c = coarse.at(name);
+    EXPECT_EQ(static_cast<long>(f.size()), steps + 1);
+    EXPECT_EQ(c.size(), 13u);  // t = 0, 5, …, 60 us
+    // Every interval sample is the step-by-step sample of the same time, to the last digit.
+    std::size_t k = 0;
+    for (const Sample& s : c) {
+      while (k < f.size() && f[k].line != s.line) ++k;
+      EXPECT_LT(k, f.size()) << "not in the step-by-step series: " << s.line;
+    }
+    // Sample times increase, by one step each.
+    for (std::size_t i = 1; i < f.size(); ++i) ASSERT_GT(f[i].t, f[i - 1].t);
+  }
+  const double p_fine = peak(fine.at("p30")), p_coarse = peak(coarse.at("p30"));
+  fmt::print("p30 peak: every step {:.4g} Pa, every 5 us {:.4g} Pa\n", p_fine, p_coarse);
+  EXPECT_GT(p_fine, 1.2 * p_coarse);
+  // The energy and damage series are those of the output times either way.
+  EXPECT_EQ(readFile(every / "energy.csv"), readFile(at_outputs / "energy.csv"));
+  EXPECT_EQ(readFile(every / "damage.csv"), readFile(at_outputs / "damage.csv"));
+}
+
+// The pressure probe's series of `undex run` is Simulation::samplePressure after every step of
+// the same scene, stepped here in this process (one thread, as the run): every sample to the 10
+// digits probes.csv keeps, so its peak is the maximum over the step-by-step series exactly.
+TEST(ProbeSampling, SeriesIsSamplePressureAfterEveryStep) {
+  const fs::path dir = freshDir("in_process");
+  std::string text = readFile(kTinyCase);
+  text.replace(text.find("end_time = \"60 us\""), 18, "end_time = \"20 us\"");
+  const fs::path out = runCase(dir, "tiny.toml", text, "restart_tiny");
+  const auto series = readProbes(out / "probes.csv").at("p30");
+
+  omp_set_num_threads(1);
+  const undex::Scene scene = undex::parseCase(text, "tiny.toml");
+  undex::Simulation<2> sim = undex::makeSimulation(scene, undex::buildParticles(scene));
+  const undex::Vec2 probe = scene.probes[0].position_m;
+  std::vector<std::string> mine = {fmt::format("{:.9e}", sim.samplePressure(probe))};
+  double max_here = -INFINITY, step_s = 0.0, sample_s = 0.0;
+  using Clock = std::chrono::steady_clock;
+  while (sim.time() < scene.numerics.end_time_s * (1 - 1e-12)) {
+    const auto t0 = Clock::now();
+    sim.step();
+    const auto t1 = Clock::now();
+    const double p = sim.samplePressure(probe);
+    sample_s += std::chrono::duration<double>(Clock::now() - t1).count();
+    step_s += std::chrono::duration<double>(t1 - t0).count();
+    max_here = std::max(max_here, p);
+    mine.push_back(fmt::format("{:.9e}", p));
+  }
+  // What sampling a pressure probe after every step costs (a loop over all particles).
+  fmt::print("{} particles, {} steps: one samplePressure per step took {:.3g} % of the step time\n",
+             sim.particles().n_real, sim.stepCount(), 100 * sample_s / step_s);
+  ASSERT_EQ(series.size(), mine.size());
+  for (std::size_t k = 0; k < mine.size(); ++k)
+    ASSERT_EQ(series[k].line.substr(series[k].line.rfind(',') + 1), mine[k]) << "sample " << k;
+  EXPECT_EQ(fmt::format("{:.9e}", peak(series)), fmt::format("{:.9e}", max_here));
+}
+
+}  // namespace
