@@ -1,7 +1,10 @@
 #include "render/poly_data.hpp"
 
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -167,6 +170,102 @@ vtkSmartPointer<vtkPolyData> mirrorAboutYAxis(vtkPolyData* half) {
   full->GetFieldData()->DeepCopy(half->GetFieldData());
   full->GetFieldData()->RemoveArray(field_data::kMirrored);
   setInt(full->GetFieldData(), field_data::kMirrored, 1);
+  return full;
+}
+
+vtkSmartPointer<vtkPolyData> revolveAboutAxis(vtkPolyData* half, int sectors, double axis_radius) {
+  if (sectors < 1) throw std::invalid_argument("revolveAboutAxis: sectors must be at least 1");
+  if (isMirrored(half))
+    throw std::invalid_argument("revolveAboutAxis: the input is mirrored, not an r-z half-plane");
+  const vtkIdType n = half->GetNumberOfPoints();
+  // Source point and sector of every output point: sector 0 all, then the off-axis ones.
+  std::vector<vtkIdType> off_axis;
+  for (vtkIdType i = 0; i < n; ++i) {
+    double p[3];
+    half->GetPoint(i, p);
+    if (!(p[0] < axis_radius)) off_axis.push_back(i);
+  }
+  const vtkIdType total = n + static_cast<vtkIdType>(off_axis.size()) * (sectors - 1);
+  std::vector<double> cos_k(static_cast<std::size_t>(sectors)),
+      sin_k(static_cast<std::size_t>(sectors));
+  for (int k = 0; k < sectors; ++k) {
+    const double theta = 2.0 * std::numbers::pi * k / sectors;
+    cos_k[static_cast<std::size_t>(k)] = k == 0 ? 1.0 : std::cos(theta);
+    sin_k[static_cast<std::size_t>(k)] = k == 0 ? 0.0 : std::sin(theta);
+  }
+  // Visits every output point in order: f(output index, source index, cos θ, sin θ).
+  auto forEachCopy = [&](auto&& f) {
+    vtkIdType out = 0;
+    for (vtkIdType i = 0; i < n; ++i) f(out++, i, 1.0, 0.0);
+    for (int k = 1; k < sectors; ++k)
+      for (vtkIdType i : off_axis)
+        f(out++, i, cos_k[static_cast<std::size_t>(k)], sin_k[static_cast<std::size_t>(k)]);
+  };
+  // Components (r, z, θ) of the half-plane into Cartesian (X, Y, Z), Z the axis.
+  auto rotateVector = [](const double a[3], double c, double s, double out[3]) {
+    out[0] = a[0] * c - a[2] * s;
+    out[1] = a[0] * s + a[2] * c;
+    out[2] = a[1];
+  };
+  // Symmetric tensor: T' = Q T Qᵀ with Q's columns e_r = (c, s, 0), e_z = (0, 0, 1),
+  // e_θ = (−s, c, 0), T in (r, z, θ) from the view's xx yy zz xy yz xz.
+  auto rotateTensor = [](const double t[6], double c, double s, double out[6]) {
+    const double T[3][3] = {{t[0], t[3], t[5]}, {t[3], t[1], t[4]}, {t[5], t[4], t[2]}};
+    const double Q[3][3] = {{c, 0.0, -s}, {s, 0.0, c}, {0.0, 1.0, 0.0}};
+    double R[3][3];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        double sum = 0.0;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) sum += Q[a][i] * T[i][j] * Q[b][j];
+        R[a][b] = sum;
+      }
+    out[0] = R[0][0], out[1] = R[1][1], out[2] = R[2][2];
+    out[3] = R[0][1], out[4] = R[1][2], out[5] = R[0][2];
+  };
+
+  vtkNew<vtkDoubleArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples(total);
+  forEachCopy([&](vtkIdType o, vtkIdType i, double c, double s) {
+    double p[3], q[3];
+    half->GetPoint(i, p);
+    rotateVector(p, c, s, q);
+    xyz->SetTuple(o, q);
+  });
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  auto full = vtkSmartPointer<vtkPolyData>::New();
+  full->SetPoints(points);
+  full->SetVerts(vertexCells(total));
+
+  vtkPointData* in = half->GetPointData();
+  for (int a = 0; a < in->GetNumberOfArrays(); ++a) {
+    vtkDataArray* source = in->GetArray(a);
+    if (source == nullptr) continue;  // not numeric (never written by toPolyData)
+    const int nc = source->GetNumberOfComponents();
+    vtkSmartPointer<vtkDataArray> target;
+    target.TakeReference(source->NewInstance());
+    target->SetName(source->GetName());
+    target->SetNumberOfComponents(nc);
+    target->SetNumberOfTuples(total);
+    forEachCopy([&](vtkIdType o, vtkIdType i, double c, double s) {
+      if (nc == 3 || nc == 6) {
+        double t[6], r[6];
+        source->GetTuple(i, t);
+        if (nc == 3)
+          rotateVector(t, c, s, r);
+        else
+          rotateTensor(t, c, s, r);
+        target->SetTuple(o, r);
+      } else {
+        target->SetTuple(o, i, source);
+      }
+    });
+    full->GetPointData()->AddArray(target);
+  }
+  full->GetFieldData()->DeepCopy(half->GetFieldData());
+  setInt(full->GetFieldData(), field_data::kRevolvedSectors, sectors);
   return full;
 }
 

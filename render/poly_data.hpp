@@ -20,6 +20,7 @@ inline constexpr const char* kMaterialNames = "material_names";        // index 
 inline constexpr const char* kBodyNames = "body_names";                // index = body_id
 inline constexpr const char* kCaseName = "case_name";
 inline constexpr const char* kMirrored = "mirrored";  // 1 if the mirror image is included
+inline constexpr const char* kRevolvedSectors = "revolved_sectors";  // revolveAboutAxis's N
 }  // namespace field_data
 
 // Point arrays the renderer reads besides the field it colours by (names as Simulation::view
@@ -50,6 +51,19 @@ vtkSmartPointer<vtkPolyData> toPolyData(const ParticleView& view, bool mirror_fu
 // The count doubles exactly (particles on x = 0, if any, appear twice). Sets field data
 // "mirrored" = 1.
 vtkSmartPointer<vtkPolyData> mirrorAboutYAxis(vtkPolyData* half);
+
+// The r–z half-plane `half` (points (r, z, 0), as Simulation::view writes an axisymmetric scene;
+// not mirrored) revolved about its axis into 3D, the axis along Z: a point at radius r ≥
+// `axis_radius` becomes `sectors` points (r cos θ_k, r sin θ_k, z), θ_k = 2πk/sectors, k = 0 …
+// sectors − 1; a point at r < axis_radius (on the axis: the caller passes dx/2) has only its
+// k = 0 copy. Order: sector 0 (every point, in the order of `half`), then sector 1 (the off-axis
+// points in that order), and so on. Point data: scalars and int arrays are copied; 3-component
+// arrays (vectors with components r, z, θ as the view writes them) become Cartesian
+// (a_r cos θ − a_θ sin θ, a_r sin θ + a_θ cos θ, a_z); 6-component arrays (symmetric tensors rr
+// zz θθ rz zθ rθ, the view's order xx yy zz xy yz xz) are rotated to Cartesian XX YY ZZ XY YZ XZ.
+// Field data are copied, with "revolved_sectors" = sectors added. Throws std::invalid_argument
+// for sectors < 1 or a mirrored input.
+vtkSmartPointer<vtkPolyData> revolveAboutAxis(vtkPolyData* half, int sectors, double axis_radius);
 
 // Field-data accessors; fall back to `fallback` / empty when the array is absent.
 double timeOf(vtkPolyData* particles, double fallback = 0.0);

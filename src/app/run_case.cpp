@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/core.h>
@@ -322,6 +323,13 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
             const DomainBox& domain, const io::Checkpoint* resume) {
   render::VtpSeriesWriter series(
       out, {.mirror_full_model = scene.outputs.mirror_full_model, .resume = resume != nullptr});
+  // r–z with output.revolve_sectors: a second series of the scene revolved into 3D,
+  // <out>/revolved/particles.pvd and revolved/vtp/particles_NNNNN.vtp (README, ParaView).
+  std::optional<render::VtpSeriesWriter> revolved;
+  if (scene.outputs.vtp && scene.outputs.revolve_sectors > 0)
+    revolved.emplace(
+        out / "revolved",
+        render::VtpSeriesWriter::Options{.mirror_full_model = false, .resume = resume != nullptr});
   const auto names = bodyNames(scene);
   DriverState st;
   st.probes = makeProbes(scene, sim);
@@ -333,6 +341,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
                damage);
     // Outputs written after the checkpoint (before the interruption) are written again.
     series.dropEntriesAfter(sim.time());
+    if (revolved) revolved->dropEntriesAfter(sim.time());
     progress.have_checkpoint = true;
     progress.checkpoint_time = sim.time();
     progress.checkpoint_step = sim.stepCount();
@@ -358,6 +367,9 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
       auto poly =
           render::toPolyData(view, false, render::ViewData::Borrow);  // used in this block only
       if (scene.outputs.vtp) series.write(poly);
+      if (revolved)  // particles within dx/2 of the axis: one copy
+        revolved->write(render::revolveAboutAxis(poly, scene.outputs.revolve_sectors,
+                                                 0.5 * scene.numerics.dx_m));
       if (frames) render::renderFrame(poly, frame_index, out / "frames", render_settings);
       ++frame_index;
     }

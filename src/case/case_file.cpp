@@ -1046,8 +1046,9 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
   const toml::table* t = top.optTable("output");
   if (!t) return;
   Reader r(top.file(), *t, "output",
-           {"interval", "probe_interval", "vtp", "frames", "mirror", "pressure_region",
-            "pressure_range", "strain_region", "strain_range", "image_size", "montage_times"});
+           {"interval", "probe_interval", "vtp", "frames", "mirror", "revolve_sectors",
+            "pressure_region", "pressure_range", "strain_region", "strain_range", "image_size",
+            "montage_times"});
   if (auto v = r.optPositive("interval", Dimension::Time)) {
     o.interval_s = *v;
     if (o.interval_s > end)
@@ -1068,6 +1069,14 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
   o.vtp = r.boolean("vtp", o.vtp);
   o.frames = r.boolean("frames", o.frames);
   o.mirror_full_model = r.boolean("mirror", o.mirror_full_model);
+  o.revolve_sectors = static_cast<int>(r.integer("revolve_sectors", 0, 0, 360));
+  if (o.revolve_sectors > 0 && scene.numerics.geometry != GeometryKind::Axisymmetric)
+    r.fail("revolve_sectors",
+           "a revolved series needs an axisymmetric scene (numerics.geometry = "
+           "\"axisymmetric\"); this scene is plane strain, so there is no axis to revolve about "
+           "(leave revolve_sectors out or set it to 0)");
+  if (o.revolve_sectors > 0 && !o.vtp)
+    r.fail("revolve_sectors", "a revolved series is a .vtp series, but output.vtp = false");
   if (r.has("pressure_region")) o.pressure_region = parseRegion(r, "pressure_region");
   if (r.has("strain_region")) o.strain_region = parseRegion(r, "strain_region");
   parseRange(r, "pressure_range", Dimension::Pressure, o.pressure_range_pa);

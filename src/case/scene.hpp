@@ -144,6 +144,9 @@ struct Outputs {
   // multiple, as the outputs); 0: after every solver step (the default: a shock's rise at a
   // pressure probe is shorter than an output interval).
   double probe_interval_s = 0.0;
+  // r–z only: besides the half-plane series, a revolved 3D series with each ring as this many
+  // points about the axis (render/poly_data.hpp revolveAboutAxis); 0: none.
+  int revolve_sectors = 0;
   bool vtp = true;
   bool frames = true;
   bool mirror_full_model = false;

@@ -1,5 +1,6 @@
 // What `undex run` writes besides the solver's state, end to end on tiny cases: probes sampled
-// after every step (or every output.probe_interval).
+// after every step (or every output.probe_interval), the revolved 3D series of an r–z scene
+// (output.revolve_sectors).
 // Seconds each on one thread; label regression.
 #include <gtest/gtest.h>
 
@@ -15,9 +16,17 @@
 
 #include <fmt/core.h>
 #include <omp.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
 
 #include "case/case_file.hpp"
 #include "geometry/lattice.hpp"
+#include "render/poly_data.hpp"
+#include "render/pvd.hpp"
 #include "run_undex.hpp"
 #include "sph/scene_setup.hpp"
 
@@ -168,6 +177,70 @@ TEST(ProbeSampling, SeriesIsSamplePressureAfterEveryStep) {
   for (std::size_t k = 0; k < mine.size(); ++k)
     ASSERT_EQ(series[k].line.substr(series[k].line.rfind(',') + 1), mine[k]) << "sample " << k;
   EXPECT_EQ(fmt::format("{:.9e}", peak(series)), fmt::format("{:.9e}", max_here));
+}
+
+vtkSmartPointer<vtkPolyData> readVtp(const fs::path& path) {
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  EXPECT_EQ(reader->GetErrorCode(), 0u) << path;
+  return reader->GetOutput();
+}
+
+// The 1 kg sphere in water (r–z) at dx = 20 mm for 40 us with revolve_sectors = 12:
+// revolved/particles.pvd lists the same times as particles.pvd, and each revolved file holds
+// every half-plane particle once at θ = 0 and the off-axis ones (r ≥ dx/2) 11 more times, at the
+// same radius and height, with v_r turned by θ_k and the scalars as they are.
+TEST(RevolvedSeries, EndToEndOnASphereInWater) {
+  const fs::path dir = freshDir("revolved");
+  const std::string text =
+      withLine(readFile(fs::path(UNDEX_SOURCE_DIR) / "cases" / "free_field_sphere_1kg.toml"),
+               "interval = \"5 us\"", "revolve_sectors = 12");
+  const fs::path out = runCase(dir, "sphere.toml", text, "free_field_sphere_1kg",
+                               {"--resolution", "4", "--end-time", "40 us", "--no-frames"});
+  const auto half = undex::render::readPvd(out / "particles.pvd");
+  const auto rev = undex::render::readPvd(out / "revolved" / "particles.pvd");
+  ASSERT_EQ(half.size(), 9u);  // 0, 5, …, 40 us
+  ASSERT_EQ(rev.size(), half.size());
+  for (std::size_t k = 0; k < half.size(); ++k) EXPECT_EQ(rev[k].time_s, half[k].time_s);
+  const auto h = readVtp(out / half.back().file);
+  const auto r = readVtp(out / "revolved" / rev.back().file);
+  const vtkIdType n = h->GetNumberOfPoints();
+  const double dx = 0.02;
+  vtkIdType off_axis = 0;
+  for (vtkIdType i = 0; i < n; ++i) off_axis += h->GetPoint(i)[0] >= 0.5 * dx;
+  EXPECT_GT(off_axis, n / 2);
+  ASSERT_EQ(r->GetNumberOfPoints(), n + 11 * off_axis);
+  EXPECT_EQ(undex::render::timeOf(r), undex::render::timeOf(h));
+  vtkDataArray* vh = h->GetPointData()->GetArray("velocity_m_s");
+  vtkDataArray* vr = r->GetPointData()->GetArray("velocity_m_s");
+  vtkDataArray* ph = h->GetPointData()->GetArray("pressure_Pa");
+  vtkDataArray* pr = r->GetPointData()->GetArray("pressure_Pa");
+  ASSERT_TRUE(vh && vr && ph && pr);
+  // The off-axis particle with the largest |v_r| (the most telling velocity), in sector 5 of 12.
+  vtkIdType fast = -1;
+  std::vector<vtkIdType> off_index(static_cast<std::size_t>(n), -1);
+  for (vtkIdType i = 0, j = 0; i < n; ++i) {
+    if (h->GetPoint(i)[0] < 0.5 * dx) continue;
+    off_index[static_cast<std::size_t>(i)] = j++;
+    if (fast < 0 || std::abs(vh->GetComponent(i, 0)) > std::abs(vh->GetComponent(fast, 0)))
+      fast = i;
+  }
+  ASSERT_GE(fast, 0);
+  const int k = 5;
+  const double theta = 2 * std::acos(-1.0) * k / 12, c = std::cos(theta), s = std::sin(theta);
+  const vtkIdType o = n + (k - 1) * off_axis + off_index[static_cast<std::size_t>(fast)];
+  const double* p = r->GetPoint(o);
+  const double* q = h->GetPoint(fast);
+  EXPECT_NEAR(std::hypot(p[0], p[1]), q[0], 1e-15);  // the ring's radius
+  EXPECT_NEAR(std::atan2(p[1], p[0]), theta, 1e-12);
+  EXPECT_EQ(p[2], q[1]);  // z
+  const double v_r = vh->GetComponent(fast, 0), v_z = vh->GetComponent(fast, 1);
+  EXPECT_GT(std::abs(v_r), 10.0);
+  EXPECT_NEAR(vr->GetComponent(o, 0), v_r * c, 1e-14 * std::abs(v_r));
+  EXPECT_NEAR(vr->GetComponent(o, 1), v_r * s, 1e-14 * std::abs(v_r));
+  EXPECT_EQ(vr->GetComponent(o, 2), v_z);
+  EXPECT_EQ(pr->GetComponent(o, 0), ph->GetComponent(fast, 0));
 }
 
 }  // namespace

@@ -251,6 +251,93 @@ TEST(VtpSeries, MirrorDoublesCountAndFlipsSigns) {
   EXPECT_TRUE(isMirrored(back));
 }
 
+// An r–z half-plane revolved about its axis (revolveAboutAxis, output.revolve_sectors): written
+// as a series and read back with VTK. Three rings — one inside dx/2 of the axis (one copy), one
+// at exactly dx/2 and one at 0.3 m (N copies each) — with known velocity and stress: the count,
+// every copy's radius, angle and height, the velocity (v_r cos θ, v_r sin θ, v_z), the stress
+// rotated from (r, z, θ) to Cartesian (checked against the closed form; its trace kept), scalars
+// and ints copied, the time and the sector count in the field data.
+TEST(VtpSeries, RevolvedAboutTheAxisReadsBack) {
+  const double dx = 0.02;
+  const std::vector<double> r = {0.2 * dx, 0.5 * dx, 0.3}, z = {-0.1, 0.05, 0.2};
+  std::vector<double> pos, vel, stress, pressure;
+  std::vector<int> mat;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    pos.insert(pos.end(), {r[i], z[i], 0.0});
+    vel.insert(vel.end(), {10.0 + i, -3.0 * (i + 1), 0.0});
+    // rr zz θθ rz zθ rθ, as Simulation::view writes an r–z scene (zθ = rθ = 0 there).
+    stress.insert(stress.end(), {-1e8 - i, -2e8, -3e8 + 5e7 * i, 4e7 * (i + 1), 0.0, 0.0});
+    pressure.push_back(1e6 * (i + 1));
+    mat.push_back(static_cast<int>(i));
+  }
+  ParticleView view;
+  view.count = r.size();
+  view.time_s = 1.25e-5;
+  view.step = 42;
+  view.position_m = pos.data();
+  view.fields = {{"pressure_Pa", 1, pressure.data()},
+                 {"velocity_m_s", 3, vel.data()},
+                 {"stress_Pa", 6, stress.data()}};
+  view.int_fields = {{"material_id", mat.data()}};
+  view.particle_spacing_m = dx;
+  view.case_name = "rz";
+  const int N = 8;
+  const fs::path dir = freshDir("revolved");
+  VtpSeriesWriter writer(dir / "revolved");
+  const fs::path file = writer.write(revolveAboutAxis(toPolyData(view), N, 0.5 * dx));
+  EXPECT_EQ(file, dir / "revolved/vtp/particles_00000.vtp");
+  ASSERT_EQ(readPvd(dir / "revolved/particles.pvd").size(), 1u);
+  const auto back = readBack(file);
+  ASSERT_EQ(back->GetNumberOfPoints(), 1 + 2 * N);
+  ASSERT_EQ(back->GetNumberOfVerts(), 1 + 2 * N);
+  EXPECT_EQ(timeOf(back), view.time_s);
+  EXPECT_EQ(stepOf(back), view.step);
+  vtkDataArray* sectors = back->GetFieldData()->GetArray(field_data::kRevolvedSectors);
+  ASSERT_NE(sectors, nullptr);
+  EXPECT_EQ(sectors->GetComponent(0, 0), N);
+  vtkDataArray* v = back->GetPointData()->GetArray("velocity_m_s");
+  vtkDataArray* sg = back->GetPointData()->GetArray("stress_Pa");
+  vtkDataArray* p = back->GetPointData()->GetArray("pressure_Pa");
+  auto* m = vtkIntArray::SafeDownCast(back->GetPointData()->GetArray("material_id"));
+  ASSERT_TRUE(v && sg && p && m);
+  // Output order: sector 0 (all three), then sectors 1 … N − 1 (the two off the axis).
+  auto check = [&](vtkIdType o, std::size_t i, int k) {
+    SCOPED_TRACE("point " + std::to_string(o));
+    const double th = 2 * std::acos(-1.0) * k / N, c = std::cos(th), s = std::sin(th);
+    double x[3];
+    back->GetPoint(o, x);
+    EXPECT_NEAR(std::hypot(x[0], x[1]), r[i], 1e-15);
+    if (k > 0) {
+      EXPECT_NEAR(std::remainder(std::atan2(x[1], x[0]) - th, 2 * std::acos(-1.0)), 0.0, 1e-13);
+    }
+    EXPECT_EQ(x[2], z[i]);
+    const double vr = vel[3 * i], vz = vel[3 * i + 1];
+    EXPECT_NEAR(v->GetComponent(o, 0), vr * c, 1e-14);
+    EXPECT_NEAR(v->GetComponent(o, 1), vr * s, 1e-14);
+    EXPECT_EQ(v->GetComponent(o, 2), vz);
+    const double rr = stress[6 * i], zz = stress[6 * i + 1], tt = stress[6 * i + 2],
+                 rz = stress[6 * i + 3];
+    const double tol = 1e-7;  // of stresses ~1e8 Pa: round-off of Q T Qᵀ
+    EXPECT_NEAR(sg->GetComponent(o, 0), rr * c * c + tt * s * s, tol);  // XX
+    EXPECT_NEAR(sg->GetComponent(o, 1), rr * s * s + tt * c * c, tol);  // YY
+    EXPECT_EQ(sg->GetComponent(o, 2), zz);                              // ZZ: the axial stress
+    EXPECT_NEAR(sg->GetComponent(o, 3), (rr - tt) * c * s, tol);        // XY
+    EXPECT_NEAR(sg->GetComponent(o, 4), rz * s, tol);                   // YZ
+    EXPECT_NEAR(sg->GetComponent(o, 5), rz * c, tol);                   // XZ
+    EXPECT_NEAR(sg->GetComponent(o, 0) + sg->GetComponent(o, 1) + sg->GetComponent(o, 2),
+                rr + zz + tt, tol);
+    EXPECT_EQ(p->GetComponent(o, 0), pressure[i]);
+    EXPECT_EQ(m->GetValue(o), mat[i]);
+  };
+  for (std::size_t i = 0; i < 3; ++i) check(static_cast<vtkIdType>(i), i, 0);
+  for (int k = 1; k < N; ++k)
+    for (std::size_t j = 0; j < 2; ++j)
+      check(3 + 2 * (k - 1) + static_cast<vtkIdType>(j), j + 1, k);
+  // A mirrored full model is not a half-plane.
+  EXPECT_THROW(revolveAboutAxis(toPolyData(view, true), N, 0.5 * dx), std::invalid_argument);
+  EXPECT_THROW(revolveAboutAxis(toPolyData(view), 0, 0.5 * dx), std::invalid_argument);
+}
+
 TEST(VtpSeries, UnwritableFolderThrowsWithPath) {
   const fs::path dir = freshDir("unwritable");
   const fs::path blocker = dir / "a_file";

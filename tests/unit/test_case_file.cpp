@@ -345,7 +345,7 @@ std::vector<BadCase> badCases() {
        edit("point = [0, 0]", "point = [0.01, 0]")
            .replace(kBase.find("symmetry = [\"x=0\"]"), 18, "geometry = \"axisymmetric\""),
        22, "detonation.point", "off the axis"},
-      // [output] probe_interval.
+      // [output] probe_interval and revolve_sectors.
       {"probe interval zero",
        edit("interval = \"10 us\"", "interval = \"10 us\"\nprobe_interval = 0"), 28,
        "output.probe_interval", "must be positive"},
@@ -355,6 +355,20 @@ std::vector<BadCase> badCases() {
       {"probe interval beyond end",
        edit("interval = \"10 us\"", "interval = \"10 us\"\nprobe_interval = \"1 ms\""), 28,
        "output.probe_interval", "longer than end_time"},
+      {"revolve in plane strain",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nrevolve_sectors = 8"), 28,
+       "output.revolve_sectors", "needs an axisymmetric scene"},
+      {"revolve negative",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nrevolve_sectors = -1"), 28,
+       "output.revolve_sectors", "between 0 and 360"},
+      {"revolve not an integer",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nrevolve_sectors = 8.5"), 28,
+       "output.revolve_sectors", "expected an integer"},
+      {"revolve without vtp",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nvtp = false\nrevolve_sectors = 8")
+           .replace(kBase.find("position = [-0.2, 0]"), 20, "position = [0.2, 0.0]")
+           .replace(kBase.find("symmetry = [\"x=0\"]"), 18, "geometry = \"axisymmetric\""),
+       29, "output.revolve_sectors", "output.vtp = false"},
       {"material table not a table",
        edit("[materials.water]\npreset = \"water\"", "[materials]\nwater = 3"), 9,
        "materials.water", "expected a table"},
@@ -394,6 +408,7 @@ TEST(CaseFile, BadCaseFilesInFolder) {
       {"unknown_table.toml", 5, "numerix", "did you mean 'numerics'?"},
       {"inner_ge_outer.toml", 16, "bodies[0].inner_radius", "must be smaller than outer_radius"},
       {"detonation_outside.toml", 29, "detonation.point", "outside every explosive body"},
+      {"revolve_plane_strain.toml", 33, "output.revolve_sectors", "needs an axisymmetric scene"},
   };
   for (const Row& r : rows) {
     SCOPED_TRACE(r.file);
@@ -494,13 +509,20 @@ TEST(CaseFile, OverridesAndOptions) {
   EXPECT_EQ(sc.detonation.mode, Detonation::Mode::None);
 }
 
-// [output] probe_interval (default 0: every step).
-TEST(CaseFile, ProbeInterval) {
+// [output] probe_interval (default 0: every step) and revolve_sectors (r–z only, default 0).
+TEST(CaseFile, ProbeIntervalAndRevolvedSeries) {
   Scene sc = parseCase(kBase, "o.toml");
   EXPECT_EQ(sc.outputs.probe_interval_s, 0.0);
+  EXPECT_EQ(sc.outputs.revolve_sectors, 0);
   sc = parseCase(edit("interval = \"10 us\"", "interval = \"10 us\"\nprobe_interval = \"0.5 us\""),
                  "o.toml");
   EXPECT_DOUBLE_EQ(sc.outputs.probe_interval_s, 0.5e-6);
+  std::string rz =
+      edit("interval = \"10 us\"", "interval = \"10 us\"\nrevolve_sectors = 24")
+          .replace(kBase.find("symmetry = [\"x=0\"]"), 18, "geometry = \"axisymmetric\"");
+  rz.replace(rz.find("position = [-0.2, 0]"), 20, "position = [0.2, 0.0]");
+  sc = parseCase(rz, "o.toml");
+  EXPECT_EQ(sc.outputs.revolve_sectors, 24);
 }
 
 // Errors found when the scene is built rather than parsed: overlapping bodies and particle
