@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "case/presets.hpp"
+#include "verification/exact/lagrange1d.hpp"
 #include "verification/exact/shock.hpp"
 #include "verification/tube1d.hpp"
 
@@ -134,56 +136,225 @@ TEST(Verification, CjProductsIntoWaterContactPressure) {
   EXPECT_NEAR(p_products, exact.contact.p, 0.02 * exact.contact.p);
 }
 
-// DISABLED (open, issue 2, a genuine discrepancy): the detonation-driven water shock. Measured
-// 17.7 GPa against the 15.21 GPa impedance match (+16 %). Findings of this session:
-//  - The impedance match itself is right: the CJ-state tube above gives it to 0.2 %, and the
-//    independent 1D Lagrangian code (src/verification/exact/lagrange1d, planar, programmed burn, 25
-//    µm cells) gives front pressures 15.11, 14.98, 14.75, 14.37, 13.41, 12.19 GPa at 0.25, 1, 2, 3,
-//    6, 10 mm into the water, which extrapolate to 15.2 GPa at the interface.
-//  - The SPH particle maximum at the front overshoots that converged history: 16.2 GPa at 3 mm
-//    (h/dx = 2; +12 %), 16.6 GPa at h/dx = 1.3. The Shepard-interpolated pressure at fixed points
-//    (samplePressure) undershoots it instead (12.8 GPa at 3 mm, −11 %): neither reading is
-//    within the tolerance, so the front itself, not only its reading, differs.
-//  - Extrapolating the SPH front pressure back to the interface is ill-conditioned: linear and
-//    quadratic fits over windows from 2–10 mm to 4–20 mm give 15.7–21 GPa.
-// Left open: the arrival of the programmed-burn front at the water (the products' peak at the
-// interface reaches 21.8 GPa against P_CJ = 21.0 GPa and is passed to the first water particles)
-// needs its own study; a comparison of the SPH front history with the Lagrangian reference at
-// matched resolution is the well-posed test to write.
-TEST(Verification, DISABLED_TntSlabIntoWaterInitialShockPressure) {
+namespace {
+
+// Water particles' peak pressure over time, by their initial depth below the TNT–water interface
+// at x = L (a planar TNT slab on a rigid wall at x = 0, detonated there by the programmed burn),
+// until the front has run `after_s` into the water.
+struct SlabRun {
+  std::vector<double> depth_m, peak_pa;  // water particles in order of depth
+  double at(double d) const {            // the particle nearest depth d
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < depth_m.size(); ++k)
+      if (std::abs(depth_m[k] - d) < std::abs(depth_m[best] - d)) best = k;
+    return peak_pa[best];
+  }
+};
+
+SlabRun tntSlabIntoWater(double L, double dx, double h_over_dx, double av_alpha,
+                         double burn_width_h, double after_s) {
   const Material tnt = materialPreset("tnt");
   const Material water = materialPreset("water");
-  const auto& jwl = std::get<eos::Jwl>(tnt.eos);
   Numerics num;
-  num.dx_m = 0.25e-3;
-  num.symmetry = {{0, 0.0}};
-  const double L = 0.05;
+  num.dx_m = dx;
+  num.h_over_dx = h_over_dx;
+  num.av_alpha = av_alpha;
+  num.symmetry = {{0, 0.0}};  // rigid wall at the detonation point
   auto init = layTube({{0.0, L, 0, tnt.density0_kg_m3, tnt.e0_J_kg, 0.0},
                        {L, L + 0.1, 1, water.density0_kg_m3, water.e0_J_kg, 0.0}},
-                      num.dx_m);
+                      dx);
   DetonationSetup<1> det;
   det.mode = Detonation::Mode::Programmed;
+  det.burn_width_h = burn_width_h;
   Simulation<1> sim({tnt, water}, num, init, det);
-  // The front reaches the water at L/D = 7.2 µs. The initial water shock pressure is read as
-  // the peak over time of the water particles that start 1.5–3 mm from the interface: far
-  // enough (6–12 dx) that the contact transient, where the first water particles briefly see
-  // the CJ spike itself, has passed, near enough that the Taylor wave has not yet decayed it.
-  const double t_arrive = L / tnt.detonation_speed_m_s;
-  double p_peak = 0.0;
-  while (sim.time() < t_arrive + 2.5e-6) {
+  const auto& P = sim.particles();
+  std::vector<double> peak(P.n_real, 0.0);  // by particle id
+  SlabRun run;
+  while (sim.time() < L / tnt.detonation_speed_m_s + after_s) {
     sim.step();
-    const auto& P = sim.particles();
-    for (std::size_t i = 0; i < P.n_real; ++i) {
-      const double d = P.x0[i][0] - L;
-      if (P.mat[i] == 1 && d > 1.5e-3 && d < 3e-3) p_peak = std::max(p_peak, P.p[i]);
+    for (std::size_t i = 0; i < P.n_real; ++i) peak[P.id[i]] = std::max(peak[P.id[i]], P.p[i]);
+  }
+  std::vector<std::pair<double, double>> w;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    if (P.mat[i] == 1) w.push_back({P.x0[i][0] - L, peak[P.id[i]]});
+  std::sort(w.begin(), w.end());
+  for (const auto& [d, p] : w) run.depth_m.push_back(d), run.peak_pa.push_back(p);
+  return run;
+}
+
+// The same slab in the 1D Lagrangian code (src/verification/exact/lagrange1d: planar, its own
+// programmed burn, Wilkins viscosity), cells of dr: the peak pressure at fixed points L + d
+// (ahead of the shock the water is at rest, so this is the peak a water particle starting at
+// depth d sees).
+exact::LagrangeResult lagrangeSlabIntoWater(double L, double dr, const std::vector<double>& depths,
+                                            double after_s) {
+  const Material tnt = materialPreset("tnt");
+  const Material water = materialPreset("water");
+  exact::LagrangeConfig cfg;
+  cfg.geometry = exact::Geometry::kPlanar;
+  cfg.burn = exact::BurnModel::kProgrammed;
+  exact::Region charge;
+  charge.eos = tnt.eos;
+  charge.r_outer = L;
+  charge.cells = static_cast<int>(std::lround(L / dr));
+  charge.rho = tnt.density0_kg_m3;
+  charge.e = tnt.e0_J_kg;
+  charge.explosive = true;
+  exact::Region w;
+  w.eos = water.eos;
+  w.r_outer = L + 0.03;  // the water shock runs ~16 mm in 2.5 µs
+  w.cells = static_cast<int>(std::lround(0.03 / dr));
+  w.rho = water.density0_kg_m3;
+  cfg.regions = {charge, w};
+  cfg.rigid_outer = true;
+  cfg.t_end = L / tnt.detonation_speed_m_s + after_s;
+  for (double d : depths) cfg.probe_radii.push_back(L + d);
+  return exact::runLagrange1D(cfg);
+}
+
+}  // namespace
+
+// The detonation-driven water shock (issue 15, item 2): a planar TNT slab (50 mm, dx 0.25 mm,
+// h/dx 1.3 as the cases) detonated from a rigid wall by the programmed burn into water, against
+// the 1D Lagrangian code at matched (250 µm) and converged (25 µm) resolution: the peak over
+// time of the water particles starting 1.9–9.9 mm below the interface.
+//
+// Measured (GPa; d the particle's initial depth; SPH with burn_width 1.5, β = 2):
+//   d [mm]                      1.875  2.875  3.875  5.875  7.875  9.875
+//   Lagrange 250 µm (matched)   13.91  13.66  13.38  12.82  12.26  11.78
+//   Lagrange  25 µm (the ref)   14.78  14.40  14.10  13.44  12.79  12.25
+//   Lagrange 6.25 µm            14.84  14.53  14.11  13.51  12.87  12.28
+//   SPH α = 1 (default)         17.30  16.52  16.14  14.91  14.24  13.57   +17 … +11 %
+//   SPH α = 2                   14.56  14.14  13.81  13.00  12.40  11.85   −1.5 … −3.3 %
+// (percentages against the reference). At the matched resolution α = 2 is +4.7 … +0.6 % off the
+// Lagrangian code, α = 1 +24 … +15 %. Finer SPH, against the reference: α = 2 +3.9 … +0.1 %
+// (dx 0.125 mm), +5.1 … +1.9 % (0.0625 mm); α = 1 +19 … +13 %, +18 … +15 %. The reference is
+// converged to 0.9 % at 25 µm and starts at the impedance match (15.11 GPa at 0.25 mm against
+// 15.21 GPa, the CJ-state tube above).
+//
+// Where the SPH excess of the default numerics is born. Not in the burn:
+//  - burn_width 0.5 … 6 h moves the 3 mm peak by −1 … +3 % (16.31 … 17.00 GPa; ×½ and ×2
+//    checked below);
+//  - the SPH slab started from the converged Lagrangian state at the front's arrival (all TNT
+//    burnt, no SPH burn history) gives the same water front (16.23 / 13.52 GPa at 3 / 10 mm,
+//    16.48 / 13.53 with the SPH burn);
+//  - the products' peak near the interface, 21.84 GPa in SPH, is the programmed burn's own: the
+//    converged Lagrangian burn peaks at 21.9–22.0 GPa 0.25–2 mm before the interface too (+4.5 %
+//    over P_CJ = 21.0 GPa).
+// But in how the shock runs into the water: the SPH water shock's leading particle overshoots
+// the post-shock state by +19 % at α = 1 for any dx, h/dx or burn, a 1.7 % density overshoot
+// through the stiff water Hugoniot (WaterImpactShockFrontParticleOvershoot, below); hence the
+// α = 1 excess grows as dx shrinks, towards that +19 %. Its steady value is set by the linear
+// viscosity coefficient α (+6 % at α = 2), hardly by β, and not by the time step, the density
+// form or the kernel. The Lagrangian reference's linear term (Wilkins, J. Comput. Phys. 36 (1980)
+// 281: c_l = 0.3) damps the same post-shock oscillation there.
+//
+// So the comparison is run at α = 2 (numerics.av_alpha), the linear viscosity that brings the
+// leading particle to within 6 % of the post-shock state. The default stays 1: α = 2 lowers the
+// 1 kg sphere's free-field peak at 0.5 m from −23 % to −37 % of its 1D reference at dx 5 mm and
+// rounds the CJ spike here to 20.3 GPa (README, "Programmed burn and the water shock").
+// Tolerance 6 % of the reference at each depth: the residual overshoot at α = 2 (+6 %, reached
+// as dx → 0) above, the front's smearing at 4 particles per mm (the Lagrangian code at the SPH's
+// spacing: −6 % at 1.9 mm) below. The default α = 1 fails it at every depth (+11 … +17 %).
+TEST(Verification, TntSlabIntoWaterInitialShockPressure) {
+  const double L = 0.05, dx = 0.25e-3, after = 2.5e-6;
+  const std::vector<double> depths{1.875e-3, 2.875e-3, 3.875e-3, 5.875e-3, 7.875e-3, 9.875e-3};
+  std::vector<double> probes = depths;
+  probes.push_back(0.25e-3);  // last: where the reference's front starts
+  const auto ref = lagrangeSlabIntoWater(L, 25e-6, probes, after);
+  const auto matched = lagrangeSlabIntoWater(L, dx, depths, after);
+  const SlabRun sph = tntSlabIntoWater(L, dx, 1.3, 2.0, 1.5, after);
+  const SlabRun sph_default = tntSlabIntoWater(L, dx, 1.3, 1.0, 1.5, after);
+  std::printf("  d [mm]  Lagr 25um  Lagr %.0fum   SPH a=2 (err)     SPH a=1 (err)\n", dx * 1e6);
+  double worst = 0.0, best_default = INFINITY;
+  for (std::size_t k = 0; k < depths.size(); ++k) {
+    const double p_ref = ref.probes[k].p_peak;
+    const double e2 = (sph.at(depths[k]) - p_ref) / p_ref;
+    const double e1 = (sph_default.at(depths[k]) - p_ref) / p_ref;
+    std::printf("  %6.3f  %9.2f  %9.2f  %7.2f (%+5.1f%%)  %7.2f (%+5.1f%%)\n", depths[k] * 1e3,
+                p_ref * 1e-9, matched.probes[k].p_peak * 1e-9, sph.at(depths[k]) * 1e-9, 100 * e2,
+                sph_default.at(depths[k]) * 1e-9, 100 * e1);
+    worst = std::max(worst, std::abs(e2));
+    best_default = std::min(best_default, e1);
+  }
+  RecordProperty("worst_front_error_alpha2", std::to_string(worst));
+  RecordProperty("least_front_error_alpha1", std::to_string(best_default));
+  for (std::size_t k = 0; k < depths.size(); ++k) {
+    SCOPED_TRACE(depths[k]);
+    EXPECT_NEAR(sph.at(depths[k]), ref.probes[k].p_peak, 0.06 * ref.probes[k].p_peak);
+  }
+  // The default viscosity's overshoot (the known defect, WaterImpact… below): outside the
+  // tolerance at every depth. If this fails, the overshoot has been cured: update the comment.
+  EXPECT_GT(best_default, 0.06);
+  // The reference's front starts at the impedance match of the CJ state with water.
+  const auto contact =
+      exact::detonationIntoMaterial(std::get<eos::Jwl>(materialPreset("tnt").eos),
+                                    std::get<eos::MieGruneisen>(materialPreset("water").eos));
+  EXPECT_NEAR(ref.probes.back().p_peak, contact.contact.p, 0.01 * contact.contact.p);
+  // Not the burn: the burn width (×½, ×2) moves the default run's front by a few % only.
+  for (double w : {0.75, 3.0}) {
+    const SlabRun other = tntSlabIntoWater(L, dx, 1.3, 1.0, w, after);
+    for (double d : {2.875e-3, 5.875e-3, 9.875e-3}) {
+      SCOPED_TRACE(w);
+      EXPECT_NEAR(other.at(d), sph_default.at(d), 0.03 * sph_default.at(d));
     }
   }
-  const auto contact = exact::detonationIntoMaterial(jwl, std::get<eos::MieGruneisen>(water.eos));
-  std::printf("TNT->water: SPH peak water pressure %.2f GPa, impedance matching %.2f GPa\n",
-              p_peak * 1e-9, contact.contact.p * 1e-9);
-  RecordProperty("water_peak_Pa", std::to_string(p_peak));
-  RecordProperty("impedance_match_Pa", std::to_string(contact.contact.p));
-  // The CJ state is reached only as a rounded peak (previous test, ≤ 15 %), and the water shock
-  // is smeared over ~3h; 15 % covers both.
-  EXPECT_NEAR(p_peak, contact.contact.p, 0.15 * contact.contact.p);
+}
+
+// The cause of the excess above, without any explosive: water at 4874 m/s onto water at rest
+// (each side shocked to u_p = 2437 m/s, the CJ-tube contact's 15.2 GPa), dx 0.25 mm, h/dx 1.3,
+// 2.5 µs. The post-shock plateau is right; the peak over time of each water particle is not: the
+// leading particle of the SPH shock overshoots the plateau and rings behind it. Measured (GPa,
+// peak of the particles 3–10 mm from the impact plane; plateau 15.29, exact 15.42):
+//   α = 1, β = 2: 18.2 (+19 %), the same at dx 0.125 and 0.0625 mm, at h/dx 2 (18.3), at CFL
+//                 0.1 and 0.05 and with the standard continuity form; 18.7 with the Wendland
+//                 kernel, 19.4 with β = 0, 17.1 with β = 8, 20.4 with α = 0.5
+//   α = 2, β = 2: 16.2 (+6 %);  α = 3, β = 4: 15.5 (+1.3 %)
+// The CJ-state tube above (no burn either) gives the same 18.2 GPa at α = 1. Its leading water
+// particle reaches ρ = 1652 kg/m³ against the plateau's 1625 (+1.7 %), which the water Hugoniot
+// (∂p/∂ρ ≈ 0.11 GPa per kg/m³ there) turns into +19 % in p. Bounds: the plateau within 1.5 %
+// (measured −0.8 %), the α = 1 overshoot in 15–23 % (the known defect, recorded: if it fails,
+// the overshoot has changed), α = 2 below 9 %.
+TEST(Verification, WaterImpactShockFrontParticleOvershoot) {
+  const Material water = materialPreset("water");
+  const double u_impact = 4874.0;
+  const auto exact =
+      exact::impedanceMatch(water.eos, exact::makeState(water.eos, 1000.0, 0.0, u_impact),
+                            water.eos, exact::makeState(water.eos, 1000.0, 0.0, 0.0));
+  for (double alpha : {1.0, 2.0}) {
+    Numerics num;
+    num.dx_m = 0.25e-3;
+    num.av_alpha = alpha;
+    auto init = layTube({{-0.05, 0.0, 0, water.density0_kg_m3, 0.0, u_impact},
+                         {0.0, 0.05, 0, water.density0_kg_m3, 0.0, 0.0}},
+                        num.dx_m);
+    Simulation<1> sim({water}, num, init, DetonationSetup<1>{});
+    const auto& P = sim.particles();
+    std::vector<double> peak(P.n_real, 0.0);
+    while (sim.time() < 2.5e-6) {
+      sim.step();
+      for (std::size_t i = 0; i < P.n_real; ++i) peak[P.id[i]] = std::max(peak[P.id[i]], P.p[i]);
+    }
+    double p_front = 0.0, sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < P.n_real; ++i) {
+      const double d = P.x0[i][0];
+      if (d > 3e-3 && d < 10e-3) p_front = std::max(p_front, peak[P.id[i]]);
+      if (d > 3e-3 && d < 8e-3) sum += P.p[i], ++n;  // shocked 0.5–1.3 µs ago: the plateau
+    }
+    ASSERT_GT(n, 10);
+    const double plateau = sum / n, over = p_front / plateau - 1.0;
+    std::printf(
+        "water impact, alpha %.0f: plateau %.2f GPa (exact %.2f), front particle peak "
+        "%.2f GPa (%+.1f %%)\n",
+        alpha, plateau * 1e-9, exact.p * 1e-9, p_front * 1e-9, 100 * over);
+    SCOPED_TRACE(alpha);
+    EXPECT_NEAR(plateau, exact.p, 0.015 * exact.p);
+    if (alpha == 1.0) {
+      EXPECT_GT(over, 0.15);
+      EXPECT_LT(over, 0.23);
+    } else {
+      EXPECT_LT(over, 0.09);
+    }
+  }
 }

@@ -1,7 +1,10 @@
 // Programmed burn of a high explosive: when each particle lights and how much of its detonation
 // products' pressure it carries. The paper gives no burn model; this is the standard one of
 // hydrocodes, LS-DYNA's *MAT_HIGH_EXPLOSIVE_BURN (Giroux 1973; Wilkins 1969), with the detonation
-// front running from the detonation point at the detonation speed D.
+// front running from the detonation point at the detonation speed D. Against the 1D Lagrangian
+// code's same burn (tests/verification/test_detonation.cpp): products' peak 21.8 vs 21.9–22.0 GPa;
+// the water shock it drives moves by −1…+3 % for widths 0.5…6 h (README, "Programmed burn and the
+// water shock").
 #pragma once
 #include <algorithm>
 
