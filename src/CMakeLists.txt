@@ -15,6 +15,14 @@ target_link_libraries(undex_solver PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::
 target_include_directories(undex_solver PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(undex_solver PUBLIC UNDEX_VERSION="${PROJECT_VERSION}")
 
+# The batched pair loop is compiled for three instruction sets (target_clones, sph/pair_batch.hpp)
+# and must round like the scalar loop: no fused multiply–add, no errno from sqrt (which would keep
+# it out of the vector units).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sph/pair_batch.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sph/pair_rates.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off")
+
 # undex_verification: exact and reference solutions (Riemann solver, shock and CJ tools, a 1D
 # Lagrangian hydrocode) and the verification problems as functions of resolution and method.
 # `undex study` runs them; the verification tests check the solver with them.

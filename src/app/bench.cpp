@@ -25,6 +25,7 @@
 #include "render/atomic_file.hpp"
 #include "render/poly_data.hpp"
 #include "render/vtp_series_writer.hpp"
+#include "sph/pair_batch.hpp"
 #include "sph/scene_setup.hpp"
 #include "sph/simulation.hpp"
 
@@ -108,6 +109,17 @@ double measureBandwidth() {
   if (a[n / 2] < 0) fmt::print("");  // keep the loop
   return best;
 }
+// The same chains in the vector units (sph/pair_batch.hpp), the batched pair loop's floor.
+double measureVectorFlops() {
+  double s[32];
+  for (int j = 0; j < 32; ++j) s[j] = 1.0 + j;
+  const long n = 20'000'000;
+  const auto t0 = Clock::now();
+  batch::multiplyAddChains(s, n);
+  const double rate = 64.0 * double(n) / since(t0);
+  if (s[0] + s[31] < 0) fmt::print("");
+  return rate;
+}
 double measureFlops() {
   // 8 independent multiply–add chains (what the scalar pair arithmetic can at best overlap).
   double s[8] = {1, 2, 3, 4, 5, 6, 7, 8};
@@ -127,6 +139,7 @@ struct Row {
   bool skip = true;
   std::string precision = "float64";
   std::string geometry = "plane_strain";
+  std::string kernel = "scalar";
   double wall_s = 0, steps_per_s = 0, particle_steps_per_s = 0, pairs_per_s = 0;
   double pairs_per_particle = 0, bytes_per_particle = 0, output_s = 0;
   // Peak resident bytes per particle above the empty process, by stage: building the solver (the
@@ -167,10 +180,11 @@ void measureVtpEncodings(vtkPolyData* frame, const fs::path& dir, std::size_t pa
 
 // One bench configuration: build the scaled scene, time `options.steps` steps, write one frame,
 // and account for the memory of each stage.
-Row measure(const Scene& scaled, long target, int threads, const std::string& precision, bool skip,
-            const BenchOptions& options) {
+Row measure(const Scene& scaled, long target, int threads, const std::string& precision,
+            const std::string& kernel, bool skip, const BenchOptions& options) {
   omp_set_num_threads(threads);
   Scene scene = scaled;
+  scene.numerics.pair_kernel = kernel == "vector" ? PairKernel::Vector : PairKernel::Scalar;
   scene.numerics.skip_quiescent = skip;
   scene.numerics.pair_precision =
       precision == "float32" ? PairPrecision::Float32 : PairPrecision::Float64;
@@ -198,6 +212,7 @@ Row measure(const Scene& scaled, long target, int threads, const std::string& pr
   row.threads = threads;
   row.skip = skip;
   row.precision = precision;
+  row.kernel = kernel;
   row.geometry =
       scene.numerics.geometry == GeometryKind::Axisymmetric ? "axisymmetric" : "plane_strain";
   row.steps_per_s = options.steps / row.wall_s;
@@ -237,12 +252,13 @@ Row measure(const Scene& scaled, long target, int threads, const std::string& pr
   row.bytes_output = hwm_output / np;
   row.bytes_per_particle = std::max({row.bytes_setup, row.bytes_steps, row.bytes_output});
   fmt::print(
-      "{:>8} particles  {} thread(s)  {} {} {:<14} {:6.3f} s/step  {:6.3g} particle-steps/s  "
+      "{:>8} particles  {} thread(s)  {} {} {} {:<14} {:6.3f} s/step  {:6.3g} particle-steps/s  "
       "{:6.3g} pairs/s  {:5.1f} pairs/particle  {:4.0f} B/particle (set-up {:.0f}, steps "
       "{:.0f} of which arrays {:.0f}, output {:.0f})  (pairs {:.0f} %)\n",
-      row.particles, threads, row.geometry, precision, skip ? "skip quiescent" : "all pairs",
-      1.0 / row.steps_per_s, row.particle_steps_per_s, row.pairs_per_s, row.pairs_per_particle,
-      row.bytes_per_particle, row.bytes_setup, row.bytes_steps, row.bytes_arrays, row.bytes_output,
+      row.particles, threads, row.geometry, precision, kernel,
+      skip ? "skip quiescent" : "all pairs", 1.0 / row.steps_per_s, row.particle_steps_per_s,
+      row.pairs_per_s, row.pairs_per_particle, row.bytes_per_particle, row.bytes_setup,
+      row.bytes_steps, row.bytes_arrays, row.bytes_output,
       100.0 * row.per_step.pairs * row.steps_per_s);
   fmt::print(
       "{:>8} particles  .vtp frame: inline binary {:.1f} B/particle {:.1f} ms, appended {:.1f} "
@@ -270,8 +286,11 @@ int runBench(const BenchOptions& options) {
   fmt::print("undex bench: case '{}', {} steps per run, sizes {}, threads {}\n", base.name,
              options.steps, fmt::join(options.sizes, "/"), fmt::join(options.threads, "/"));
   const double bandwidth = measureBandwidth(), flops = measureFlops();
-  fmt::print("machine: triad bandwidth {:.2f} GB/s, scalar multiply-add rate {:.2f} Gflop/s\n",
-             bandwidth / 1e9, flops / 1e9);
+  const double vector_flops = measureVectorFlops();
+  fmt::print(
+      "machine: triad bandwidth {:.2f} GB/s, scalar multiply-add rate {:.2f} Gflop/s, vector "
+      "({}) {:.2f} Gflop/s\n",
+      bandwidth / 1e9, flops / 1e9, batch::pairBatchInstructionSet(), vector_flops / 1e9);
 
   std::vector<Row> rows;
   for (long target : options.sizes) {
@@ -283,7 +302,8 @@ int runBench(const BenchOptions& options) {
       for (int threads : options.threads)
         for (const std::string& precision : options.precisions)
           for (bool skip : {false, true})
-            rows.push_back(measure(g, target, threads, precision, skip, options));
+            for (const std::string& kernel : options.kernels)
+              rows.push_back(measure(g, target, threads, precision, kernel, skip, options));
     }
   }
 
@@ -295,36 +315,42 @@ int runBench(const BenchOptions& options) {
   js << "{\n  \"case\": \"" << base.name << "\",\n  \"steps\": " << options.steps << ",\n";
   js << fmt::format(
       "  \"machine\": {{\"triad_bandwidth_B_s\": {:.4g}, \"scalar_flops\": {:.4g}, "
-      "\"omp_max_threads\": {}}},\n",
-      bandwidth, flops, omp_get_num_procs());
+      "\"vector_flops\": {:.4g}, \"vector_instruction_set\": \"{}\", \"omp_max_threads\": {}}},\n",
+      bandwidth, flops, vector_flops, batch::pairBatchInstructionSet(), omp_get_num_procs());
   js << fmt::format(
       "  \"floor_model\": {{\"flops_per_pair\": {}, \"bytes_per_particle_step\": {}}},\n",
       kFlopsPerPair, kBytesPerParticleStep);
   js << "  \"runs\": [\n";
   fmt::print(
-      "\nfloor (this machine, 1 thread): max(pairs x {} flop / {:.2g} flop/s, N x {} B / "
-      "{:.2g} B/s)\n",
-      kFlopsPerPair, flops, kBytesPerParticleStep, bandwidth);
+      "\nfloor (this machine, 1 thread): max(pairs x {} flop / {:.2g} flop/s (scalar loop) or "
+      "{:.2g} flop/s (vector loop), N x {} B / {:.2g} B/s)\n",
+      kFlopsPerPair, flops, vector_flops, kBytesPerParticleStep, bandwidth);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const Row& w = rows[r];
     const double pairs_per_step = w.pairs_per_particle * double(w.particles);
-    const double floor_s = std::max(pairs_per_step * kFlopsPerPair / (flops * w.threads),
+    const double rate = w.kernel == "vector" ? vector_flops : flops;
+    const double floor_s = std::max(pairs_per_step * kFlopsPerPair / (rate * w.threads),
                                     double(w.particles) * kBytesPerParticleStep / bandwidth);
     const double step_s = 1.0 / w.steps_per_s;
-    double speedup = NAN;
-    for (const Row& o : rows)
+    double speedup = NAN, vs_scalar = NAN;
+    for (const Row& o : rows) {
       if (o.target == w.target && o.skip == w.skip && o.precision == w.precision &&
-          o.geometry == w.geometry && o.threads == 1)
+          o.geometry == w.geometry && o.kernel == w.kernel && o.threads == 1)
         speedup = w.steps_per_s / o.steps_per_s;
+      // Against the scalar float64 loop of the same size, threads and pairs.
+      if (o.target == w.target && o.skip == w.skip && o.precision == "float64" &&
+          o.geometry == w.geometry && o.kernel == "scalar" && o.threads == w.threads)
+        vs_scalar = w.steps_per_s / o.steps_per_s;
+    }
     fmt::print(
-        "{:>8} particles  {} thread(s)  {} {} {:<14} floor {:.4f} s/step, measured/floor {:.1f}, "
-        "speed-up vs 1 thread {:.2f}\n",
-        w.particles, w.threads, w.geometry, w.precision, w.skip ? "skip quiescent" : "all pairs",
-        floor_s, step_s / floor_s, speedup);
+        "{:>8} particles  {} thread(s)  {} {} {} {:<14} floor {:.4f} s/step, measured/floor "
+        "{:.1f}, speed-up vs 1 thread {:.2f}, vs the scalar float64 loop {:.2f}\n",
+        w.particles, w.threads, w.geometry, w.precision, w.kernel,
+        w.skip ? "skip quiescent" : "all pairs", floor_s, step_s / floor_s, speedup, vs_scalar);
     js << fmt::format(
         "    {{\"target\": {}, \"particles\": {}, \"threads\": {}, \"geometry\": \"{}\", "
-        "\"pair_precision\": \"{}\", "
-        "\"skip_quiescent\": {}, "
+        "\"pair_precision\": \"{}\", \"pair_kernel\": \"{}\", "
+        "\"skip_quiescent\": {}, \"speedup_vs_scalar_float64\": {:.3f}, "
         "\"wall_s\": {:.4f}, \"s_per_step\": {:.6f}, \"particle_steps_per_s\": {:.4g}, "
         "\"pairs_per_s\": {:.4g}, \"pairs_per_particle\": {:.3f}, \"bytes_per_particle_peak\": "
         "{:.1f}, \"bytes_per_particle_by_stage\": {{\"setup\": {:.1f}, \"steps\": {:.1f}, "
@@ -337,12 +363,12 @@ int runBench(const BenchOptions& options) {
         "\"vtp_encodings\": {{\"inline_binary\": {{\"bytes_per_particle\": {:.2f}, "
         "\"ms_per_frame\": {:.3f}}}, \"appended\": {{\"bytes_per_particle\": {:.2f}, "
         "\"ms_per_frame\": {:.3f}}}}}}}{}\n",
-        w.target, w.particles, w.threads, w.geometry, w.precision, w.skip ? "true" : "false",
-        w.wall_s, step_s, w.particle_steps_per_s, w.pairs_per_s, w.pairs_per_particle,
-        w.bytes_per_particle, w.bytes_setup, w.bytes_steps, w.bytes_output, w.bytes_arrays, speedup,
-        floor_s, step_s / floor_s, w.per_step.eos, w.per_step.ghosts, w.per_step.grid,
-        w.per_step.pairs, w.per_step.integrate, w.per_step.sort, w.output_s,
-        w.vtp_inline.bytes_per_particle, w.vtp_inline.ms_per_frame,
+        w.target, w.particles, w.threads, w.geometry, w.precision, w.kernel,
+        w.skip ? "true" : "false", vs_scalar, w.wall_s, step_s, w.particle_steps_per_s,
+        w.pairs_per_s, w.pairs_per_particle, w.bytes_per_particle, w.bytes_setup, w.bytes_steps,
+        w.bytes_output, w.bytes_arrays, speedup, floor_s, step_s / floor_s, w.per_step.eos,
+        w.per_step.ghosts, w.per_step.grid, w.per_step.pairs, w.per_step.integrate, w.per_step.sort,
+        w.output_s, w.vtp_inline.bytes_per_particle, w.vtp_inline.ms_per_frame,
         w.vtp_appended.bytes_per_particle, w.vtp_appended.ms_per_frame,
         r + 1 < rows.size() ? "," : "");
   }

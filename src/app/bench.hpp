@@ -14,6 +14,8 @@ struct BenchOptions {
   std::vector<int> threads = {1, 2};
   int steps = 100;
   std::vector<std::string> precisions = {"float64"};  // pair-loop arithmetic, see pair_precision
+  // pair-loop code (numerics.pair_kernel): each size runs with each, in the same process
+  std::vector<std::string> kernels = {"scalar", "vector"};
   // plane_strain and/or axisymmetric (the case mirrored to r–z on the same particles)
   std::vector<std::string> geometries = {"plane_strain"};
   std::filesystem::path output = "output/bench";

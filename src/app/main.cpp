@@ -59,6 +59,11 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"float64", "float32"}));
   bench
+      ->add_option("--pair-kernel", bench_opts.kernels,
+                   "pair-loop code (scalar, vector; several: one run each, same process)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"scalar", "vector"}));
+  bench
       ->add_option("--geometry", bench_opts.geometries,
                    "plane_strain and/or axisymmetric (the case mirrored to r-z, same particles)")
       ->check(CLI::IsMember({"plane_strain", "axisymmetric"}))

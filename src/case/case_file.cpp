@@ -355,6 +355,7 @@ void parseNumerics(const Reader& top, Scene& scene) {
             "density",
             "density_weighted_stress",
             "pair_precision",
+            "pair_kernel",
             "gradient_correction",
             "cfl",
             "av_alpha",
@@ -392,6 +393,9 @@ void parseNumerics(const Reader& top, Scene& scene) {
   nm.pair_precision = r.choice("pair_precision", {"float64", "float32"}, "float64") == "float32"
                           ? PairPrecision::Float32
                           : PairPrecision::Float64;
+  nm.pair_kernel = r.choice("pair_kernel", {"scalar", "vector"}, "scalar") == "vector"
+                       ? PairKernel::Vector
+                       : PairKernel::Scalar;
   nm.gradient_correction = r.boolean("gradient_correction", nm.gradient_correction);
   nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
   r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);

@@ -69,6 +69,9 @@ enum class DensityForm { PaperOwnMass, PaperVolume, StandardSumMj };
 // double either way): float32 halves the pair working set (about 100 B per particle less) and its
 // memory traffic; `undex study speed-accuracy` charts what it costs in accuracy.
 enum class PairPrecision { Float64, Float32 };
+// The pair loop's code: one pair at a time (scalar), or batches of pairs in the vector units
+// (sph/pair_batch.hpp); both give the same bits.
+enum class PairKernel { Scalar, Vector };
 
 struct SymmetryPlane {
   int axis = 0;  // 0: plane x = offset (normal along x); 1: plane y = offset
@@ -98,6 +101,7 @@ struct Numerics {
   KernelKind kernel = KernelKind::CubicSpline;
   DensityForm density = DensityForm::PaperOwnMass;
   PairPrecision pair_precision = PairPrecision::Float64;
+  PairKernel pair_kernel = PairKernel::Scalar;
   // Materials with strength: the velocity gradient normalised by M_i = −Σ (w_i/V_i) x_ij ⊗ ∇W
   // (Randles & Libersky 1996), exact for linear fields at free surfaces. Off by default (the
   // paper's scheme); `undex study stability --only shell` charts what it does to a thin plate.

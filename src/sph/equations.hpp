@@ -49,9 +49,9 @@ struct ViscousPressure {
 // μ = h x_ij·v_ij / (r² + 0.01 h²) for approaching pairs (Monaghan 1992, Π_ij = q_ij/ρ̄²): it then
 // enters the volume form of the paper's Eq. 7 exactly like p (V_i V_j q ≈ m_i m_j Π_ij), so it is
 // dimensionally a pressure.
-template <class R, int Dim>
-inline ViscousPressure<R> viscousPressure(const Eigen::Matrix<R, Dim, 1>& x_ij,
-                                          const Eigen::Matrix<R, Dim, 1>& v_ij, R r2, R h_ij, R c_i,
+// Vec: an Eigen vector (scalar loop) or a PlainVec (batched loop, sph/pair_math.hpp).
+template <class R, class Vec>
+inline ViscousPressure<R> viscousPressure(const Vec& x_ij, const Vec& v_ij, R r2, R h_ij, R c_i,
                                           R c_j, R rho_i, R rho_j, R alpha, R beta) {
   ViscousPressure<R> out;
   const R xv = v_ij.dot(x_ij);
@@ -100,10 +100,27 @@ inline Mat<Dim> artificialStress(const Mat<Dim>& sigma, double eps) {
 
 // Weight fⁿ of the artificial stress in a pair (Monaghan 2000): f = W(r, h)/W(Δp, h) with Δp =
 // h/(h/dx) the initial spacing, so it is 1 at the lattice spacing and falls off with r.
-// `w_r` = W(r, h), `w_dp` = W(Δp, h).
+// `w_r` = W(r, h), `w_dp` = W(Δp, h). A whole n (Monaghan's 4, any of 1 … 16) is taken by
+// repeated squaring, which the batched loop vectorises and both loops then share bit for bit;
+// any other n by pow.
+inline int wholeExponent(double n) {  // n if it is a whole number in [1, 16], else 0
+  return n >= 1.0 && n <= 16.0 && n == static_cast<double>(static_cast<int>(n))
+             ? static_cast<int>(n)
+             : 0;
+}
 template <class R>
-inline R artificialStressFactor(R w_r, R w_dp, R n) {
-  return std::pow(w_r / w_dp, n);
+inline R wholePower(R x, int n) {  // xⁿ, n ≥ 1, by squaring: n = 4 is (x²)²
+  R result = R(1), base = x;
+  bool first = true;
+  for (int e = n; e > 0; e >>= 1) {
+    if (e & 1) result = first ? base : result * base, first = false;
+    if (e > 1) base = base * base;
+  }
+  return result;
+}
+template <class R>
+inline R artificialStressFactor(R w_r, R w_dp, R n, int whole_n) {
+  return whole_n > 0 ? wholePower(w_r / w_dp, whole_n) : R(std::pow(w_r / w_dp, n));
 }
 
 // Hu & Adams (2006) inter-particle stress σ̃_ij = (ρ_j σ_i + ρ_i σ_j)/(ρ_i + ρ_j): across a density

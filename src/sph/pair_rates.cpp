@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 #include <Eigen/LU>  // determinant, inverse (gradient correction)
 
 #include "materials/strength/strength.hpp"
@@ -41,10 +43,16 @@ typename PairRates<Dim>::Result PairRates<Dim>::evaluate(Particles<Dim>& P,
   P_ = &P, grid_ = &grid, integrator_ = &integrator;
   const bool wendland = num_.kernel == KernelKind::WendlandC2;
   if (num_.pair_precision == PairPrecision::Float32) {
-    wendland ? pairLoop<WendlandC2<Dim>, float>() : pairLoop<CubicSpline<Dim>, float>();
+    if (batched())
+      pairLoopBatched<float>();
+    else
+      wendland ? pairLoop<WendlandC2<Dim>, float>() : pairLoop<CubicSpline<Dim>, float>();
     scatterRates<float>(revert_hdt);
   } else {
-    wendland ? pairLoop<WendlandC2<Dim>, double>() : pairLoop<CubicSpline<Dim>, double>();
+    if (batched())
+      pairLoopBatched<double>();
+    else
+      wendland ? pairLoop<WendlandC2<Dim>, double>() : pairLoop<CubicSpline<Dim>, double>();
     scatterRates<double>(revert_hdt);
   }
   P_ = nullptr, grid_ = nullptr, integrator_ = nullptr;
@@ -69,18 +77,29 @@ template <class R>
 void PairRates<Dim>::gatherSlots() {
   const std::size_t n = P_->size(), nr = P_->n_real;
   const auto& order = grid_->order();
-  auto& slot_in = slots<R>().in;
-  auto& slot_out = slots<R>().out;
+  SlotSet<R>& set = slots<R>();
+  auto& slot_in = set.in;
+  auto& slot_out = set.out;
+  const bool batched = this->batched();
   slot_x_.resize(n);
   slot_h_.resize(n);
-  slot_in.resize(n);
-  slot_out.resize(n);
+  using Rec = batch::SlotRecords<R, Dim>;
+  const std::size_t out_stride =
+      std::size_t(Rec::outStride(num_.gradient_correction, geom_.axisymmetric()));
+  if (batched) {
+    set.cols_in.resize(std::size_t(Rec::kInColumns) * n);
+    set.cols_out.resize(out_stride * n);
+    set.flags.resize(n);
+  } else {
+    slot_in.resize(n);
+    slot_out.resize(n);
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     slot_x_[k] = P_->x[i];
     slot_h_[k] = P_->h[i];
-    SlotIn<R>& s = slot_in[k];
+    SlotIn<R> s;
     const Vec<Dim> v = P_->v[i];
     // The pair loop's mass: per metre of depth of the model plane (ρ A; in r–z the ring mass over
     // 2π r, sph/geometry.hpp).
@@ -119,7 +138,22 @@ void PairRates<Dim>::gatherSlots() {
                        sigma.cwiseAbs().maxCoeff() <= quiet_sigma_[P_->mat[i]];
     if (!quiet) f |= kActive;
     s.flags = f;
-    slot_out[k] = SlotOut<R>{};
+    if (batched) {  // the same values in columns (batch::SlotRecords); the sums zeroed
+      R* in = set.cols_in.data();
+      auto put = [&](int c, R value) { in[std::size_t(c) * n + k] = value; };
+      for (int a = 0; a < Dim; ++a) put(Rec::kV + a, s.v[a]);
+      put(Rec::kM, s.m), put(Rec::kRho, s.rho), put(Rec::kVol, s.V), put(Rec::kC, s.c);
+      for (int a = 0; a < Dim; ++a)
+        for (int b = 0; b < Dim; ++b) {
+          put(Rec::kSigma + a * Dim + b, s.sigma(a, b));
+          put(Rec::kArt + a * Dim + b, s.art(a, b));
+        }
+      set.flags[k] = f;
+      std::fill_n(set.cols_out.data() + k * out_stride, out_stride, R(0));
+    } else {
+      slot_in[k] = s;
+      slot_out[k] = SlotOut<R>{};
+    }
   }
   if (!num_.skip_quiescent) return;  // the pair loop then visits every cell pair
   const std::size_t ncell = grid_->cellCount();
@@ -127,7 +161,7 @@ void PairRates<Dim>::gatherSlots() {
 #pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < ncell; ++c)
     for (std::uint32_t k = grid_->cellBegin(c); k < grid_->cellBegin(c + 1); ++k)
-      if (slot_in[k].flags & kActive) {
+      if ((batched ? set.flags[k] : slot_in[k].flags) & kActive) {
         cell_active_[c] = 1;
         break;
       }
@@ -145,6 +179,7 @@ void PairRates<Dim>::pairLoop() {
   const bool density_weighted = num_.density_weighted_stress;
   const R alpha = R(num_.av_alpha), beta = R(num_.av_beta);
   const R an = R(num_.artificial_stress_n);
+  const int whole_n = equations::wholeExponent(num_.artificial_stress_n);
   const R inv_hdx = R(1.0 / num_.h_over_dx);
   const bool correct = num_.gradient_correction;
   const bool axisymmetric = geom_.axisymmetric();
@@ -169,14 +204,15 @@ void PairRates<Dim>::pairLoop() {
     ob.drho += cont.drho_j;
     R wi = cont.w_i, wj = cont.w_j;
     const auto visc_p =
-        equations::viscousPressure<R, Dim>(dx, vij, r2, hij, A.c, B.c, A.rho, B.rho, alpha, beta);
+        equations::viscousPressure<R>(dx, vij, r2, hij, A.c, B.c, A.rho, B.rho, alpha, beta);
     const R q = visc_p.q;
     oa.mu_max = std::max(oa.mu_max, visc_p.mu);
     ob.mu_max = std::max(ob.mu_max, visc_p.mu);
     MatR si = A.sigma, sj = B.sigma;
     if ((A.flags | B.flags) & kArtStress) {
-      const R fn = equations::artificialStressFactor(
-          Kernel::template value<R>(r, hij), Kernel::template value<R>(hij * inv_hdx, hij), an);
+      const R fn = equations::artificialStressFactor(Kernel::template value<R>(r, hij),
+                                                     Kernel::template value<R>(hij * inv_hdx, hij),
+                                                     an, whole_n);
       si += fn * A.art;
       sj += fn * B.art;
     }
@@ -203,8 +239,11 @@ void PairRates<Dim>::pairLoop() {
         VecR F_i, F_j;
         if (density_weighted) {
           const R two_w = R(2) * wi / (A.rho + B.rho);
-          F_i = (two_w * B.rho) * (si_own * gradW);
-          F_j = (two_w * A.rho) * (sj_own * gradW);
+          // The products first, then the factor: Eigen would fold a factor into the matrix
+          // ((cσ)∇W, rounded otherwise), and the batched loop computes c(σ∇W).
+          const VecR si_own_g = si_own * gradW, sj_own_g = sj_own * gradW;
+          F_i = (two_w * B.rho) * si_own_g;
+          F_j = (two_w * A.rho) * sj_own_g;
         } else {
           F_i = wi * si_g, F_j = wj * sj_g;
         }
@@ -259,6 +298,78 @@ void PairRates<Dim>::pairLoop() {
 
 template <int Dim>
 template <class R>
+batch::SlotRecords<R, Dim> PairRates<Dim>::records() {
+  using Rec = batch::SlotRecords<R, Dim>;
+  SlotSet<R>& set = slots<R>();
+  const bool correct = num_.gradient_correction;
+  batch::SlotRecords<R, Dim> S{};
+  S.in = set.cols_in.data();
+  S.n_slots = set.flags.size();
+  S.out = set.cols_out.data();
+  S.out_stride = Rec::outStride(correct, geom_.axisymmetric());
+  S.ring = Rec::ringOffset(correct);
+  S.flags = set.flags.data();
+  S.x = slot_x_.data()->data();
+  return S;
+}
+
+template <int Dim>
+template <class R>
+void PairRates<Dim>::pairLoopBatched() {
+  gatherSlots<R>();
+  SlotSet<R>& set = slots<R>();
+  const batch::SlotRecords<R, Dim> S = records<R>();
+  const batch::BatchSettings settings{num_.density,
+                                      num_.density_weighted_stress,
+                                      geom_.axisymmetric(),
+                                      num_.gradient_correction,
+                                      num_.av_alpha,
+                                      num_.av_beta,
+                                      num_.artificial_stress_n,
+                                      1.0 / num_.h_over_dx,
+                                      equations::wholeExponent(num_.artificial_stress_n)};
+  const KernelKind kernel = num_.kernel;
+  const double support = num_.kernel == KernelKind::WendlandC2 ? WendlandC2<Dim>::kSupport
+                                                               : CubicSpline<Dim>::kSupport;
+  const std::size_t threads = std::size_t(std::max(1, omp_get_max_threads()));
+  if (set.batches.size() < threads) set.batches.resize(threads);
+  const unsigned char* flags = set.flags.data();
+  // The scalar loop's stripes and visiting order (pairLoop); each thread queues its stripe's
+  // interacting pairs in that order and has them evaluated a batch at a time.
+  constexpr std::int64_t kStripeRows = 2;
+  const std::int64_t stripes = (grid_->rows() + kStripeRows - 1) / kStripeRows;
+  const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
+  std::size_t pairs = 0;
+  for (std::int64_t phase = 0; phase < 2; ++phase) {
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : pairs)
+    for (std::int64_t s = phase; s < stripes; s += 2) {
+      batch::PairBatch<R, Dim>& B = set.batches[std::size_t(omp_get_thread_num())];
+      B.n = 0;
+      std::size_t local = 0;
+      grid_->forEachSlotPair(s * kStripeRows, (s + 1) * kStripeRows, active,
+                             [&](std::uint32_t k, std::uint32_t l) {
+                               const Vec<Dim> dx = slot_x_[k] - slot_x_[l];
+                               const double r2 = dx.squaredNorm();
+                               const double hij = 0.5 * (slot_h_[k] + slot_h_[l]);
+                               const double supp = support * hij;
+                               if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
+                               if (flags[k] & flags[l] & kGhost) return;
+                               const std::size_t p = B.n++;
+                               B.k[p] = k, B.l[p] = l;
+                               for (int a = 0; a < Dim; ++a) B.dx[a][p] = R(dx[a]);
+                               B.r2[p] = R(r2), B.h[p] = R(hij);
+                               ++local;
+                               if (B.full()) batch::evaluatePairBatch(S, settings, B, kernel);
+                             });
+      if (B.n > 0) batch::evaluatePairBatch(S, settings, B, kernel);
+      pairs += local;
+    }
+  }
+  pairs_ = pairs;
+}
+
+template <int Dim>
+template <class R>
 void PairRates<Dim>::scatterRates(double revert_hdt) {
   // One pass over the slots: the rates of the real particles go back to particle order (ghost
   // slots are dropped), with what follows from them (the Jaumann rate, the strain rate and the
@@ -269,12 +380,36 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
   const double alpha = num_.av_alpha, beta = num_.av_beta;
   const double hdt = revert_hdt;
   const SlotSet<R>& set = slots<R>();
+  // The batched loop's sums, from its records (sph/pair_batch.hpp).
+  using Rec = batch::SlotRecords<R, Dim>;
+  const std::size_t out_stride =
+      std::size_t(Rec::outStride(num_.gradient_correction, geom_.axisymmetric()));
+  auto record = [&](std::size_t k) { return set.cols_out.data() + k * out_stride; };
+  auto columnMat = [&](int c0, std::size_t k) {
+    Mat<Dim> m;
+    for (int a = 0; a < Dim; ++a)
+      for (int b = 0; b < Dim; ++b) m(a, b) = double(record(k)[c0 + a * Dim + b]);
+    return m;
+  };
+  auto outFromColumns = [&](std::size_t k) {
+    const R* o = record(k);
+    SlotOut<R> so;
+    for (int a = 0; a < Dim; ++a) so.dv[a] = o[Rec::kDv + a];
+    so.drho = o[Rec::kDrho], so.de = o[Rec::kDe], so.mu_max = o[Rec::kMu];
+    for (int a = 0; a < Dim; ++a)
+      for (int b = 0; b < Dim; ++b) so.L(a, b) = o[Rec::kL + a * Dim + b];
+    return so;
+  };
+  const int ring_offset = Rec::ringOffset(num_.gradient_correction);
+  auto ring = [&](std::size_t k, int c) {
+    return batched() ? double(record(k)[ring_offset + c]) : double(set.ring[k][c]);
+  };
   double dt_bound = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) reduction(min : dt_bound)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     if (i >= nr) continue;
-    const SlotOut<R>& so = set.out[k];
+    const SlotOut<R> so = batched() ? outFromColumns(k) : set.out[k];
     const Vec<Dim> o_dv = so.dv.template cast<double>();
     Mat<Dim> o_L = so.L.template cast<double>();
     const double o_drho = so.drho, o_de = so.de, o_mu_max = so.mu_max;
@@ -285,7 +420,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
       // M_i = −Σ_j (w_i/V_i) x_ij ⊗ ∇W_ij, so that a linear velocity field gives its exact
       // gradient also where the kernel support is cut by a free surface (M ≈ I inside). Where
       // the support is nearly empty (det M < 0.1: a fragment of a few particles) L stays raw.
-      const Mat<Dim> M = set.M[k].template cast<double>();
+      const Mat<Dim> M = batched() ? columnMat(Rec::kM_, k) : set.M[k].template cast<double>();
       if (M.determinant() >= 0.1) o_L = o_L * M.inverse();
     }
     // Jaumann rate from S* (the state the rates were evaluated at), before S goes back to Sⁿ.
@@ -296,7 +431,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     if constexpr (Dim == 2) {
       if (geom_.axisymmetric()) {
         const HoopRates hr = hoopRates(P_->S[i], P_->rho[i], P_->v[i], P_->x[i][0], P_->h[i],
-                                       P_->m[i], double(set.ring[k][0]), double(set.ring[k][1]));
+                                       P_->m[i], ring(k, 0), ring(k, 1));
         hoop_dv = hr.dv, hoop_drho = hr.drho, hoop_de = hr.de, d_out = hr.strain_rate_out;
       }
     }

@@ -25,6 +25,7 @@
 #include "sph/geometry.hpp"
 #include "sph/grid.hpp"
 #include "sph/integrator.hpp"
+#include "sph/pair_batch.hpp"
 #include "sph/particles.hpp"
 
 namespace undex {
@@ -49,7 +50,9 @@ class PairRates {
   template <class R>
   void gatherSlots();  // pair-loop working set in cell order, and the active cells
   template <class Kernel, class R>
-  void pairLoop();
+  void pairLoop();  // numerics.pair_kernel = scalar: one pair at a time
+  template <class R>
+  void pairLoopBatched();  // numerics.pair_kernel = vector: batches (sph/pair_batch.hpp)
   template <class R>
   void scatterRates(double revert_hdt);  // slot sums → per-particle rates (and qⁿ, see above)
 
@@ -93,10 +96,18 @@ class PairRates {
     // r–z only: each slot's sums of its pairs' ring defects (axial momentum, energy;
     // equations::ringPairDefect), apart from `out` so that plane strain moves no extra bytes.
     std::vector<Eigen::Matrix<R, 2, 1>> ring;
+    // The batched loop's working set instead of in/out/M/ring: the same values as plain records
+    // (batch::SlotRecords: one input record and one record of sums per slot), the flags, and
+    // one pair batch per thread (allocated once).
+    std::vector<R> cols_in, cols_out;
+    std::vector<unsigned char> flags;
+    std::vector<batch::PairBatch<R, Dim>> batches;
     void release() { *this = SlotSet{}; }
     std::size_t bytes() const {
       return in.capacity() * sizeof(SlotIn<R>) + out.capacity() * sizeof(SlotOut<R>) +
-             M.capacity() * sizeof(M[0]) + ring.capacity() * sizeof(ring[0]);
+             M.capacity() * sizeof(M[0]) + ring.capacity() * sizeof(ring[0]) +
+             (cols_in.capacity() + cols_out.capacity()) * sizeof(R) + flags.capacity() +
+             batches.capacity() * sizeof(batch::PairBatch<R, Dim>);
     }
   };
   SlotSet<double> slots64_;
@@ -108,6 +119,10 @@ class PairRates {
     else
       return slots64_;
   }
+  // The batched loop's view of SlotSet::cols_in / cols_out (batch::SlotRecords).
+  template <class R>
+  batch::SlotRecords<R, Dim> records();
+  bool batched() const { return num_.pair_kernel == PairKernel::Vector; }
   std::vector<unsigned char> cell_active_;     // cell holds a non-quiescent particle
   std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]
 };

@@ -1,0 +1,308 @@
+// The batched pair loop; see pair_batch.hpp. Compiled with -ffp-contract=off (src/CMakeLists.txt):
+// a fused multiply–add rounds once where the scalar loop rounds twice.
+#include "sph/pair_batch.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sph/equations.hpp"
+#include "sph/kernel.hpp"
+#include "sph/pair_math.hpp"
+
+namespace undex::batch {
+namespace {
+
+constexpr unsigned char kStrength = 1;  // as in pair_rates.cpp
+constexpr unsigned char kArtStress = 2;
+
+// σ̃_i ∇W: the pair's stress on i's side, Hu & Adams's average or i's own.
+template <bool DensityWeighted, class M, class V, class R>
+[[gnu::always_inline]] inline V pairStressGrad(const M& si, const M& sj, R rhoi, R rhoj,
+                                               const V& gradW) {
+  if constexpr (DensityWeighted)
+    return equations::densityWeightedStress(si, sj, rhoi, rhoj) * gradW;
+  else
+    return si * gradW;
+}
+
+// The part of the pair force from one particle's stress (for the r–z ring defects): Hu & Adams
+// 2w ρ_other/(ρ_i + ρ_j) σ_own ∇W (`dw_weight` = 2w ρ_other/(ρ_i + ρ_j)), else w σ_own ∇W.
+template <bool DensityWeighted, class M, class V, class R>
+[[gnu::always_inline]] inline V stressForcePart(R dw_weight, const M& s_own, R w, const V& s_grad,
+                                                const V& gradW) {
+  if constexpr (DensityWeighted)
+    return dw_weight * (s_own * gradW);
+  else
+    return w * s_grad;
+}
+
+// Step 1 for pairs [0, n): what the scalar loop's `interact` computes, lane by lane.
+template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Dim>
+[[gnu::always_inline]] inline void computePairs(const SlotRecords<R, Dim>& S,
+                                                const BatchSettings& set, PairBatch<R, Dim>& B) {
+  using V = PlainVec<R, Dim>;
+  using M = PlainMat<R, Dim>;
+  using Rec = SlotRecords<R, Dim>;
+  // Locals, not members read through S and B each pair: the compiler cannot tell that the
+  // results stored into B leave S's pointers and B's count alone.
+  const std::size_t n = B.n;
+  const R* const in = S.in;
+  const std::size_t ns = S.n_slots;
+  const double* const xs = S.x;
+  const R alpha = R(set.av_alpha), beta = R(set.av_beta), an = R(set.art_n);
+  const R inv_hdx = R(set.inv_h_over_dx);
+  const DensityForm form = set.density;
+  // The artificial-stress weight fⁿ, f = W(r)/W(Δp) (equations::artificialStressFactor): the
+  // whole powers by squaring over the batch, squaring by squaring, so that each step vectorises.
+#pragma omp simd
+  for (std::size_t p = 0; p < n; ++p) {
+    const R r = std::sqrt(B.r2[p]), h = B.h[p];
+    B.fn[p] = Kernel::template value<R>(r, h) / Kernel::template value<R>(h * inv_hdx, h);
+  }
+  if (set.art_whole_n > 0) {
+    // wholePower(x, n): result = x^(bits so far), base = x^(2^bit).
+    R base[PairBatch<R, Dim>::kCapacity];
+    bool first = true;
+    for (std::size_t p = 0; p < n; ++p) base[p] = B.fn[p];
+    for (int e = set.art_whole_n; e > 0; e >>= 1) {
+      if (e & 1) {
+        if (first) {
+#pragma omp simd
+          for (std::size_t p = 0; p < n; ++p) B.fn[p] = base[p];
+        } else {
+#pragma omp simd
+          for (std::size_t p = 0; p < n; ++p) B.fn[p] = B.fn[p] * base[p];
+        }
+        first = false;
+      }
+      if (e > 1) {
+#pragma omp simd
+        for (std::size_t p = 0; p < n; ++p) base[p] = base[p] * base[p];
+      }
+    }
+  } else {
+    for (std::size_t p = 0; p < n; ++p) B.fn[p] = R(std::pow(B.fn[p], an));
+  }
+
+  // ivdep, not `omp simd`: the pairs are independent (each writes its own results), and under
+  // `omp simd` the compiler keeps the pair's local vectors and matrices as per-lane arrays in
+  // memory, which it then cannot vectorise (GCC 12: "not suitable for scatter store"); plain
+  // auto-vectorisation scalarises them first.
+#pragma GCC ivdep
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint32_t k = B.k[p], l = B.l[p];
+    V dx;
+    for (int a = 0; a < Dim; ++a) dx[a] = B.dx[a][p];
+    const R r2 = B.r2[p], hij = B.h[p];
+    const R r = std::sqrt(r2);
+    const V gradW = (Kernel::template derivative<R>(r, hij) / r) * dx;
+    // Slot k's and l's values of input column c (columns, not records: GCC 12 vectorises the
+    // gathers of columns, not those of records with a stride of 14).
+    auto A = [&](int c) { return in[std::size_t(c) * ns + k]; };
+    auto Bq = [&](int c) { return in[std::size_t(c) * ns + l]; };
+    V vi, vj;
+    for (int a = 0; a < Dim; ++a) vi[a] = A(Rec::kV + a), vj[a] = Bq(Rec::kV + a);
+    const V vij = vi - vj;
+    const R vdot = vij.dot(gradW);
+    const R mi = A(Rec::kM), mj = Bq(Rec::kM), rhoi = A(Rec::kRho), rhoj = Bq(Rec::kRho);
+    const R Vi = A(Rec::kVol), Vj = Bq(Rec::kVol);
+    const auto cont = equations::continuity(form, mi, mj, rhoi, rhoj, Vi, Vj, vdot);
+    const auto visc = equations::viscousPressure<R>(dx, vij, r2, hij, A(Rec::kC), Bq(Rec::kC), rhoi,
+                                                    rhoj, alpha, beta);
+    const R q = visc.q;
+    // Each particle's stress with its artificial stress, σ + fⁿR. Added for every pair: R is zero
+    // for a particle without one, and a pair of two such adds exactly zero (the scalar loop adds
+    // it only where either has one; the one difference, −0 + 0 = +0, is a zero's sign). No branch
+    // and no copy of a local matrix: either keeps the loop out of the vector units (the compiler
+    // keeps a vector loop's local aggregates as per-lane arrays, and copies between them do not
+    // vectorise).
+    const R fn = B.fn[p];
+    M sia, sja, aia, aja;
+    for (int a = 0; a < Dim * Dim; ++a) {
+      sia.a[a] = A(Rec::kSigma + a), sja.a[a] = Bq(Rec::kSigma + a);
+      aia.a[a] = A(Rec::kArt + a), aja.a[a] = Bq(Rec::kArt + a);
+    }
+    const M si_own = sia + fn * aia;
+    const M sj_own = sja + fn * aja;
+    // Hu & Adams: one stress and one weight for the pair.
+    const R wi = DensityWeighted ? equations::densityWeightedWeight(Vi, Vj) : cont.w_i;
+    const R wj = DensityWeighted ? wi : cont.w_j;
+    const V si_g = pairStressGrad<DensityWeighted>(si_own, sj_own, rhoi, rhoj, gradW);
+    const V sj_g = pairStressGrad<DensityWeighted>(sj_own, si_own, rhoj, rhoi, gradW);
+    const R vv = Vi * Vj;
+    const V F = equations::pairForce(wi, wj, si_g, sj_g, vv, q, gradW);
+    const R visc_w = equations::viscousWorkHalf(vv, q, vdot);
+    for (int a = 0; a < Dim; ++a) B.F[a][p] = F[a], B.gradW[a][p] = gradW[a], B.vij[a][p] = vij[a];
+    B.drho_i[p] = cont.drho_i, B.drho_j[p] = cont.drho_j;
+    B.mu[p] = visc.mu;
+    B.de_i[p] = equations::pairWork(wi, vij, si_g, visc_w);
+    B.de_j[p] = equations::pairWork(wj, vij, sj_g, visc_w);
+    B.a_i[p] = wi / Vi, B.a_j[p] = wj / Vj;
+    if constexpr (Dim == 2 && Axisymmetric) {
+      {
+        // r_i − r_j in double (the scalar loop's order), rounded to R once.
+        const R dr = R(std::abs(xs[std::size_t(k) * Dim]) - std::abs(xs[std::size_t(l) * Dim]));
+        const R two_w = R(2) * wi / (rhoi + rhoj);
+        // The force's parts from σ_i, σ_j (pair_rates.cpp, the same split).
+        const V F_i = stressForcePart<DensityWeighted>(two_w * rhoj, si_own, wi, si_g, gradW);
+        const V F_j = stressForcePart<DensityWeighted>(two_w * rhoi, sj_own, wj, sj_g, gradW);
+        const auto d = equations::ringPairDefect(dr, F_i, F_j, V((-(vv * q)) * gradW), vi, vj,
+                                                 DensityWeighted);
+        B.ring[0][p] = d.axial_momentum_i, B.ring[1][p] = d.energy_i;
+        B.ring[2][p] = d.axial_momentum_j, B.ring[3][p] = d.energy_j;
+      }
+    }
+  }
+}
+
+// Step 2: the sums, pair by pair in queue order (each slot's additions in the scalar loop's order).
+template <class R, int Dim>
+[[gnu::always_inline]] inline void addToSlots(const SlotRecords<R, Dim>& S,
+                                              const BatchSettings& set, PairBatch<R, Dim>& B) {
+  using Rec = SlotRecords<R, Dim>;
+  const bool rz = Dim == 2 && set.axisymmetric, correct = set.gradient_correction;
+  const std::size_t stride = std::size_t(S.out_stride);
+  for (std::size_t p = 0; p < B.n; ++p) {
+    const std::uint32_t k = B.k[p], l = B.l[p];
+    R* oi = S.out + k * stride;
+    R* oj = S.out + l * stride;
+    oi[Rec::kDrho] += B.drho_i[p];
+    oj[Rec::kDrho] += B.drho_j[p];
+    oi[Rec::kMu] = std::max(oi[Rec::kMu], B.mu[p]);
+    oj[Rec::kMu] = std::max(oj[Rec::kMu], B.mu[p]);
+    for (int a = 0; a < Dim; ++a) {
+      oi[Rec::kDv + a] += B.F[a][p];
+      oj[Rec::kDv + a] -= B.F[a][p];
+    }
+    oi[Rec::kDe] += B.de_i[p];
+    oj[Rec::kDe] += B.de_j[p];
+    if (rz) {
+      oi[S.ring] += B.ring[0][p], oi[S.ring + 1] += B.ring[1][p];
+      oj[S.ring] += B.ring[2][p], oj[S.ring + 1] += B.ring[3][p];
+    }
+    if ((S.flags[k] | S.flags[l]) & kStrength) {
+      const R ai = B.a_i[p], aj = B.a_j[p];
+      for (int a = 0; a < Dim; ++a)
+        for (int b = 0; b < Dim; ++b) {
+          const R vg = B.vij[a][p] * B.gradW[b][p];
+          oi[Rec::kL + a * Dim + b] -= ai * vg;
+          oj[Rec::kL + a * Dim + b] -= aj * vg;
+        }
+      if (correct)
+        for (int a = 0; a < Dim; ++a)
+          for (int b = 0; b < Dim; ++b) {
+            const R xg = B.dx[a][p] * B.gradW[b][p];
+            oi[Rec::kM_ + a * Dim + b] -= ai * xg;
+            oj[Rec::kM_ + a * Dim + b] -= aj * xg;
+          }
+    }
+  }
+  B.n = 0;
+}
+
+// Each pair form compiled for each instruction set as a function of its own (so that the
+// vectoriser sees one loop per function; all forms in one function left some unvectorised).
+#define UNDEX_PAIR_BATCH_VARIANT(NAME, TARGET)                                                 \
+  template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Dim>           \
+  TARGET __attribute__((noinline)) void NAME(const SlotRecords<R, Dim>& S,                     \
+                                             const BatchSettings& set, PairBatch<R, Dim>& B) { \
+    computePairs<Kernel, Axisymmetric, DensityWeighted>(S, set, B);                            \
+  }
+// Instruction-set extensions, not `arch=`: GCC inlines a function into one of another `arch`
+// only if it is always_inline, and the pair equations are plain inline functions.
+#define UNDEX_TARGET_V4 "avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,lzcnt,popcnt"
+#define UNDEX_TARGET_V3 "avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c,movbe"
+UNDEX_PAIR_BATCH_VARIANT(computePairsV4, __attribute__((target(UNDEX_TARGET_V4))))
+UNDEX_PAIR_BATCH_VARIANT(computePairsV3, __attribute__((target(UNDEX_TARGET_V3))))
+UNDEX_PAIR_BATCH_VARIANT(computePairsBaseline, )
+#undef UNDEX_PAIR_BATCH_VARIANT
+
+enum class Isa { V4, V3, Baseline };
+Isa detectIsa() {
+  __builtin_cpu_init();
+  const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                  __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") &&
+                  __builtin_cpu_supports("popcnt") && __builtin_cpu_supports("f16c") &&
+                  __builtin_cpu_supports("movbe") && __builtin_cpu_supports("lzcnt");
+  const bool v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                  __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+                  __builtin_cpu_supports("avx512cd");
+  if (v4) return Isa::V4;
+  if (v3) return Isa::V3;
+  return Isa::Baseline;
+}
+const Isa kIsa = detectIsa();
+
+template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Dim>
+void computeOn(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B) {
+  switch (kIsa) {
+    case Isa::V4:
+      return computePairsV4<Kernel, Axisymmetric, DensityWeighted>(S, set, B);
+    case Isa::V3:
+      return computePairsV3<Kernel, Axisymmetric, DensityWeighted>(S, set, B);
+    default:
+      return computePairsBaseline<Kernel, Axisymmetric, DensityWeighted>(S, set, B);
+  }
+}
+
+template <class Kernel, class R, int Dim>
+void computeForm(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B) {
+  // The r–z ring defects and the pair-stress form compiled in or out (a plane-strain batch
+  // stores no ring defects).
+  const bool rz = Dim == 2 && set.axisymmetric, dw = set.density_weighted;
+  if (rz && dw)
+    computeOn<Kernel, true, true>(S, set, B);
+  else if (rz)
+    computeOn<Kernel, true, false>(S, set, B);
+  else if (dw)
+    computeOn<Kernel, false, true>(S, set, B);
+  else
+    computeOn<Kernel, false, false>(S, set, B);
+}
+
+template <class R, int Dim>
+void evaluate(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B,
+              KernelKind kernel) {
+  if (kernel == KernelKind::WendlandC2)
+    computeForm<WendlandC2<Dim>>(S, set, B);
+  else
+    computeForm<CubicSpline<Dim>>(S, set, B);
+  addToSlots(S, set, B);
+}
+
+}  // namespace
+
+#define UNDEX_PAIR_BATCH_TARGETS __attribute__((target_clones("avx512f", "avx2", "default")))
+
+void evaluatePairBatch(const SlotRecords<double, 1>& S, const BatchSettings& set,
+                       PairBatch<double, 1>& B, KernelKind kernel) {
+  evaluate(S, set, B, kernel);
+}
+void evaluatePairBatch(const SlotRecords<double, 2>& S, const BatchSettings& set,
+                       PairBatch<double, 2>& B, KernelKind kernel) {
+  evaluate(S, set, B, kernel);
+}
+void evaluatePairBatch(const SlotRecords<float, 1>& S, const BatchSettings& set,
+                       PairBatch<float, 1>& B, KernelKind kernel) {
+  evaluate(S, set, B, kernel);
+}
+void evaluatePairBatch(const SlotRecords<float, 2>& S, const BatchSettings& set,
+                       PairBatch<float, 2>& B, KernelKind kernel) {
+  evaluate(S, set, B, kernel);
+}
+
+UNDEX_PAIR_BATCH_TARGETS void multiplyAddChains(double* s32, long n) {
+  double s[32];
+  for (int j = 0; j < 32; ++j) s[j] = s32[j];
+  for (long i = 0; i < n; ++i) {
+#pragma omp simd
+    for (int j = 0; j < 32; ++j) s[j] = s[j] * 0.999999999 + 1e-9;
+  }
+  for (int j = 0; j < 32; ++j) s32[j] = s[j];
+}
+
+const char* pairBatchInstructionSet() {
+  return kIsa == Isa::V4 ? "AVX-512" : kIsa == Isa::V3 ? "AVX2+FMA" : "SSE2 baseline";
+}
+
+}  // namespace undex::batch

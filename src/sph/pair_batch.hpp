@@ -1,0 +1,94 @@
+// The batched pair loop (numerics.pair_kernel = "vector"): the physics of a batch of pairs in the
+// vector units, one pair per lane. PairRates walks the cell grid as the scalar loop does, tests
+// the kernel support and queues each interacting pair (slots k, l, x_kl, r², h_kl) into a
+// PairBatch; evaluatePairBatch then
+//   1. computes every queued pair at once (a `#pragma omp simd` loop over the batch that calls the
+//      same named pair equations as the scalar loop, sph/equations.hpp, on the plain vectors of
+//      sph/pair_math.hpp) and stores each pair's contributions to both particles, and
+//   2. adds them to the slots' sums in the order the pairs were queued (one scalar pass).
+// Step 2 keeps every slot's sum in the scalar loop's order, and each lane does the scalar loop's
+// operations in its order (no fused multiply–add: the batch is compiled with -ffp-contract=off),
+// so the two loops give the same bits: on every machine, at any thread count, whatever vector
+// width the CPU has.
+//
+// Dispatch: evaluatePairBatch is compiled for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and
+// the baseline (SSE2), and the loader picks the best the CPU runs (GCC's target_clones, an
+// ifunc); the binary runs on any x86-64. This header holds no Eigen types, so the batch's
+// translation unit shares no inline Eigen code with the rest (whose instruction set differs).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "case/scene.hpp"
+
+namespace undex::batch {
+
+// The slots' working set: one column per input component (component c of slot k at
+// in[c·n_slots + k]; columns because GCC 12 vectorises their gathers, not those of records), and
+// one record of sums per slot (out + k·out_stride: the ordered adds of a pair then touch one or
+// two cache lines per particle). Matrices row-major: (a, b) at offset a·Dim + b.
+template <class R, int Dim>
+struct SlotRecords {
+  // The input columns: velocity, pair mass, density, volume (capped), signal speed, total stress,
+  // artificial stress (zero where none).
+  static constexpr int kV = 0, kM = Dim, kRho = Dim + 1, kVol = Dim + 2, kC = Dim + 3,
+                       kSigma = Dim + 4, kArt = Dim + 4 + Dim * Dim;
+  static constexpr int kInColumns = Dim + 4 + 2 * Dim * Dim;
+  // The sums: dv (times the pair mass), dρ/dt, de/dt (times the pair mass), max μ, L; then M
+  // (gradient correction only) and the two ring defects (r–z only) at the offsets below.
+  static constexpr int kDv = 0, kDrho = Dim, kDe = Dim + 1, kMu = Dim + 2, kL = Dim + 3,
+                       kM_ = Dim + 3 + Dim * Dim;
+  static constexpr int ringOffset(bool correct) { return kM_ + (correct ? Dim * Dim : 0); }
+  static constexpr int outStride(bool correct, bool axisymmetric) {
+    return ringOffset(correct) + (axisymmetric ? 2 : 0);
+  }
+  const R* in;
+  std::size_t n_slots;
+  R* out;
+  int out_stride, ring;        // ring: offset of the ring defects in `out` (r–z only)
+  const unsigned char* flags;  // PairRates' kStrength | kArtStress | kGhost | kActive
+  const double* x;  // slot positions, Dim per slot (x_k at x[k·Dim]); r–z takes |r_k| − |r_l|
+};
+
+struct BatchSettings {
+  DensityForm density;
+  bool density_weighted, axisymmetric, gradient_correction;
+  double av_alpha, av_beta, art_n, inv_h_over_dx;
+  int art_whole_n;  // equations::wholeExponent(art_n)
+};
+
+// Queued pairs and their per-pair results (sized once per thread; capacity kBatch).
+template <class R, int Dim>
+struct PairBatch {
+  static constexpr std::size_t kCapacity = 256;
+  std::size_t n = 0;
+  std::uint32_t k[kCapacity], l[kCapacity];
+  R dx[Dim][kCapacity], r2[kCapacity], h[kCapacity];
+  // Results of step 1.
+  R F[Dim][kCapacity], drho_i[kCapacity], drho_j[kCapacity], de_i[kCapacity], de_j[kCapacity];
+  R mu[kCapacity], ring[4][kCapacity];
+  R gradW[Dim][kCapacity], vij[Dim][kCapacity], a_i[kCapacity], a_j[kCapacity];
+  R fn[kCapacity];  // artificial-stress weight
+  bool full() const { return n == kCapacity; }
+};
+
+// Evaluates the batch's pairs and adds them to the slot sums (see above); empties the batch.
+void evaluatePairBatch(const SlotRecords<double, 1>&, const BatchSettings&, PairBatch<double, 1>&,
+                       KernelKind);
+void evaluatePairBatch(const SlotRecords<double, 2>&, const BatchSettings&, PairBatch<double, 2>&,
+                       KernelKind);
+void evaluatePairBatch(const SlotRecords<float, 1>&, const BatchSettings&, PairBatch<float, 1>&,
+                       KernelKind);
+void evaluatePairBatch(const SlotRecords<float, 2>&, const BatchSettings&, PairBatch<float, 2>&,
+                       KernelKind);
+
+// The bench's vector floor: `n` rounds of s[j] = s[j]·a + b over 32 independent chains, compiled
+// like evaluatePairBatch (the same instruction set, no fused multiply–add): 64 flops a round.
+void multiplyAddChains(double* s32, long n);
+
+// Which code path the loader chose for evaluatePairBatch: "x86-64-v4", "x86-64-v3" or
+// "baseline" (for the bench's report).
+const char* pairBatchInstructionSet();
+
+}  // namespace undex::batch

@@ -1,0 +1,139 @@
+// The batched (vector) pair loop, numerics.pair_kernel = "vector" (sph/pair_batch.hpp), against
+// the scalar loop: the same bits. Each lane does the scalar loop's operations in its order (no
+// fused multiply–add in either: both are compiled with -ffp-contract=off) and the batch adds its
+// pairs to the slot sums in the scalar loop's order, so nothing is left to differ but the sign of
+// an exact zero (the batch adds the zero artificial stress of a pair that has none, −0 + 0 = +0),
+// which == does not see. The scene has every term of the pair loop: a TNT charge, water and a
+// steel plate (Johnson–Cook strength, artificial stress in tension, the velocity gradient and its
+// correction), a symmetry plane (ghost pairs), in plane strain and in r–z (the ring defects), in
+// float64 and float32, with both kernels and both pair-stress forms, and skip-quiescent cells.
+// 40 steps carry the blast into the plate: tension, plastic flow and the artificial stress are
+// all active by then (asserted, so that the comparison is not vacuous).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <string>
+
+#include "case/presets.hpp"
+#include "sph/simulation.hpp"
+
+namespace undex {
+namespace {
+
+struct Variant {
+  GeometryKind geometry = GeometryKind::PlaneStrain;
+  PairPrecision precision = PairPrecision::Float64;
+  KernelKind kernel = KernelKind::CubicSpline;
+  bool density_weighted = true;
+  bool gradient_correction = false;
+};
+
+Simulation<2> plateBlast(const Variant& var, PairKernel pair_kernel) {
+  Numerics num;
+  num.dx_m = 2e-3;
+  num.geometry = var.geometry;
+  num.pair_precision = var.precision;
+  num.kernel = var.kernel;
+  num.density_weighted_stress = var.density_weighted;
+  num.gradient_correction = var.gradient_correction;
+  num.pair_kernel = pair_kernel;
+  // Plane strain: the plane x = 0 (half model, keep x < 0); r–z: the axis (keep r ≥ 0).
+  const bool rz = var.geometry == GeometryKind::Axisymmetric;
+  num.symmetry = {rz ? SymmetryPlane{0, 0.0, true} : SymmetryPlane{0, 0.0}};
+  InitialParticles<2> init;
+  const double s = rz ? 1.0 : -1.0;  // the kept side
+  for (double a = 0.001; a < 0.05; a += num.dx_m)
+    for (double y = -0.03; y < 0.03; y += num.dx_m) {
+      const double x = s * a;
+      const bool tnt = std::hypot(x, y + 0.012) < 0.008;
+      const bool steel = y > 0.0 && y < 0.008;
+      init.x.push_back(Vec2(x, y));
+      init.volume.push_back(num.dx_m * num.dx_m);
+      const int mat = tnt ? 0 : steel ? 2 : 1;
+      init.mat.push_back(mat);
+      init.body.push_back(mat);
+    }
+  DetonationSetup<2> det;
+  det.mode = Detonation::Mode::Programmed;
+  det.point = Vec2(0.0, -0.012);
+  return Simulation<2>({materialPreset("tnt"), materialPreset("water"), materialPreset("steel")},
+                       num, init, det);
+}
+
+// Number of particles whose state differs (any bit that == sees) between the two runs.
+long differing(const Particles<2>& a, const Particles<2>& b) {
+  EXPECT_EQ(a.n_real, b.n_real);
+  long n = 0;
+  for (std::size_t i = 0; i < std::min(a.n_real, b.n_real); ++i)
+    n += a.id[i] != b.id[i] || a.x[i] != b.x[i] || a.v[i] != b.v[i] || a.rho[i] != b.rho[i] ||
+         a.e[i] != b.e[i] || a.S[i] != b.S[i] || a.eps_p[i] != b.eps_p[i] || a.dv[i] != b.dv[i] ||
+         a.de[i] != b.de[i] || a.drho[i] != b.drho[i] || a.strain_rate[i] != b.strain_rate[i];
+  return n;
+}
+
+std::string name(const Variant& v) {
+  return std::string(v.geometry == GeometryKind::Axisymmetric ? "r-z" : "plane strain") +
+         (v.precision == PairPrecision::Float32 ? ", float32" : ", float64") +
+         (v.kernel == KernelKind::WendlandC2 ? ", Wendland" : ", cubic") +
+         (v.density_weighted ? ", Hu-Adams" : ", own stress") +
+         (v.gradient_correction ? ", corrected gradient" : "");
+}
+
+void expectSameBits(const Variant& var, int steps = 40) {
+  Simulation<2> scalar = plateBlast(var, PairKernel::Scalar);
+  Simulation<2> vector = plateBlast(var, PairKernel::Vector);
+  for (int s = 0; s < steps; ++s) scalar.step(), vector.step();
+  const auto& P = scalar.particles();
+  // Not vacuous: the steel is stressed, flowing and in tension somewhere.
+  double s_max = 0.0, eps_max = 0.0, tension = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    if (P.mat[i] == 2) {
+      s_max = std::max(s_max, P.S[i].cwiseAbs().maxCoeff());
+      eps_max = std::max(eps_max, P.eps_p[i]);
+      // Largest principal total stress: > 0 is tension, where the artificial stress acts.
+      const Mat2 sig = P.S[i] - P.p[i] * Mat2::Identity();
+      const double mean = 0.5 * (sig(0, 0) + sig(1, 1));
+      const double rad = std::hypot(0.5 * (sig(0, 0) - sig(1, 1)), sig(0, 1));
+      tension = std::max(tension, mean + rad);
+    }
+  EXPECT_GT(s_max, 1e8) << name(var);
+  EXPECT_GT(eps_max, 0.0) << name(var);
+  EXPECT_GT(tension, 0.0) << name(var);
+  EXPECT_EQ(scalar.pairCount(), vector.pairCount()) << name(var);
+  EXPECT_EQ(differing(P, vector.particles()), 0) << name(var);
+}
+
+TEST(PairBatch, SameBitsAsTheScalarLoopPlaneStrain) {
+  expectSameBits({});
+  expectSameBits({.density_weighted = false, .gradient_correction = true});
+  expectSameBits({.kernel = KernelKind::WendlandC2});
+}
+
+TEST(PairBatch, SameBitsAsTheScalarLoopAxisymmetric) {
+  expectSameBits({.geometry = GeometryKind::Axisymmetric});
+  expectSameBits({.geometry = GeometryKind::Axisymmetric, .density_weighted = false});
+}
+
+TEST(PairBatch, SameBitsAsTheScalarLoopFloat32) {
+  expectSameBits({.precision = PairPrecision::Float32});
+  expectSameBits({.geometry = GeometryKind::Axisymmetric,
+                  .precision = PairPrecision::Float32,
+                  .gradient_correction = true});
+}
+
+// Any thread count: the batches follow the stripes, which do not depend on it.
+TEST(PairBatch, SameBitsOnOneAndTwoThreads) {
+  const int threads0 = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Simulation<2> one = plateBlast({}, PairKernel::Vector);
+  for (int s = 0; s < 30; ++s) one.step();
+  omp_set_num_threads(2);
+  Simulation<2> two = plateBlast({}, PairKernel::Vector);
+  for (int s = 0; s < 30; ++s) two.step();
+  omp_set_num_threads(threads0);
+  EXPECT_EQ(differing(one.particles(), two.particles()), 0);
+}
+
+}  // namespace
+}  // namespace undex
