@@ -83,7 +83,11 @@ double ShellFrame::binWidth(double dx) const {
   return 1.02 * dx * 0.5 * (r_inner_m + r_outer_m) / r_inner_m;
 }
 
-std::vector<char> intactMainBody(const ShellParticles& shell, double bond) {
+namespace {
+
+// Root (union–find representative) of every particle's component of bonded non-failed particles
+// (current distance below `bond`); failed particles are their own roots.
+std::vector<int> bondedComponents(const ShellParticles& shell, double bond) {
   const std::size_t n = shell.size();
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -117,17 +121,25 @@ std::vector<char> intactMainBody(const ShellParticles& shell, double bond) {
         }
       }
   }
+  for (std::size_t i = 0; i < n; ++i) parent[i] = findRoot(parent, static_cast<int>(i));
+  return parent;
+}
+
+}  // namespace
+
+std::vector<char> intactMainBody(const ShellParticles& shell, double bond) {
+  const std::size_t n = shell.size();
+  const std::vector<int> parent = bondedComponents(shell, bond);
   std::vector<int> size(n, 0);
   int best = -1;
   for (std::size_t i = 0; i < n; ++i) {
     if (shell.failed[i]) continue;
-    const int r = findRoot(parent, static_cast<int>(i));
+    const int r = parent[i];
     if (++size[static_cast<std::size_t>(r)] > (best < 0 ? 0 : size[static_cast<std::size_t>(best)]))
       best = r;
   }
   std::vector<char> main(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    main[i] = !shell.failed[i] && findRoot(parent, static_cast<int>(i)) == best;
+  for (std::size_t i = 0; i < n; ++i) main[i] = !shell.failed[i] && parent[i] == best;
   return main;
 }
 
@@ -315,6 +327,76 @@ Vec2 meanDisplacement(const std::vector<Vec2>& x, const std::vector<Vec2>& x0, c
     if (mirror_x && (image(x0[i]) - point).norm() <= r) sum += Vec2(-d.x(), d.y()), ++count;
   }
   return sum / count;
+}
+
+std::vector<char> plateOuterPart(const ShellParticles& plate, double dx, double bond) {
+  const std::size_t n = plate.size();
+  std::vector<char> part(n, 0);
+  if (n == 0) return part;
+  const std::vector<int> root = bondedComponents(plate, bond);
+  double r0_max = -std::numeric_limits<double>::infinity();
+  for (const Vec2& p : plate.x0) r0_max = std::max(r0_max, p.x());
+  // Per component: rim particles, then size; the first best in particle order wins a tie.
+  std::vector<long> rim(n, 0), size(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (plate.failed[i]) continue;
+    const auto r = static_cast<std::size_t>(root[i]);
+    ++size[r];
+    if (plate.x0[i].x() >= r0_max - dx) ++rim[r];
+  }
+  long best = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (plate.failed[i]) continue;
+    const auto r = static_cast<std::size_t>(root[i]);
+    if (best < 0 || rim[r] > rim[static_cast<std::size_t>(best)] ||
+        (rim[r] == rim[static_cast<std::size_t>(best)] &&
+         size[r] > size[static_cast<std::size_t>(best)]))
+      best = static_cast<long>(r);
+  }
+  for (std::size_t i = 0; i < n; ++i) part[i] = !plate.failed[i] && root[i] == best;
+  return part;
+}
+
+PlateMetrics plateMetrics(const ShellParticles& plate, double dx, double bond, double eps_threshold,
+                          double away) {
+  PlateMetrics m;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = plate.size();
+  if (n == 0) return {nan, false, nan, 0.0, 0.0};
+  const std::vector<char> part = plateOuterPart(plate, dx, bond);
+  long failed = 0, in_part = 0;
+  bool centre_closed = false;
+  double r_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    failed += plate.failed[i] != 0;
+    if (!part[i]) continue;
+    ++in_part;
+    centre_closed = centre_closed || plate.x0[i].x() < dx;
+    r_min = std::min(r_min, plate.x[i].x());
+  }
+  m.failed_fraction = double(failed) / double(n);
+  // Plastic zone: H's contiguous extent along r from the axis (s = r0).
+  ShellFrame axis;
+  axis.kind = ShellFrame::Kind::Plate;
+  axis.along_axis = 0;
+  axis.contact_coord_m = 0.0;
+  std::vector<char> plastic(n);
+  for (std::size_t i = 0; i < n; ++i) plastic[i] = plate.eps_p[i] > eps_threshold;
+  m.plastic_radius_m = contiguousExtent(axis, plate.x0, plastic, dx);
+  if (in_part == 0) {
+    m.hole_radius_m = m.deflection_m = nan;
+    m.open = true;
+    return m;
+  }
+  m.open = !centre_closed;
+  m.hole_radius_m = m.open ? std::max(r_min, 0.0) : 0.0;
+  const double r_edge = m.hole_radius_m + 2.0 * dx;
+  double sum = 0.0;
+  long count = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (part[i] && plate.x[i].x() < r_edge) sum += plate.x[i].y() - plate.x0[i].y(), ++count;
+  m.deflection_m = count > 0 ? away * sum / double(count) : nan;
+  return m;
 }
 
 }  // namespace undex::analysis

@@ -132,4 +132,38 @@ Partition pressurePartition(const ShellFrame& frame, const ShellParticles& shell
 Vec2 meanDisplacement(const std::vector<Vec2>& x, const std::vector<Vec2>& x0, const Vec2& point,
                       double radius, std::optional<double> mirror_x);
 
+// --- A plate on the axis of an axisymmetric (r–z) scene -----------------------------------------
+// The plate is the rectangle r ∈ [0, R], z ∈ [z0, z1] of a body with strength, hit by a charge on
+// the axis (x = r, y = z). Definitions (README "Damage metrics", plates):
+
+// The plate's outer part: the component of bonded non-failed particles (as intactMainBody:
+// current distance below bond_distance) that holds the most particles of the rim, those whose
+// initial radius lies within one dx of the largest initial radius; on a tie, or with no rim
+// particle left, the larger component. Per particle: whether it belongs to that part.
+std::vector<char> plateOuterPart(const ShellParticles& plate, double dx, double bond_distance_m);
+
+struct PlateMetrics {
+  // Radius of the opening at the centre [m]: 0 while the centre is closed, that is while some
+  // particle of the outer part started within one dx of the axis (r0 < dx: the lattice's first
+  // column, r0 = dx/2); else the smallest current radius of the outer part's particles (the
+  // narrowest point of the hole through the thickness). NaN when nothing of the outer part is
+  // left.
+  double hole_radius_m = 0.0;
+  bool open = false;
+  // Axial deflection at the centre [m], positive away from the charge: the mean z − z0 of the
+  // outer part's particles whose current radius is below hole_radius + 2 dx (with the centre
+  // closed: the particles within 2 dx of the axis, over the whole thickness: the mid-surface's
+  // displacement there; with a hole: the material at its edge). NaN when there are none.
+  double deflection_m = 0.0;
+  // Plastic-zone radius [m]: as H, the outer edge (in initial radius, bins of width dx from the
+  // axis) of the run of bins, starting at the axis, in each of which some particle has
+  // equivalent plastic strain above the threshold; failed particles count where they started.
+  // 0 when the bin at the axis has none.
+  double plastic_radius_m = 0.0;
+  double failed_fraction = 0.0;
+};
+// `away` is +1 when the plate lies on the +z side of the charge, −1 on the −z side.
+PlateMetrics plateMetrics(const ShellParticles& plate, double dx, double bond_distance_m,
+                          double eps_threshold, double away);
+
 }  // namespace undex::analysis

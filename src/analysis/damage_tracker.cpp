@@ -27,6 +27,7 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
   for (std::size_t i = 0; i < P.n_real; ++i)
     max_id = std::max(max_id, static_cast<std::size_t>(P.id[i]) + 1);
   slot_of_id_.assign(max_id, -1);
+  max_id_ = max_id;
   for (int b : scene.analysis.shell_bodies) {
     const Body& body = scene.bodies[static_cast<std::size_t>(b)];
     const Shape& sh = body.add[0];
@@ -50,6 +51,24 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
     }
     if (!s.ids.empty()) shells_.push_back(std::move(s));
   }
+  // Plates on the axis (r–z): their particles in id order, as the shells'.
+  for (int b : scene.analysis.plate_bodies) {
+    const Shape& sh = scene.bodies[static_cast<std::size_t>(b)].add[0];
+    Plate pl{scene.bodies[static_cast<std::size_t>(b)].name, {}, 1.0};
+    pl.away = 0.5 * (sh.min_m.y() + sh.max_m.y()) >= charge.y() ? 1.0 : -1.0;
+    for (std::size_t i = 0; i < P.n_real; ++i)
+      if (P.body[i] == b) pl.ids.push_back(P.id[i]);
+    std::sort(pl.ids.begin(), pl.ids.end());
+    if (!pl.ids.empty()) plates_.push_back(std::move(pl));
+  }
+  for (const Plate& pl : plates_) {
+    series_.push_back({"hole_radius_" + pl.name + "_over_R", "hole radius (" + pl.name + ")", {}});
+    series_.push_back(
+        {"axis_deflection_" + pl.name + "_over_R", "deflection on the axis (" + pl.name + ")", {}});
+    series_.push_back(
+        {"plastic_radius_" + pl.name + "_over_R", "plastic-zone radius (" + pl.name + ")", {}});
+    series_.push_back({"failed_" + pl.name + "_fraction", "failed fraction (" + pl.name + ")", {}});
+  }
   if (shells_.empty()) return;
   // Deflection points: every shell particle within one dx of the point at t = 0 (or its mirror
   // image within one dx); meanDisplacement falls back to the nearest.
@@ -69,6 +88,8 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
     std::sort(pt.ids.begin(), pt.ids.end());
     points_.push_back(std::move(pt));
   }
+  std::vector<MetricSeries> plate_series = std::move(series_);
+  series_.clear();
   for (const Shell& s : shells_) {
     series_.push_back({"K_" + s.name + "_over_R", "K: opening (" + s.name + ")", {}});
     series_.push_back({"lost_" + s.name + "_over_R", "lost length (" + s.name + ")", {}});
@@ -78,6 +99,8 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
     series_.push_back({"failed_" + s.name + "_fraction", "failed fraction (" + s.name + ")", {}});
   }
   for (const Point& p : points_) series_.push_back({"N_" + p.name + "_over_R", "N_" + p.name, {}});
+  // Plate columns after the shells' and the points'.
+  for (MetricSeries& m : plate_series) series_.push_back(std::move(m));
 }
 
 std::map<std::string, std::vector<double>> DamageTracker::state() const {
@@ -127,15 +150,17 @@ void DamageTracker::gather(const Particles<2>& P, const std::vector<int>& ids,
     out.x0.push_back(P.x0[k]);
     out.failed.push_back(P.failed[k]);
     out.eps_p.push_back(P.eps_p[k]);
-    out.p_peak.push_back(
-        p_peak_[static_cast<std::size_t>(slot_of_id_[static_cast<std::size_t>(id)])]);
+    const int slot = static_cast<std::size_t>(id) < slot_of_id_.size()
+                         ? slot_of_id_[static_cast<std::size_t>(id)]
+                         : -1;  // plate particles keep no peak pressure
+    out.p_peak.push_back(slot >= 0 ? p_peak_[static_cast<std::size_t>(slot)] : 0.0);
   }
 }
 
 void DamageTracker::observe(double t_s, const Particles<2>& P) {
   if (!active()) return;
   afterStep(P);
-  index_of_id_.assign(slot_of_id_.size(), -1);
+  index_of_id_.assign(max_id_, -1);
   for (std::size_t i = 0; i < P.n_real; ++i)
     if (static_cast<std::size_t>(P.id[i]) < index_of_id_.size())
       index_of_id_[static_cast<std::size_t>(P.id[i])] = static_cast<int>(i);
@@ -161,6 +186,14 @@ void DamageTracker::observe(double t_s, const Particles<2>& P) {
     gather(P, p.ids, sp);
     const Vec2 d = meanDisplacement(sp.x, sp.x0, p.position, dx_, mirror_x_);
     series_[col++].values.push_back(d.norm() / charge_radius_);
+  }
+  for (const Plate& pl : plates_) {
+    gather(P, pl.ids, sp);
+    const PlateMetrics m = plateMetrics(sp, dx_, bond_, eps_threshold_, pl.away);
+    series_[col++].values.push_back(m.hole_radius_m / charge_radius_);
+    series_[col++].values.push_back(m.deflection_m / charge_radius_);
+    series_[col++].values.push_back(m.plastic_radius_m / charge_radius_);
+    series_[col++].values.push_back(m.failed_fraction);
   }
 }
 

@@ -23,12 +23,13 @@ struct MetricSeries {
 
 class DamageTracker {
  public:
-  // Picks the shell particles (bodies in scene.analysis.shell_bodies) and the particles within
-  // one dx of each deflection point from the initial state `P`.
+  // Picks the shell particles (bodies in scene.analysis.shell_bodies), the plate particles
+  // (plate_bodies) and the particles within one dx of each deflection point from the initial
+  // state `P`.
   DamageTracker(const Scene& scene, const Particles<2>& P);
 
-  // False when the scene has no shell body (free field): nothing to record.
-  bool active() const { return !shells_.empty(); }
+  // False when the scene has no shell or plate body (free field): nothing to record.
+  bool active() const { return !shells_.empty() || !plates_.empty(); }
 
   // Peak pressure of every shell particle (for the σ_A/σ_B partition): call after every step,
   // since the shock crosses a shell in microseconds, far less than an output interval.
@@ -58,6 +59,12 @@ class DamageTracker {
     // mirror image.
     double mirror_factor = 1.0;
   };
+  // A plate on the axis of an r–z scene (analysis::plateMetrics).
+  struct Plate {
+    std::string name;
+    std::vector<int> ids;  // in id order
+    double away = 1.0;     // +1: the plate lies on the +z side of the charge
+  };
   struct Point {
     std::string name;
     Vec2 position;
@@ -69,9 +76,11 @@ class DamageTracker {
   std::optional<double> mirror_x_;
   std::vector<MirrorPlane> planes_;  // the scene's symmetry planes
   std::vector<Shell> shells_;
+  std::vector<Plate> plates_;
   std::vector<Point> points_;
   std::vector<int> slot_of_id_;  // id → index into p_peak_ (−1: not shell material)
   std::vector<double> p_peak_;
+  std::size_t max_id_ = 0;        // 1 + the largest particle id
   std::vector<int> index_of_id_;  // scratch: id → current particle index
   std::vector<double> t_s_;
   std::vector<MetricSeries> series_;

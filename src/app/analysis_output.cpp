@@ -55,6 +55,11 @@ void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
        {"K_", "lost_"}},
       {"damage_N.png", "deflection", "Deflection N = d / R", {"N_"}},
       {"damage_H.png", "plastic zone", "Plastic-zone radius H = r / R", {"H"}},
+      // A plate on the axis (r–z): hole radius, deflection on the axis, plastic-zone radius.
+      {"damage_plate.png",
+       "plate on the axis",
+       "Hole radius, deflection on the axis, plastic-zone radius / R",
+       {"hole_radius_", "axis_deflection_", "plastic_radius_"}},
   };
   for (const Figure& f : figures) {
     render::LinePlot plot({.title = scene.name + ": " + f.title,

@@ -18,8 +18,9 @@ void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double r
 // dx the run used, from <folder>/run_info.toml; `fallback` (case.toml's dx) without that file.
 double runInfoDx(const std::filesystem::path& folder, double fallback);
 
-// Writes <out>/damage.csv; with `plots`, damage_K.png, damage_N.png and damage_H.png (each with
-// a .csv of the plotted numbers). Nothing when the tracker is inactive (no shell in the scene).
+// Writes <out>/damage.csv; with `plots`, damage_K.png, damage_N.png and damage_H.png (shells),
+// damage_plate.png (plates on the axis of an r–z scene), each with a .csv of the plotted numbers
+// and only when it has a curve. Nothing when the tracker is inactive (no shell or plate).
 void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
                         const analysis::DamageTracker& damage, bool plots);
 

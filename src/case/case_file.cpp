@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -923,43 +924,94 @@ bool nearShell(const Scene& scene, const std::vector<int>& shells, const Vec2& p
   return false;
 }
 
+// A plate on the axis of an r–z scene: a rectangle of a material with strength from r = 0.
+bool isPlateCandidate(const Scene& scene, const Body& b) {
+  return scene.numerics.geometry == GeometryKind::Axisymmetric &&
+         b.add[0].kind == Shape::Kind::Rectangle && b.add[0].min_m.x() <= 0.0 &&
+         scene.materials[static_cast<std::size_t>(b.material)].hasStrength();
+}
+
+// Wider (in r) than thick (in z): a plate rather than a bar (the Taylor bar is a rectangle from
+// the axis too).
+bool isDefaultPlate(const Scene& scene, const Body& b) {
+  const Shape& s = b.add[0];
+  return isPlateCandidate(scene, b) && s.max_m.x() > s.max_m.y() - s.min_m.y();
+}
+
+// The body names of an [analysis] array (`key`), each checked by `accept` (its message when the
+// body does not qualify, empty when it does), none twice.
+std::vector<int> analysisBodies(const Reader& r, const toml::array& list, const std::string& key,
+                                const Scene& scene,
+                                const std::function<std::string(const Body&)>& accept) {
+  std::vector<std::string> body_names;
+  for (const Body& b : scene.bodies) body_names.push_back(b.name);
+  std::vector<int> out;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const toml::node& e = *list.get(k);
+    const std::string sk = "analysis." + key + "[" + std::to_string(k) + "]";
+    auto s = e.as_string();
+    if (!s) throw InputError(r.file(), lineOf(e), sk, "expected a body name, got " + typeName(e));
+    const auto it = std::find(body_names.begin(), body_names.end(), s->get());
+    if (it == body_names.end())
+      throw InputError(r.file(), lineOf(e), sk,
+                       "unknown body '" + s->get() + "'" + didYouMean(s->get(), body_names) +
+                           " (bodies: " + join(body_names) + ")");
+    const int idx = static_cast<int>(it - body_names.begin());
+    if (const std::string why = accept(scene.bodies[static_cast<std::size_t>(idx)]); !why.empty())
+      throw InputError(r.file(), lineOf(e), sk, "body '" + s->get() + "' " + why);
+    if (std::find(out.begin(), out.end(), idx) != out.end())
+      throw InputError(r.file(), lineOf(e), sk, "body '" + s->get() + "' listed twice");
+    out.push_back(idx);
+  }
+  return out;
+}
+
 void parseAnalysis(const Reader& top, Scene& scene) {
   AnalysisSettings& a = scene.analysis;
   const toml::table* t = top.optTable("analysis");
   std::optional<Reader> r;
   if (t)
     r.emplace(top.file(), *t, "analysis",
-              std::vector<std::string>{"shells", "points", "plastic_strain_threshold", "sigma_A",
-                                       "sigma_B", "bond_distance"});
-  std::vector<std::string> body_names;
-  for (const Body& b : scene.bodies) body_names.push_back(b.name);
-  if (const toml::array* sh = r ? r->optArray("shells") : nullptr) {
-    for (std::size_t k = 0; k < sh->size(); ++k) {
-      const toml::node& e = *sh->get(k);
-      const std::string sk = "analysis.shells[" + std::to_string(k) + "]";
-      auto s = e.as_string();
-      if (!s)
-        throw InputError(top.file(), lineOf(e), sk, "expected a body name, got " + typeName(e));
-      const auto it = std::find(body_names.begin(), body_names.end(), s->get());
-      if (it == body_names.end())
-        throw InputError(top.file(), lineOf(e), sk,
-                         "unknown body '" + s->get() + "'" + didYouMean(s->get(), body_names) +
-                             " (bodies: " + join(body_names) + ")");
-      const int idx = static_cast<int>(it - body_names.begin());
-      if (!isShellCandidate(scene, scene.bodies[static_cast<std::size_t>(idx)]))
-        throw InputError(top.file(), lineOf(e), sk,
-                         "body '" + s->get() +
-                             "' is not a shell: expected an annulus or rectangle of a material "
-                             "with strength");
-      if (std::find(a.shell_bodies.begin(), a.shell_bodies.end(), idx) != a.shell_bodies.end())
-        throw InputError(top.file(), lineOf(e), sk, "body '" + s->get() + "' listed twice");
-      a.shell_bodies.push_back(idx);
-    }
-    // `shells = []`: no shell metrics (a Taylor bar is a rectangle of steel, not a hull).
+              std::vector<std::string>{"shells", "plates", "points", "plastic_strain_threshold",
+                                       "sigma_A", "sigma_B", "bond_distance"});
+  auto contains = [](const std::vector<int>& v, int i) {
+    return std::find(v.begin(), v.end(), i) != v.end();
+  };
+  // Given shells first: a body listed there is no default plate.
+  const toml::array* given_shells = r ? r->optArray("shells") : nullptr;
+  if (given_shells)
+    a.shell_bodies = analysisBodies(*r, *given_shells, "shells", scene, [&](const Body& b) {
+      return isShellCandidate(scene, b) ? std::string()
+                                        : "is not a shell: expected an annulus or rectangle of a "
+                                          "material with strength";
+    });
+  // `shells = []`: no shell metrics (a Taylor bar is a rectangle of steel, not a hull).
+  if (const toml::array* pl = r ? r->optArray("plates") : nullptr) {
+    if (scene.numerics.geometry != GeometryKind::Axisymmetric && !pl->empty())
+      r->fail("plates",
+              "plate metrics (hole radius, deflection on the axis) are for a plate on the axis "
+              "of an axisymmetric scene (numerics.geometry = \"axisymmetric\"); in plane strain "
+              "list the plate in analysis.shells");
+    a.plate_bodies = analysisBodies(*r, *pl, "plates", scene, [&](const Body& b) {
+      const int idx = static_cast<int>(&b - scene.bodies.data());
+      if (!isPlateCandidate(scene, b))
+        return std::string(
+            "is not a plate on the axis: expected a rectangle from r = 0 (min = [0, z0]) of a "
+            "material with strength");
+      if (contains(a.shell_bodies, idx))
+        return std::string("is listed in analysis.shells too; a body is a shell or a plate");
+      return std::string();
+    });
   } else {
     for (std::size_t i = 0; i < scene.bodies.size(); ++i)
-      if (isShellCandidate(scene, scene.bodies[i])) a.shell_bodies.push_back(static_cast<int>(i));
+      if (isDefaultPlate(scene, scene.bodies[i]) && !contains(a.shell_bodies, static_cast<int>(i)))
+        a.plate_bodies.push_back(static_cast<int>(i));
   }
+  if (!given_shells)
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i)
+      if (isShellCandidate(scene, scene.bodies[i]) &&
+          !contains(a.plate_bodies, static_cast<int>(i)))
+        a.shell_bodies.push_back(static_cast<int>(i));
   const toml::node* pn = r ? r->node("points") : nullptr;
   if (pn) {
     auto arr = pn->as_array();

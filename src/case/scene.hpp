@@ -183,8 +183,13 @@ struct CheckpointSettings {
 // derived from the scene (src/case/case_file.cpp, SCHEMA.md).
 struct AnalysisSettings {
   // Shell bodies (indices into Scene::bodies). Default: every annulus or rectangle body whose
-  // material has strength (the steel hulls / plate).
+  // material has strength (the steel hulls / plate), but for the plates below.
   std::vector<int> shell_bodies;
+  // Axisymmetric scenes: plates on the axis (rectangles r ∈ [0, R] of a material with strength),
+  // measured by hole radius, deflection on the axis and plastic-zone radius
+  // (analysis::plateMetrics). Default: every such rectangle wider (in r) than thick that is not
+  // listed in `shells`; those are then not default shells. Plane strain: none.
+  std::vector<int> plate_bodies;
   struct Point {
     std::string name;
     Vec2 position_m = Vec2::Zero();

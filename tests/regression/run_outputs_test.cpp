@@ -1,6 +1,6 @@
 // What `undex run` writes besides the solver's state, end to end on tiny cases: probes sampled
 // after every step (or every output.probe_interval), the revolved 3D series of an r–z scene
-// (output.revolve_sectors).
+// (output.revolve_sectors) and the plate metrics of cases/plate_contact_rz.toml.
 // Seconds each on one thread; label regression.
 #include <gtest/gtest.h>
 
@@ -241,6 +241,50 @@ TEST(RevolvedSeries, EndToEndOnASphereInWater) {
   EXPECT_NEAR(vr->GetComponent(o, 1), v_r * s, 1e-14 * std::abs(v_r));
   EXPECT_EQ(vr->GetComponent(o, 2), v_z);
   EXPECT_EQ(pr->GetComponent(o, 0), ph->GetComponent(fast, 0));
+}
+
+// cases/plate_contact_rz.toml at dx = 1 mm (--resolution 2, 3 400 particles, ~10 s): damage.csv
+// has the plate's four columns and no shell's; the centre dishes away from the charge without
+// opening for the first 20 us (a hole opened at 32 us in this run, at 30 us at dx = 0.5 mm, so
+// 20 us leaves a margin), and a hole is open at 40 us; the plastic zone grows from the axis; the
+// plate figure is drawn.
+TEST(PlateMetrics, ContactChargeDishesThenHolesThePlate) {
+  const fs::path dir = freshDir("plate");
+  const fs::path out = runCase(dir, "plate.toml",
+                               readFile(fs::path(UNDEX_SOURCE_DIR) / "cases/plate_contact_rz.toml"),
+                               "plate_contact_rz", {"--resolution", "2"});
+  std::istringstream in(readFile(out / "damage.csv"));
+  std::string line;
+  std::getline(in, line);
+  ASSERT_EQ(line,
+            "time_s,hole_radius_plate_over_R,axis_deflection_plate_over_R,"
+            "plastic_radius_plate_over_R,failed_plate_fraction");
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) row.push_back(std::stod(x));
+    ASSERT_EQ(row.size(), 5u) << line;
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 21u);  // every 2 us to 40 us
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    SCOPED_TRACE("t = " + std::to_string(rows[k][0]));
+    if (rows[k][0] <= 20e-6) {
+      EXPECT_EQ(rows[k][1], 0.0);             // closed
+      EXPECT_GT(rows[k][2], rows[k - 1][2]);  // dishing on
+      EXPECT_GE(rows[k][3], rows[k - 1][3]);  // the plastic zone grows
+    }
+    EXPECT_GT(rows[k][2], 0.0);  // away from the charge
+    EXPECT_GT(rows[k][3], 0.0);
+    EXPECT_LE(rows[k][3], 6.0 + 1e-9);  // at most the plate's radius, 60 mm = 6 R
+    EXPECT_LT(rows[k][4], 0.5);
+  }
+  EXPECT_GT(rows.back()[1], 0.1);  // a hole of more than 1 mm
+  EXPECT_LT(rows.back()[1], 3.0);
+  EXPECT_GT(rows.back()[4], 0.0);
+  EXPECT_TRUE(fs::exists(out / "damage_plate.png"));
+  EXPECT_FALSE(fs::exists(out / "damage_K.png"));  // no shell
 }
 
 }  // namespace

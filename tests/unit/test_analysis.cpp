@@ -506,6 +506,210 @@ quantity = "displacement"
 }
 
 // ---------------------------------------------------------------------------------------------
+// A plate on the axis of an r–z scene (analysis::plateMetrics)
+
+// The square lattice of a plate r ∈ [0, R], z ∈ [z0, z0 + nz dx] as src/geometry/lattice builds
+// it in r–z: particles at ((i + ½) dx, z0 + (j + ½) dx), at rest.
+ShellParticles axisPlate(double R, int nz, double dx, double z0 = 0.0) {
+  ShellParticles s;
+  const int nr = static_cast<int>(std::lround(R / dx));
+  for (int i = 0; i < nr; ++i)
+    for (int j = 0; j < nz; ++j) {
+      const Vec2 p((i + 0.5) * dx, z0 + (j + 0.5) * dx);
+      s.x.push_back(p), s.x0.push_back(p);
+    }
+  const std::size_t n = s.x.size();
+  s.failed.assign(n, 0), s.eps_p.assign(n, 0.0), s.p_peak.assign(n, 0.0);
+  return s;
+}
+
+constexpr double kPlateDx = 1e-3, kPlateR = 0.04, kBond = 1.5e-3, kEps = 2e-3;
+
+// Dished, not torn: no hole; the deflection is the mean z − z0 over the two columns within 2 dx
+// of the axis (r0 = dx/2, 3dx/2, every row), signed away from the charge; the plastic zone ends
+// at the outer edge of the last plastic bin of the run from the axis, a stray plastic particle
+// beyond a gap not counting.
+TEST(PlateOnAxis, DishedPlateHasNoHole) {
+  ShellParticles s = axisPlate(kPlateR, 4, kPlateDx);
+  const double w0 = 2e-3;
+  auto dish = [&](double r) { return w0 * (1.0 - r * r / (kPlateR * kPlateR)); };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.x[i].y() += dish(s.x0[i].x());
+    if (s.x0[i].x() < 0.012) s.eps_p[i] = 0.01;
+  }
+  s.eps_p[4 * 30] = 0.5;  // r0 = 30.5 mm, beyond the gap
+  const PlateMetrics m = plateMetrics(s, kPlateDx, kBond, kEps, 1.0);
+  EXPECT_FALSE(m.open);
+  EXPECT_EQ(m.hole_radius_m, 0.0);
+  const double expected = 0.5 * (dish(0.5e-3) + dish(1.5e-3));
+  EXPECT_NEAR(m.deflection_m, expected, 1e-15);
+  EXPECT_NEAR(m.plastic_radius_m, 0.012, 1e-15);  // bins 0 … 11 of width dx
+  EXPECT_EQ(m.failed_fraction, 0.0);
+  // The charge on the other side: the same motion is a deflection towards it.
+  EXPECT_NEAR(plateMetrics(s, kPlateDx, kBond, kEps, -1.0).deflection_m, -expected, 1e-15);
+  // No plastic bin at the axis: no plastic zone.
+  for (double& e : s.eps_p) e = 0.0;
+  s.eps_p[4 * 30] = 0.5;
+  EXPECT_EQ(plateMetrics(s, kPlateDx, kBond, kEps, 1.0).plastic_radius_m, 0.0);
+}
+
+// Failed within r0 < 6 mm, the rest moved outward by 1 mm and up by 3 mm: the hole's radius is
+// the smallest current radius of the plate left, r0 = 6.5 mm + 1 mm; the deflection is measured
+// at its edge (current r < 7.5 + 2 mm: the columns r0 = 6.5 and 7.5 mm); failed particles count
+// in the plastic zone where they started.
+TEST(PlateOnAxis, PunchedHoleRadiusAndEdgeDeflection) {
+  ShellParticles s = axisPlate(kPlateR, 4, kPlateDx);
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double r0 = s.x0[i].x();
+    if (r0 < 0.006) {
+      s.failed[i] = 1, s.eps_p[i] = 0.3, ++failed;
+      s.x[i] += Vec2(0.0, 0.02);  // flown away
+      continue;
+    }
+    s.x[i] += Vec2(1e-3, 3e-3 * (r0 < 0.008 ? 1.0 : 0.5));
+    if (r0 < 0.009) s.eps_p[i] = 0.05;
+  }
+  const PlateMetrics m = plateMetrics(s, kPlateDx, kBond, kEps, 1.0);
+  EXPECT_TRUE(m.open);
+  EXPECT_NEAR(m.hole_radius_m, 7.5e-3, 1e-15);
+  EXPECT_NEAR(m.deflection_m, 3e-3, 1e-15);
+  EXPECT_NEAR(m.plastic_radius_m, 9e-3, 1e-15);
+  EXPECT_NEAR(m.failed_fraction, double(failed) / double(s.size()), 1e-15);
+  EXPECT_EQ(failed, 6u * 4u);
+}
+
+// A plug punched out whole (not failed, but 10 mm away: no bond to the rest) is not the plate,
+// even when it holds more particles than the ring left: the plate is the part that holds the
+// rim.
+TEST(PlateOnAxis, PlugPunchedOutIsNotThePlate) {
+  for (const double plug : {0.006, 0.03}) {
+    SCOPED_TRACE(plug);
+    ShellParticles s = axisPlate(kPlateR, 4, kPlateDx);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.x0[i].x() < plug) s.x[i] += Vec2(0.0, 0.01);
+    const std::vector<char> part = plateOuterPart(s, kPlateDx, kBond);
+    for (std::size_t i = 0; i < s.size(); ++i) ASSERT_EQ(part[i] != 0, s.x0[i].x() > plug);
+    const PlateMetrics m = plateMetrics(s, kPlateDx, kBond, kEps, 1.0);
+    EXPECT_TRUE(m.open);
+    EXPECT_NEAR(m.hole_radius_m, plug + 0.5e-3, 1e-15);
+    EXPECT_NEAR(m.deflection_m, 0.0, 1e-15);  // the ring did not move
+  }
+}
+
+// Failed through the lower half of the thickness only: the centre still holds together with the
+// plate, no hole.
+TEST(PlateOnAxis, CrackThroughPartOfTheThicknessIsNoHole) {
+  ShellParticles s = axisPlate(kPlateR, 4, kPlateDx);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.x0[i].x() < 0.006 && s.x0[i].y() < 0.002) s.failed[i] = 1;
+  const PlateMetrics m = plateMetrics(s, kPlateDx, kBond, kEps, 1.0);
+  EXPECT_FALSE(m.open);
+  EXPECT_EQ(m.hole_radius_m, 0.0);
+  EXPECT_NEAR(m.deflection_m, 0.0, 1e-15);
+}
+
+TEST(PlateOnAxis, NothingLeftHasNoHoleToMeasure) {
+  ShellParticles s = axisPlate(kPlateR, 4, kPlateDx);
+  for (int& f : s.failed) f = 1;
+  const PlateMetrics m = plateMetrics(s, kPlateDx, kBond, kEps, 1.0);
+  EXPECT_TRUE(std::isnan(m.hole_radius_m));
+  EXPECT_TRUE(std::isnan(m.deflection_m));
+  EXPECT_EQ(m.failed_fraction, 1.0);
+  EXPECT_TRUE(std::isnan(plateMetrics(ShellParticles{}, kPlateDx, kBond, kEps, 1.0).hole_radius_m));
+}
+
+std::string plateCase(const std::string& extra) {
+  return R"(
+[case]
+end_time = "40 us"
+[numerics]
+geometry = "axisymmetric"
+dx = "1 mm"
+[materials.tnt]
+preset = "tnt"
+[materials.steel]
+preset = "steel"
+[[bodies]]
+name = "plate"
+material = "steel"
+shape = "rectangle"
+min = [0.0, 0.0]
+max = ["40 mm", "4 mm"]
+[[bodies]]
+name = "charge"
+material = "tnt"
+shape = "disk"
+center = [0.0, -0.01]
+radius = "10 mm"
+[[bodies]]
+name = "bar"
+material = "steel"
+shape = "rectangle"
+min = [0.0, -0.1]
+max = ["5 mm", "-50 mm"]
+)" + extra;
+}
+
+// In r–z the plate (a rectangle of steel from the axis, wider than thick) is a plate by default
+// and no shell; the bar (thicker than wide) is neither a default plate nor excluded from the
+// shells. The tracker's plate columns, the deflection of a plate moved 1.5 mm away from the
+// charge, and the same after a checkpoint round trip.
+TEST(PlateOnAxis, CaseSceneTracker) {
+  const Scene scene = parseCase(plateCase(""), "p.toml");
+  EXPECT_EQ(scene.analysis.plate_bodies, std::vector<int>{0});
+  EXPECT_EQ(scene.analysis.shell_bodies, std::vector<int>{2});
+  const Scene only_plate = parseCase(plateCase("[analysis]\nshells = []\n"), "p.toml");
+  EXPECT_EQ(only_plate.analysis.plate_bodies, std::vector<int>{0});
+  EXPECT_TRUE(only_plate.analysis.shell_bodies.empty());
+  // Listed as a shell, the plate is no default plate.
+  const Scene as_shell = parseCase(plateCase("[analysis]\nshells = [\"plate\"]\n"), "p.toml");
+  EXPECT_TRUE(as_shell.analysis.plate_bodies.empty());
+  const Scene both = parseCase(plateCase("[analysis]\nplates = [\"plate\", \"bar\"]\n"), "p.toml");
+  EXPECT_EQ(both.analysis.plate_bodies, (std::vector<int>{0, 2}));
+  EXPECT_TRUE(both.analysis.shell_bodies.empty());
+
+  const ParticleLattice lat = buildParticles(only_plate);
+  Particles<2> P;
+  P.resize(lat.size());
+  P.n_real = lat.size();
+  for (std::size_t i = 0; i < lat.size(); ++i) {
+    P.x[i] = P.x0[i] = lat.position_m[i];
+    P.body[i] = lat.body[i];
+    P.id[i] = static_cast<int>(i);
+    P.failed[i] = 0, P.eps_p[i] = 0.0, P.p[i] = 0.0;
+  }
+  DamageTracker tr(only_plate, P);
+  ASSERT_TRUE(tr.active());
+  tr.observe(0.0, P);
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    if (P.body[i] == 0) P.x[i] += Vec2(0.0, 1.5e-3), P.eps_p[i] = P.x0[i].x() < 0.011 ? 0.1 : 0.0;
+  tr.observe(1e-5, P);
+  auto value = [&](const std::string& col) {
+    for (const auto& s : tr.series())
+      if (s.column == col) return s.values.back();
+    ADD_FAILURE() << "no column " << col;
+    return std::nan("");
+  };
+  const double R = only_plate.charge_radius_m;
+  EXPECT_DOUBLE_EQ(R, 0.01);
+  EXPECT_EQ(value("hole_radius_plate_over_R"), 0.0);
+  EXPECT_NEAR(value("axis_deflection_plate_over_R"), 1.5e-3 / R, 1e-12);
+  EXPECT_NEAR(value("plastic_radius_plate_over_R"), 0.011 / R, 1e-12);
+  EXPECT_EQ(value("failed_plate_fraction"), 0.0);
+  EXPECT_EQ(tr.csvText().rfind("time_s,hole_radius_plate_over_R,axis_deflection_plate_over_R,"
+                               "plastic_radius_plate_over_R,failed_plate_fraction\n",
+                               0),
+            0u);
+  Particles<2> Rv = P;
+  Rv.forEachArray([](auto& a) { std::reverse(a.begin(), a.end()); });
+  DamageTracker resumed(only_plate, Rv);
+  resumed.restore(tr.state());
+  tr.observe(2e-5, P), resumed.observe(2e-5, Rv);
+  EXPECT_EQ(tr.csvText(), resumed.csvText());
+}
+
+// ---------------------------------------------------------------------------------------------
 // Free field
 
 // Linear rise over τ_r to p0 then exponential decay: arrival at half the rise (exact, the rise
@@ -635,10 +839,29 @@ TEST(AnalysisTable, BadInputsNameTheKey) {
       {"[analysis]\nbond_distance = 5\n", "analysis.bond_distance"},
       {"[analysis]\nplastic_strain_threshold = 2\n", "analysis.plastic_strain_threshold"},
       {"[analysis]\nthreshold = 2\n", "analysis.threshold"},
+      // Plates on the axis are an r–z notion.
+      {"[analysis]\nplates = [\"hull\"]\n", "analysis.plates"},
   };
   for (const Bad& b : bad) {
     try {
       parseCase(hullCase(b.table), "c.toml");
+      ADD_FAILURE() << "accepted: " << b.table;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), b.key) << e.what();
+      EXPECT_GT(e.line(), 0) << e.what();
+    }
+  }
+  // r–z: what is not a plate on the axis, and a body both shell and plate.
+  const std::vector<Bad> bad_rz = {
+      {"[analysis]\nplates = [\"charge\"]\n", "analysis.plates[0]"},
+      {"[analysis]\nplates = [\"plat\"]\n", "analysis.plates[0]"},
+      {"[analysis]\nplates = [\"plate\", \"plate\"]\n", "analysis.plates[1]"},
+      {"[analysis]\nshells = [\"bar\"]\nplates = [\"bar\"]\n", "analysis.plates[0]"},
+      {"[analysis]\nplates = \"plate\"\n", "analysis.plates"},
+  };
+  for (const Bad& b : bad_rz) {
+    try {
+      parseCase(plateCase(b.table), "c.toml");
       ADD_FAILURE() << "accepted: " << b.table;
     } catch (const InputError& e) {
       EXPECT_EQ(e.key(), b.key) << e.what();
