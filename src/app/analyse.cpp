@@ -73,15 +73,16 @@ int analyseSeries(const fs::path& folder) {
     vtkDataArray* body = requireArray(poly, "body_id", file);
     vtkDataArray* mat = requireArray(poly, "material_id", file);
     const vtkIdType n = poly->GetNumberOfPoints();
-    // A mirrored full model holds the computed half and its image: keep the kept side only.
-    std::optional<double> mirror;
+    // A mirrored full model holds the computed half and its image: keep the kept side only (the
+    // half model's x ≤ c; in r–z the axis plane keeps r ≥ 0).
+    std::optional<SymmetryPlane> mirror;
     for (const SymmetryPlane& pl : scene.numerics.symmetry)
-      if (pl.axis == 0) mirror = pl.offset_m;
+      if (pl.axis == 0) mirror = pl;
     std::vector<vtkIdType> keep;
     keep.reserve(n);
     for (vtkIdType k = 0; k < n; ++k) {
       const double x0 = poly->GetPoint(k)[0] - disp->GetComponent(k, 0);
-      if (!mirror || x0 < *mirror) keep.push_back(k);
+      if (!mirror || mirror->keeps(x0)) keep.push_back(k);
     }
     P.resize(keep.size());
     P.n_real = keep.size();

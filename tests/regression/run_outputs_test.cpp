@@ -285,6 +285,15 @@ TEST(PlateMetrics, ContactChargeDishesThenHolesThePlate) {
   EXPECT_GT(rows.back()[4], 0.0);
   EXPECT_TRUE(fs::exists(out / "damage_plate.png"));
   EXPECT_FALSE(fs::exists(out / "damage_K.png"));  // no shell
+
+  // `undex analyse` recomputes the same damage.csv from the .vtp series (the axis plane keeps
+  // r ≥ 0; it once dropped every particle as the far side of a half model's mirror).
+  const fs::path post = dir / "plate_post";
+  fs::copy(out, post, fs::copy_options::recursive);
+  fs::remove(post / "damage.csv");
+  ASSERT_EQ(run({"analyse", post.string()}, dir / "analyse_log.txt"), 0)
+      << readFile(dir / "analyse_log.txt");
+  EXPECT_EQ(readFile(post / "damage.csv"), readFile(out / "damage.csv"));
 }
 
 }  // namespace
