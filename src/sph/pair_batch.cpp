@@ -146,8 +146,8 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Di
         // The force's parts from σ_i, σ_j (pair_rates.cpp, the same split).
         const V F_i = stressForcePart<DensityWeighted>(two_w * rhoj, si_own, wi, si_g, gradW);
         const V F_j = stressForcePart<DensityWeighted>(two_w * rhoi, sj_own, wj, sj_g, gradW);
-        const auto d = equations::ringPairDefect(dr, F_i, F_j, V((-(vv * q)) * gradW), vi, vj,
-                                                 DensityWeighted);
+        const V F_v = (-(vv * q)) * gradW;
+        const auto d = equations::ringPairDefect(dr, F_i, F_j, F_v, vi, vj, DensityWeighted);
         B.ring[0][p] = d.axial_momentum_i, B.ring[1][p] = d.energy_i;
         B.ring[2][p] = d.axial_momentum_j, B.ring[3][p] = d.energy_j;
       }
