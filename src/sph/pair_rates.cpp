@@ -266,34 +266,49 @@ void PairRates<Dim>::pairLoop() {
     }
     return true;
   };
+  pairs_ = overStripes([&](std::int64_t stripe) {
+    std::size_t local = 0;
+    // The support test inline (about 3 candidates per interacting pair), the pair out of line.
+    forEachPairInSupport(
+        stripe, Kernel::kSupport,
+        [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2, double hij) {
+          if constexpr (std::is_same_v<R, double>)
+            local += interact(k, l, dx, r2, hij);
+          else
+            local += interact(k, l, dx.template cast<R>(), R(r2), R(hij));
+        });
+    return local;
+  });
+}
+
+template <int Dim>
+template <class StripeBody>
+std::size_t PairRates<Dim>::overStripes(StripeBody&& body) {
   // Stripes of kStripeRows cell rows; a stripe writes to its rows and the first row of the next,
   // so the even stripes are disjoint and run in parallel, then the odd ones. The partition does
   // not depend on the thread count: results are identical for any number of threads.
-  constexpr std::int64_t kStripeRows = 2;
   const std::int64_t stripes = (grid_->rows() + kStripeRows - 1) / kStripeRows;
-  const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
   std::size_t pairs = 0;
   for (std::int64_t phase = 0; phase < 2; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : pairs)
-    for (std::int64_t s = phase; s < stripes; s += 2) {
-      std::size_t local = 0;
-      // The support test inline (about 3 candidates per interacting pair), the pair out of line.
-      grid_->forEachSlotPair(s * kStripeRows, (s + 1) * kStripeRows, active,
-                             [&](std::uint32_t k, std::uint32_t l) {
-                               const Vec<Dim> dx = slot_x_[k] - slot_x_[l];
-                               const double r2 = dx.squaredNorm();
-                               const double hij = 0.5 * (slot_h_[k] + slot_h_[l]);
-                               const double supp = Kernel::kSupport * hij;
-                               if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
-                               if constexpr (std::is_same_v<R, double>)
-                                 local += interact(k, l, dx, r2, hij);
-                               else
-                                 local += interact(k, l, dx.template cast<R>(), R(r2), R(hij));
-                             });
-      pairs += local;
-    }
+    for (std::int64_t s = phase; s < stripes; s += 2) pairs += body(s);
   }
-  pairs_ = pairs;
+  return pairs;
+}
+
+template <int Dim>
+template <class PairFn>
+void PairRates<Dim>::forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const {
+  const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
+  grid_->forEachSlotPair(stripe * kStripeRows, (stripe + 1) * kStripeRows, active,
+                         [&](std::uint32_t k, std::uint32_t l) {
+                           const Vec<Dim> dx = slot_x_[k] - slot_x_[l];
+                           const double r2 = dx.squaredNorm();
+                           const double hij = 0.5 * (slot_h_[k] + slot_h_[l]);
+                           const double supp = support * hij;
+                           if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
+                           f(k, l, dx, r2, hij);
+                         });
 }
 
 template <int Dim>
@@ -336,36 +351,24 @@ void PairRates<Dim>::pairLoopBatched() {
   const unsigned char* flags = set.flags.data();
   // The scalar loop's stripes and visiting order (pairLoop); each thread queues its stripe's
   // interacting pairs in that order and has them evaluated a batch at a time.
-  constexpr std::int64_t kStripeRows = 2;
-  const std::int64_t stripes = (grid_->rows() + kStripeRows - 1) / kStripeRows;
-  const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
-  std::size_t pairs = 0;
-  for (std::int64_t phase = 0; phase < 2; ++phase) {
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : pairs)
-    for (std::int64_t s = phase; s < stripes; s += 2) {
-      batch::PairBatch<R, Dim>& B = set.batches[std::size_t(omp_get_thread_num())];
-      B.n = 0;
-      std::size_t local = 0;
-      grid_->forEachSlotPair(s * kStripeRows, (s + 1) * kStripeRows, active,
-                             [&](std::uint32_t k, std::uint32_t l) {
-                               const Vec<Dim> dx = slot_x_[k] - slot_x_[l];
-                               const double r2 = dx.squaredNorm();
-                               const double hij = 0.5 * (slot_h_[k] + slot_h_[l]);
-                               const double supp = support * hij;
-                               if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
-                               if (flags[k] & flags[l] & kGhost) return;
-                               const std::size_t p = B.n++;
-                               B.k[p] = k, B.l[p] = l;
-                               for (int a = 0; a < Dim; ++a) B.dx[a][p] = R(dx[a]);
-                               B.r2[p] = R(r2), B.h[p] = R(hij);
-                               ++local;
-                               if (B.full()) batch::evaluatePairBatch(S, settings, B, kernel);
-                             });
-      if (B.n > 0) batch::evaluatePairBatch(S, settings, B, kernel);
-      pairs += local;
-    }
-  }
-  pairs_ = pairs;
+  pairs_ = overStripes([&](std::int64_t stripe) {
+    batch::PairBatch<R, Dim>& B = set.batches[std::size_t(omp_get_thread_num())];
+    B.n = 0;
+    std::size_t local = 0;
+    forEachPairInSupport(
+        stripe, support,
+        [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2, double hij) {
+          if (flags[k] & flags[l] & kGhost) return;  // acts on no real particle
+          const std::size_t p = B.n++;
+          B.k[p] = k, B.l[p] = l;
+          for (int a = 0; a < Dim; ++a) B.dx[a][p] = R(dx[a]);
+          B.r2[p] = R(r2), B.h[p] = R(hij);
+          ++local;
+          if (B.full()) batch::evaluatePairBatch(S, settings, B, kernel);
+        });
+    if (B.n > 0) batch::evaluatePairBatch(S, settings, B, kernel);
+    return local;
+  });
 }
 
 template <int Dim>

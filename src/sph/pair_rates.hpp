@@ -53,6 +53,14 @@ class PairRates {
   void pairLoop();  // numerics.pair_kernel = scalar: one pair at a time
   template <class R>
   void pairLoopBatched();  // numerics.pair_kernel = vector: batches (sph/pair_batch.hpp)
+  // Both loops' traversal: `body(stripe)` for every stripe of kStripeRows cell rows (even stripes
+  // in parallel, then odd), summing the pair counts it returns; and, within a stripe, f(k, l,
+  // x_kl, r², h_kl) for each slot pair within `support`·h_kl (in units of h).
+  static constexpr std::int64_t kStripeRows = 2;
+  template <class StripeBody>
+  std::size_t overStripes(StripeBody&& body);
+  template <class PairFn>
+  void forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const;
   template <class R>
   void scatterRates(double revert_hdt);  // slot sums → per-particle rates (and qⁿ, see above)
 
