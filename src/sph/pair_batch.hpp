@@ -11,10 +11,11 @@
 // so the two loops give the same bits: on every machine, at any thread count, whatever vector
 // width the CPU has.
 //
-// Dispatch: evaluatePairBatch is compiled for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and
-// the baseline (SSE2), and the loader picks the best the CPU runs (GCC's target_clones, an
-// ifunc); the binary runs on any x86-64. This header holds no Eigen types, so the batch's
-// translation unit shares no inline Eigen code with the rest (whose instruction set differs).
+// Dispatch: each form of step 1 is compiled for AVX-512, AVX2 + FMA and the SSE2 baseline (GCC
+// `target` attributes on functions of its own, the rest of the translation unit baseline), and
+// the best the CPU runs is chosen once at start-up (__builtin_cpu_supports); the binary runs on
+// any x86-64. The code shared with other translation units (Eigen, the equations' inline
+// functions) is compiled for the baseline everywhere, so no copy of it needs a newer CPU.
 #pragma once
 #include <cstddef>
 #include <cstdint>
