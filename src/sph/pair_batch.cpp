@@ -274,22 +274,19 @@ void evaluate(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<
 
 #define UNDEX_PAIR_BATCH_TARGETS __attribute__((target_clones("avx512f", "avx2", "default")))
 
-void evaluatePairBatch(const SlotRecords<double, 1>& S, const BatchSettings& set,
-                       PairBatch<double, 1>& B, KernelKind kernel) {
+template <class R, int Dim>
+void evaluatePairBatch(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B,
+                       KernelKind kernel) {
   evaluate(S, set, B, kernel);
 }
-void evaluatePairBatch(const SlotRecords<double, 2>& S, const BatchSettings& set,
-                       PairBatch<double, 2>& B, KernelKind kernel) {
-  evaluate(S, set, B, kernel);
-}
-void evaluatePairBatch(const SlotRecords<float, 1>& S, const BatchSettings& set,
-                       PairBatch<float, 1>& B, KernelKind kernel) {
-  evaluate(S, set, B, kernel);
-}
-void evaluatePairBatch(const SlotRecords<float, 2>& S, const BatchSettings& set,
-                       PairBatch<float, 2>& B, KernelKind kernel) {
-  evaluate(S, set, B, kernel);
-}
+template void evaluatePairBatch(const SlotRecords<double, 1>&, const BatchSettings&,
+                                PairBatch<double, 1>&, KernelKind);
+template void evaluatePairBatch(const SlotRecords<double, 2>&, const BatchSettings&,
+                                PairBatch<double, 2>&, KernelKind);
+template void evaluatePairBatch(const SlotRecords<float, 1>&, const BatchSettings&,
+                                PairBatch<float, 1>&, KernelKind);
+template void evaluatePairBatch(const SlotRecords<float, 2>&, const BatchSettings&,
+                                PairBatch<float, 2>&, KernelKind);
 
 UNDEX_PAIR_BATCH_TARGETS void multiplyAddChains(double* s32, long n) {
   double s[32];

@@ -75,21 +75,17 @@ struct PairBatch {
 };
 
 // Evaluates the batch's pairs and adds them to the slot sums (see above); empties the batch.
-void evaluatePairBatch(const SlotRecords<double, 1>&, const BatchSettings&, PairBatch<double, 1>&,
-                       KernelKind);
-void evaluatePairBatch(const SlotRecords<double, 2>&, const BatchSettings&, PairBatch<double, 2>&,
-                       KernelKind);
-void evaluatePairBatch(const SlotRecords<float, 1>&, const BatchSettings&, PairBatch<float, 1>&,
-                       KernelKind);
-void evaluatePairBatch(const SlotRecords<float, 2>&, const BatchSettings&, PairBatch<float, 2>&,
+// Instantiated for R = double, float and Dim = 1, 2.
+template <class R, int Dim>
+void evaluatePairBatch(const SlotRecords<R, Dim>&, const BatchSettings&, PairBatch<R, Dim>&,
                        KernelKind);
 
 // The bench's vector floor: `n` rounds of s[j] = s[j]·a + b over 32 independent chains, compiled
 // like evaluatePairBatch (the same instruction set, no fused multiply–add): 64 flops a round.
 void multiplyAddChains(double* s32, long n);
 
-// Which code path the loader chose for evaluatePairBatch: "x86-64-v4", "x86-64-v3" or
-// "baseline" (for the bench's report).
+// Which code path evaluatePairBatch takes on this CPU: "AVX-512", "AVX2+FMA" or "SSE2 baseline"
+// (for the bench's report).
 const char* pairBatchInstructionSet();
 
 }  // namespace undex::batch

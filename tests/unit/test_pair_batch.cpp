@@ -122,6 +122,44 @@ TEST(PairBatch, SameBitsAsTheScalarLoopFloat32) {
                   .gradient_correction = true});
 }
 
+// 1D (the shock-tube solver): two water columns meeting at 200 m/s, TNT lit at one end.
+TEST(PairBatch, SameBitsAsTheScalarLoop1D) {
+  auto tube = [](PairKernel kernel, PairPrecision precision) {
+    Numerics num;
+    num.dx_m = 1e-3;
+    num.pair_kernel = kernel;
+    num.pair_precision = precision;
+    InitialParticles<1> init;
+    for (int i = 0; i < 300; ++i) {
+      const double x = (i + 0.5) * num.dx_m;
+      init.x.push_back(Vec<1>(x));
+      init.v.push_back(Vec<1>(x < 0.2 ? 100.0 : -100.0));
+      init.volume.push_back(num.dx_m);
+      init.mat.push_back(x < 0.03 ? 0 : 1);
+      init.body.push_back(x < 0.03 ? 0 : 1);
+    }
+    DetonationSetup<1> det;
+    det.mode = Detonation::Mode::Programmed;
+    Simulation<1> sim({materialPreset("tnt"), materialPreset("water")}, num, init, det);
+    for (int s = 0; s < 60; ++s) sim.step();
+    return sim;
+  };
+  for (PairPrecision precision : {PairPrecision::Float64, PairPrecision::Float32}) {
+    const Simulation<1> a = tube(PairKernel::Scalar, precision);
+    const Simulation<1> b = tube(PairKernel::Vector, precision);
+    const auto &P = a.particles(), &Q = b.particles();
+    ASSERT_EQ(P.n_real, Q.n_real);
+    long differ = 0;
+    double p_max = 0.0;
+    for (std::size_t i = 0; i < P.n_real; ++i) {
+      differ += P.x[i] != Q.x[i] || P.v[i] != Q.v[i] || P.rho[i] != Q.rho[i] || P.e[i] != Q.e[i];
+      p_max = std::max(p_max, P.p[i]);
+    }
+    EXPECT_GT(p_max, 1e9);  // the detonation and the collision are under way
+    EXPECT_EQ(differ, 0);
+  }
+}
+
 // Any thread count: the batches follow the stripes, which do not depend on it.
 TEST(PairBatch, SameBitsOnOneAndTwoThreads) {
   const int threads0 = omp_get_max_threads();
