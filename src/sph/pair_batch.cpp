@@ -36,24 +36,14 @@ template <bool DensityWeighted, class M, class V, class R>
     return w * s_grad;
 }
 
-// Step 1 for pairs [0, n): what the scalar loop's `interact` computes, lane by lane.
-template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Dim>
-[[gnu::always_inline]] inline void computePairs(const SlotRecords<R, Dim>& S,
-                                                const BatchSettings& set, PairBatch<R, Dim>& B) {
-  using V = PlainVec<R, Dim>;
-  using M = PlainMat<R, Dim>;
-  using Rec = SlotRecords<R, Dim>;
-  // Locals, not members read through S and B each pair: the compiler cannot tell that the
-  // results stored into B leave S's pointers and B's count alone.
+// The artificial-stress weight fⁿ of each queued pair, f = W(r)/W(Δp)
+// (equations::artificialStressFactor): the whole powers by squaring over the batch, squaring by
+// squaring, so that each step vectorises.
+template <class Kernel, class R, int Dim>
+[[gnu::always_inline]] inline void computeArtificialStressWeights(const BatchSettings& set,
+                                                                  PairBatch<R, Dim>& B) {
   const std::size_t n = B.n;
-  const R* const in = S.in;
-  const std::size_t ns = S.n_slots;
-  const double* const xs = S.x;
-  const R alpha = R(set.av_alpha), beta = R(set.av_beta), an = R(set.art_n);
-  const R inv_hdx = R(set.inv_h_over_dx);
-  const DensityForm form = set.density;
-  // The artificial-stress weight fⁿ, f = W(r)/W(Δp) (equations::artificialStressFactor): the
-  // whole powers by squaring over the batch, squaring by squaring, so that each step vectorises.
+  const R an = R(set.art_n), inv_hdx = R(set.inv_h_over_dx);
 #pragma omp simd
   for (std::size_t p = 0; p < n; ++p) {
     const R r = std::sqrt(B.r2[p]), h = B.h[p];
@@ -83,7 +73,32 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Di
   } else {
     for (std::size_t p = 0; p < n; ++p) B.fn[p] = R(std::pow(B.fn[p], an));
   }
+}
 
+// Step 1 for pairs [0, n): what the scalar loop's `interact` computes, lane by lane.
+template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Dim>
+[[gnu::always_inline]] inline void computePairs(const SlotRecords<R, Dim>& S,
+                                                const BatchSettings& set, PairBatch<R, Dim>& B) {
+  using V = PlainVec<R, Dim>;
+  using M = PlainMat<R, Dim>;
+  using Rec = SlotRecords<R, Dim>;
+  // Locals, not members read through S and B each pair: the compiler cannot tell that the
+  // results stored into B leave S's pointers and B's count alone.
+  const std::size_t n = B.n;
+  const R* const in = S.in;
+  const std::size_t ns = S.n_slots;
+  const double* const xs = S.x;
+  const R alpha = R(set.av_alpha), beta = R(set.av_beta);
+  const DensityForm form = set.density;
+  // A batch without artificial stress (fluid pairs) leaves fⁿ at zero: its particles' R are
+  // zero, so σ + fⁿR is σ either way, and the two kernel values per pair are saved.
+  bool any_art = false;
+  for (std::size_t p = 0; p < n; ++p) any_art |= ((S.flags[B.k[p]] | S.flags[B.l[p]]) & kArtStress);
+  if (!any_art) {
+    std::fill_n(B.fn, n, R(0));
+  } else {
+    computeArtificialStressWeights<Kernel>(set, B);
+  }
   // ivdep, not `omp simd`: the pairs are independent (each writes its own results), and under
   // `omp simd` the compiler keeps the pair's local vectors and matrices as per-lane arrays in
   // memory, which it then cannot vectorise (GCC 12: "not suitable for scatter store"); plain

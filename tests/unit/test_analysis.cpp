@@ -16,6 +16,20 @@
 namespace undex::analysis {
 namespace {
 
+// The lattice's particles where they were laid, intact, unstrained and unloaded.
+Particles<2> atRest(const ParticleLattice& lat) {
+  Particles<2> P;
+  P.resize(lat.size());
+  P.n_real = lat.size();
+  for (std::size_t i = 0; i < lat.size(); ++i) {
+    P.x[i] = P.x0[i] = lat.position_m[i];
+    P.body[i] = lat.body[i];
+    P.id[i] = static_cast<int>(i);
+    P.failed[i] = 0, P.eps_p[i] = 0.0, P.p[i] = 0.0;
+  }
+  return P;
+}
+
 constexpr double kPi = 3.14159265358979323846;
 
 // A polar-lattice half annulus (x ≤ 0) as src/geometry/lattice builds shells: rings at
@@ -446,15 +460,7 @@ quantity = "displacement"
   ASSERT_EQ(scene.analysis.shell_bodies.size(), 1u);
   ASSERT_EQ(scene.analysis.deflection_points.size(), 1u);
   const ParticleLattice lat = buildParticles(scene);
-  Particles<2> P;
-  P.resize(lat.size());
-  P.n_real = lat.size();
-  for (std::size_t i = 0; i < lat.size(); ++i) {
-    P.x[i] = P.x0[i] = lat.position_m[i];
-    P.body[i] = lat.body[i];
-    P.id[i] = static_cast<int>(i);
-    P.failed[i] = 0, P.eps_p[i] = 0.0, P.p[i] = 0.0;
-  }
+  Particles<2> P = atRest(lat);
   DamageTracker tr(scene, P);
   ASSERT_TRUE(tr.active());
   const ShellFrame f = hullFrame();
@@ -670,15 +676,7 @@ TEST(PlateOnAxis, CaseSceneTracker) {
   EXPECT_TRUE(both.analysis.shell_bodies.empty());
 
   const ParticleLattice lat = buildParticles(only_plate);
-  Particles<2> P;
-  P.resize(lat.size());
-  P.n_real = lat.size();
-  for (std::size_t i = 0; i < lat.size(); ++i) {
-    P.x[i] = P.x0[i] = lat.position_m[i];
-    P.body[i] = lat.body[i];
-    P.id[i] = static_cast<int>(i);
-    P.failed[i] = 0, P.eps_p[i] = 0.0, P.p[i] = 0.0;
-  }
+  Particles<2> P = atRest(lat);
   DamageTracker tr(only_plate, P);
   ASSERT_TRUE(tr.active());
   tr.observe(0.0, P);
