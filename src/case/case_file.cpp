@@ -17,6 +17,7 @@
 #include "case/presets.hpp"
 #include "case/units.hpp"
 #include "core/error.hpp"
+#include "geometry/fill_level.hpp"
 #include "geometry/lattice.hpp"
 
 namespace undex {
@@ -761,9 +762,47 @@ void parseBodies(const Reader& top, Scene& scene) {
     const std::string path = "bodies[" + std::to_string(i) + "]";
     std::vector<std::string> keys = kShapeKeys;
     keys.insert(keys.begin(), {"name", "material"});
-    keys.insert(keys.end(),
-                {"subtract", "subtract_bodies", "within", "fill_below_y", "velocity", "lattice"});
+    keys.insert(keys.end(), {"subtract", "subtract_bodies", "within", "fill_below_y", "fill",
+                             "velocity", "lattice"});
     Reader r(top.file(), t, path, keys);
+// `fill = {fraction = f, reading = "..."}`: the interlayer fill of an annulus body, applied to it
+// (geometry/fill_level.hpp applyFill) once its holes and trims are known.
+void parseFill(const Reader& r, const Scene& scene, Body& b) {
+  if (r.has("fill_below_y"))
+    throw InputError(r.file(), std::max(r.lineOf("fill"), r.lineOf("fill_below_y")),
+                     r.keyPath("fill"),
+                     "give only one of 'fill' (a fraction) and 'fill_below_y' (a level)");
+  const toml::table* t = r.node("fill")->as_table();
+  if (!t)
+    r.fail("fill",
+           "expected an inline table {fraction = <0..1>, reading = \"whole_gap\" | "
+           "\"modelled\" | \"layer_inner\" | \"layer_outer\"}");
+  const Reader fr(r.file(), *t, r.keyPath("fill"), {"fraction", "reading"});
+  if (b.add[0].kind != Shape::Kind::Annulus)
+    r.fail("fill", "needs shape = \"annulus\" (the gap it fills); this body is a " +
+                       std::string(b.add[0].kind == Shape::Kind::Disk ? "disk" : "rectangle") +
+                       " (use fill_below_y for a level on any shape)");
+  if (scene.numerics.geometry == GeometryKind::Axisymmetric)
+    r.fail("fill",
+           "is for plane strain: in an axisymmetric scene a fraction of the section's area is "
+           "not a fraction of the shell's volume (use fill_below_y for a level)");
+  Body::Fill f;
+  if (!fr.has("fraction")) fr.missing("fraction", "a number in (0, 1]");
+  f.fraction = fr.quantity("fraction", Dimension::Dimensionless);
+  if (f.fraction == 0.0)
+    fr.fail("fraction", "0 leaves the body without particles; for an empty gap leave the body out");
+  fr.require("fraction", f.fraction > 0.0 && f.fraction <= 1.0,
+             "a fraction within (0, 1] (0.25 for 25 %)", f.fraction);
+  const std::string reading =
+      fr.choice("reading", {"whole_gap", "modelled", "layer_inner", "layer_outer"});
+  f.reading = reading == "whole_gap"     ? Body::Fill::Reading::WholeGap
+              : reading == "modelled"    ? Body::Fill::Reading::Modelled
+              : reading == "layer_inner" ? Body::Fill::Reading::LayerInner
+                                         : Body::Fill::Reading::LayerOuter;
+  b.fill = f;
+  applyFill(b, scene.numerics.symmetry);
+}
+
     Body b;
     b.case_line = r.line();
     b.name = r.string("name", "a string naming the body");
@@ -838,6 +877,7 @@ void parseDetonation(const Reader& top, Scene& scene) {
   d.mode = mode == "none"            ? Detonation::Mode::None
            : mode == "instantaneous" ? Detonation::Mode::Instantaneous
                                      : Detonation::Mode::Programmed;
+    if (r.has("fill")) parseFill(r, scene, b);
   d.burn_width_h = r.quantity("burn_width", Dimension::Dimensionless, d.burn_width_h);
   r.require("burn_width", d.burn_width_h > 0.0 && d.burn_width_h <= 100.0, "within (0, 100]",
             d.burn_width_h);

@@ -34,6 +34,20 @@ struct Body {
   std::vector<Shape> within;
   // "Fill to level" (paper Fig. 2, interlayer water): keep only the part below y = fill_level_y.
   std::optional<double> fill_below_y_m;
+  // The case key `fill` (SCHEMA.md; geometry/fill_level.hpp applyFill): a fraction of an annulus
+  // and how it is read, as given. What it does is already applied when the scene is parsed: the
+  // bottom readings set fill_below_y_m, the layer readings the annulus radii of add[0].
+  struct Fill {
+    // WholeGap: that fraction of the whole annulus area, filled from the bottom. Modelled: of the
+    // area actually modelled (the annulus after subtract, within and the symmetry planes), from
+    // the bottom. LayerInner / LayerOuter: a layer of that fraction of the annulus thickness, all
+    // around, against its inner / outer radius.
+    enum class Reading { WholeGap, Modelled, LayerInner, LayerOuter };
+    Reading reading = Reading::WholeGap;
+    double fraction = 1.0;
+    double annulus_inner_m = 0.0, annulus_outer_m = 0.0;  // the annulus before a layer reading
+  };
+  std::optional<Fill> fill;
   Vec2 initial_velocity_m_s = Vec2::Zero();
   // Square: the scene-wide lattice of spacing dx. Polar: concentric rings about the centre of each
   // disk/annulus in `add` (smooth shells; src/geometry/lattice).

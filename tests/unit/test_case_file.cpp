@@ -13,6 +13,7 @@
 #include "case/default_case.hpp"
 #include "case/units.hpp"
 #include "core/error.hpp"
+#include "geometry/fill_level.hpp"
 #include "geometry/lattice.hpp"
 
 #ifndef UNDEX_SOURCE_DIR
@@ -765,6 +766,127 @@ TEST(CaseFile, FuzzMutationsBuildOrThrowInputError) {
   std::printf("build fuzz: %d built, %d rejected with InputError, %.2f s\n", built, rejected, secs);
   EXPECT_GT(built, 0);
   EXPECT_GT(rejected, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The interlayer fill (`fill = {fraction, reading}` on an annulus body)
+
+// A small double hull: an annulus gap between r = 0.30 and 0.50 m filled by a body with a `fill`
+// (line 21), trimmed to 0.4 m about the charge at (0, -0.6).
+const std::string kFillBase =
+    "[case]\n"                                                             // 1
+    "end_time = \"100 us\"\n"                                              // 2
+    "[numerics]\n"                                                         // 3
+    "dx = \"5 mm\"\n"                                                      // 4
+    "symmetry = [\"x=0\"]\n"                                               // 5
+    "[materials.tnt]\n"                                                    // 6
+    "preset = \"tnt\"\n"                                                   // 7
+    "[materials.water]\n"                                                  // 8
+    "preset = \"water\"\n"                                                 // 9
+    "[[bodies]]\n"                                                         // 10
+    "name = \"charge\"\n"                                                  // 11
+    "material = \"tnt\"\n"                                                 // 12
+    "shape = \"disk\"\n"                                                   // 13
+    "center = [0, -0.6]\n"                                                 // 14
+    "radius = \"0.05 m\"\n"                                                // 15
+    "[[bodies]]\n"                                                         // 16
+    "name = \"gap\"\n"                                                     // 17
+    "material = \"water\"\n"                                               // 18
+    "shape = \"annulus\"\n"                                                // 19
+    "inner_radius = 0.3\nouter_radius = 0.5\n"                             // 20, 21
+    "fill = { fraction = 0.25, reading = \"modelled\" }\n"                 // 22
+    "within = [{ shape = \"disk\", center = [0, -0.6], radius = 0.4 }]\n"  // 23
+    "[detonation]\n"                                                       // 24
+    "point = [0, -0.6]\n";                                                 // 25
+
+std::string fillEdit(const std::string& from, const std::string& to) {
+  const std::size_t at = kFillBase.find(from);
+  if (at == std::string::npos || kFillBase.find(from, at + 1) != std::string::npos)
+    throw std::logic_error("fillEdit(): '" + from + "' is not unique in kFillBase");
+  std::string s = kFillBase;
+  s.replace(at, from.size(), to);
+  return s;
+}
+
+TEST(CaseFile, FillReadingsParseAndApply) {
+  const Scene sc = parseCase(kFillBase, "fill.toml");
+  const Body& gap = sc.bodies[1];
+  ASSERT_TRUE(gap.fill.has_value());
+  EXPECT_EQ(gap.fill->reading, Body::Fill::Reading::Modelled);
+  EXPECT_DOUBLE_EQ(gap.fill->fraction, 0.25);
+  ASSERT_TRUE(gap.fill_below_y_m.has_value());  // `within` after `fill` in the file: still used
+  Body region = gap;
+  region.fill.reset(), region.fill_below_y_m.reset();
+  const BodyAreaProfile profile(region, sc.numerics.symmetry);
+  EXPECT_NEAR(profile.areaBelow(*gap.fill_below_y_m), 0.25 * profile.total(), 1e-9);
+  EXPECT_NO_THROW(buildParticles(sc));
+  const Scene whole = parseCase(fillEdit("\"modelled\"", "\"whole_gap\""), "fill.toml");
+  EXPECT_NEAR(*whole.bodies[1].fill_below_y_m, fillLevelForFraction(0.3, 0.5, 0.25), 1e-12);
+  const Scene inner = parseCase(fillEdit("\"modelled\"", "\"layer_inner\""), "fill.toml");
+  EXPECT_NEAR(inner.bodies[1].add[0].radius_m, 0.35, 1e-12);
+  EXPECT_FALSE(inner.bodies[1].fill_below_y_m.has_value());
+  const Scene outer = parseCase(fillEdit("\"modelled\"", "\"layer_outer\""), "fill.toml");
+  EXPECT_NEAR(outer.bodies[1].add[0].inner_radius_m, 0.45, 1e-12);
+  EXPECT_NO_THROW(buildParticles(outer));
+}
+
+TEST(CaseFile, FillBadValuesNameFileLineAndKey) {
+  const std::vector<BadCase> cases = {
+      {"fraction above 1", fillEdit("fraction = 0.25", "fraction = 1.5"), 22,
+       "bodies[1].fill.fraction", "within (0, 1]"},
+      {"negative fraction", fillEdit("fraction = 0.25", "fraction = -0.1"), 22,
+       "bodies[1].fill.fraction", "within (0, 1]"},
+      {"fraction 0", fillEdit("fraction = 0.25", "fraction = 0"), 22, "bodies[1].fill.fraction",
+       "leave the body out"},
+      {"fraction with a unit", fillEdit("fraction = 0.25", "fraction = \"25 %\""), 22,
+       "bodies[1].fill.fraction", "unit"},
+      {"fraction missing", fillEdit("fraction = 0.25, ", ""), 22, "bodies[1].fill.fraction",
+       "missing required key"},
+      {"unknown reading", fillEdit("\"modelled\"", "\"modeled\""), 22, "bodies[1].fill.reading",
+       "did you mean 'modelled'?"},
+      {"reading missing", fillEdit(", reading = \"modelled\"", ""), 22, "bodies[1].fill.reading",
+       "missing required key"},
+      {"unknown key in fill", fillEdit("reading =", "side = \"inner\", reading ="), 22,
+       "bodies[1].fill.side", "unknown key"},
+      {"fill not a table",
+       fillEdit("fill = { fraction = 0.25, reading = \"modelled\" }", "fill = 0.25"), 22,
+       "bodies[1].fill", "expected an inline table"},
+      {"fill on a disk",
+       fillEdit("shape = \"annulus\"\ninner_radius = 0.3\nouter_radius = 0.5",
+                "shape = \"disk\"\ncenter = [0, -0.45]\nradius = 0.1"),
+       22, "bodies[1].fill", "needs shape = \"annulus\""},
+      {"fill and fill_below_y", fillEdit("fill =", "fill_below_y = \"0.1 m\"\nfill ="), 23,
+       "bodies[1].fill", "give only one of 'fill'"},
+      {"misspelt key", fillEdit("fill =", "fil ="), 22, "bodies[1].fil", "did you mean 'fill'?"},
+      {"layer thinner than 3 dx",
+       fillEdit("fraction = 0.25, reading = \"modelled\"",
+                "fraction = 0.05, reading = \"layer_inner\""),
+       16, "bodies[1]", "particles across"},
+  };
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.what);
+    try {
+      parseCase(c.text, "bad.toml");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      if (std::getenv("UNDEX_SHOW_MESSAGES")) std::printf("%s\n", e.what());
+      EXPECT_EQ(e.file(), "bad.toml");
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      EXPECT_EQ(e.key(), c.key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("bad.toml:" + std::to_string(c.line), 0), 0u)
+          << e.what();
+    }
+  }
+  // A fill in an axisymmetric scene.
+  std::string rz = fillEdit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"");
+  try {
+    parseCase(rz, "bad.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "bodies[1].fill") << e.what();
+    EXPECT_NE(std::string(e.what()).find("plane strain"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

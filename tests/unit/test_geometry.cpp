@@ -283,6 +283,156 @@ TEST(FillLevel, LatticeParticlesBelowLevelMatchFraction) {
   }
 }
 
+// Area of the intersection of two disks of radii a and b whose centres are d apart (the lens).
+double lensArea(double a, double b, double d) {
+  if (d >= a + b) return 0.0;
+  if (d <= std::abs(a - b)) return kPi * std::min(a, b) * std::min(a, b);
+  const double ca = (d * d + a * a - b * b) / (2.0 * d * a);
+  const double cb = (d * d + b * b - a * a) / (2.0 * d * b);
+  return a * a * std::acos(ca) + b * b * std::acos(cb) -
+         0.5 * std::sqrt((-d + a + b) * (d + a - b) * (d - a + b) * (d + a + b));
+}
+
+const std::vector<SymmetryPlane> kHalf = {SymmetryPlane{0, 0.0}};  // x = 0, x < 0 kept
+
+// The chord integral of a body's region against exact areas: an annulus below levels (segment
+// formula), the paper's interlayer trimmed to a disk about the charge (lens formulas), a
+// rectangle less a disk, the kept sides of an x and a y plane.
+TEST(FillLevel, AreaProfileMatchesExactAreas) {
+  const double ri = 3.528, ro = 4.3;
+  const Body gap = bodyOf("gap", annulus(Vec2::Zero(), ri, ro));
+  const BodyAreaProfile full(gap, {}), half(gap, kHalf);
+  EXPECT_NEAR(full.total(), kPi * (ro * ro - ri * ri), 1e-6);
+  EXPECT_NEAR(half.total(), 0.5 * kPi * (ro * ro - ri * ri), 1e-6);
+  for (double y : {-4.2, -3.6, -2.0, 0.0, 1.3, 3.9}) {
+    EXPECT_NEAR(full.areaBelow(y), annulusAreaBelow(ri, ro, y), 2e-6) << y;
+    EXPECT_NEAR(half.areaBelow(y), 0.5 * annulusAreaBelow(ri, ro, y), 2e-6) << y;
+  }
+  // The paper's double hull: the interlayer within 3 m of the charge at (0, −4.418).
+  Body trimmed = gap;
+  trimmed.within.push_back(disk(Vec2(0.0, -4.418), 3.0));
+  const double lens = lensArea(3.0, ro, 4.418) - lensArea(3.0, ri, 4.418);
+  EXPECT_NEAR(BodyAreaProfile(trimmed, {}).total(), lens, 1e-6);
+  EXPECT_NEAR(BodyAreaProfile(trimmed, kHalf).total(), 0.5 * lens, 1e-6);
+  // Holes and a plane y = c (kept below).
+  Body plate = bodyOf("plate", rectangle(Vec2(-1.0, -0.5), Vec2(2.0, 0.5)));
+  plate.subtract.push_back(disk(Vec2(0.2, 0.1), 0.3));
+  EXPECT_NEAR(BodyAreaProfile(plate, {}).total(), 3.0 - kPi * 0.09, 1e-6);
+  const std::vector<SymmetryPlane> below = {SymmetryPlane{1, -2.0}};
+  EXPECT_NEAR(BodyAreaProfile(gap, below).total(), annulusAreaBelow(ri, ro, -2.0), 2e-6);
+}
+
+// fill = {reading = "whole_gap"}: the level of fillLevelForFraction, shifted by the annulus
+// centre; the trims do not change it.
+TEST(FillLevel, WholeGapReadingIsTheAnnulusLevel) {
+  Body b = bodyOf("gap", annulus(Vec2(0.3, -1.0), 3.528, 4.3));
+  b.within.push_back(disk(Vec2(0.3, -5.418), 3.0));
+  b.fill = Body::Fill{Body::Fill::Reading::WholeGap, 0.25};
+  applyFill(b, kHalf);
+  ASSERT_TRUE(b.fill_below_y_m.has_value());
+  EXPECT_NEAR(*b.fill_below_y_m, -1.0 - 2.763017, 5e-7);
+  EXPECT_DOUBLE_EQ(b.add[0].radius_m, 4.3);  // the shape is kept
+}
+
+// fill = {reading = "modelled"}: the level holds the fraction of the modelled area. Exact where the
+// modelled region is itself an annulus below a level; the paper's trimmed interlayer against a
+// count of lattice particles.
+TEST(FillLevel, ModelledReadingHoldsFractionOfTrimmedArea) {
+  const double ri = 3.528, ro = 4.3;
+  for (double f : {0.25, 0.5, 0.75}) {
+    // A concentric trim disk of radius 4.0: the modelled region is the annulus 3.528–4.0.
+    Body c = bodyOf("gap", annulus(Vec2::Zero(), ri, ro));
+    c.within.push_back(disk(Vec2::Zero(), 4.0));
+    c.fill = Body::Fill{Body::Fill::Reading::Modelled, f};
+    applyFill(c, kHalf);
+    EXPECT_NEAR(*c.fill_below_y_m, fillLevelForFraction(ri, 4.0, f), 1e-5) << f;
+    // A trim rectangle below y = −2: the modelled region is the annulus below −2.
+    Body r = bodyOf("gap", annulus(Vec2::Zero(), ri, ro));
+    r.within.push_back(rectangle(Vec2(-5.0, -5.0), Vec2(5.0, -2.0)));
+    r.fill = Body::Fill{Body::Fill::Reading::Modelled, f};
+    applyFill(r, {});
+    EXPECT_NEAR(annulusAreaBelow(ri, ro, *r.fill_below_y_m), f * annulusAreaBelow(ri, ro, -2.0),
+                1e-5)
+        << f;
+  }
+  // The paper's interlayer trimmed to 3 m about the charge, half model, square lattice at 2 mm
+  // (the region is 386 spacings across; the boundary staircase, as in SquareCountsMatchArea,
+  // stays within 0.5 %): the particles below the level hold the fraction of the trimmed area.
+  const double lens = 0.5 * (lensArea(3.0, ro, 4.418) - lensArea(3.0, ri, 4.418));
+  double previous = -ro;
+  for (double f : {0.25, 0.5, 0.75}) {
+    Body b = bodyOf("inter", annulus(Vec2::Zero(), ri, ro));
+    b.within.push_back(disk(Vec2(0.0, -4.418), 3.0));
+    b.fill = Body::Fill{Body::Fill::Reading::Modelled, f};
+    applyFill(b, kHalf);
+    EXPECT_GT(*b.fill_below_y_m, previous);
+    previous = *b.fill_below_y_m;
+    // The same level in the full model (the trim is symmetric about x = 0).
+    Body full = bodyOf("inter", annulus(Vec2::Zero(), ri, ro));
+    full.within = b.within;
+    full.fill = b.fill;
+    applyFill(full, {});
+    EXPECT_NEAR(*full.fill_below_y_m, *b.fill_below_y_m, 1e-5);
+    const double dx = 0.002;
+    const ParticleLattice p = buildParticles(sceneOf({b}, dx, true));
+    // The lattice rows at (j + ½) dx below the level stand for the strips up to the row edge
+    // above it, y_q = ceil(level/dx − ½) dx; the rest of the difference is the staircase along
+    // the circles (measured: 2e-5 of the area).
+    const double y_q = std::ceil(*b.fill_below_y_m / dx - 0.5) * dx;
+    Body region = b;
+    region.fill_below_y_m.reset();
+    const BodyAreaProfile profile(region, kHalf);
+    EXPECT_NEAR(profile.areaBelow(*b.fill_below_y_m), f * lens, 1e-6);
+    EXPECT_NEAR(totalArea(p), profile.areaBelow(y_q), 2e-4 * f * lens) << f;
+    EXPECT_NEAR(totalArea(p), f * lens, 0.005 * f * lens) << f;
+    std::printf(
+        "modelled fill %.0f %%: level y = %.4f m; lattice %.5f, exact %.5f at the row edge, %.5f "
+        "of %.5f m^2 at the level (half model)\n",
+        100 * f, *b.fill_below_y_m, totalArea(p), profile.areaBelow(y_q), f * lens, lens);
+  }
+  // A fraction of 1 keeps the whole modelled region.
+  Body all = bodyOf("inter", annulus(Vec2::Zero(), ri, ro));
+  all.within.push_back(disk(Vec2(0.0, -4.418), 3.0));
+  all.fill = Body::Fill{Body::Fill::Reading::Modelled, 1.0};
+  applyFill(all, kHalf);
+  EXPECT_NEAR(totalArea(buildParticles(sceneOf({all}, 0.002, true))), lens, 0.005 * lens);
+}
+
+// fill = {reading = "layer_inner" | "layer_outer"}: an annulus of the fraction of the thickness
+// against the inner / outer radius; exact ring areas, and the paper's trimmed interlayer against
+// the lens formulas, on the square and the polar lattice.
+TEST(FillLevel, LayerReadingsAreAnnuliOfPartOfTheThickness) {
+  const double ri = 3.528, ro = 4.3, t = ro - ri;
+  for (double f : {0.25, 0.5, 0.75, 1.0}) {
+    Body in = bodyOf("in", annulus(Vec2::Zero(), ri, ro));
+    in.fill = Body::Fill{Body::Fill::Reading::LayerInner, f};
+    applyFill(in, kHalf);
+    EXPECT_DOUBLE_EQ(in.add[0].inner_radius_m, ri);
+    EXPECT_NEAR(in.add[0].radius_m, ri + f * t, 1e-12);
+    EXPECT_FALSE(in.fill_below_y_m.has_value());
+    Body out = bodyOf("out", annulus(Vec2::Zero(), ri, ro));
+    out.fill = Body::Fill{Body::Fill::Reading::LayerOuter, f};
+    applyFill(out, kHalf);
+    EXPECT_NEAR(out.add[0].inner_radius_m, ro - f * t, 1e-12);
+    EXPECT_DOUBLE_EQ(out.add[0].radius_m, ro);
+    EXPECT_DOUBLE_EQ(out.fill->annulus_inner_m, ri);
+    // Whole rings, polar lattice: their areas sum to the ring area exactly.
+    in.lattice = Body::Lattice::Polar;
+    EXPECT_NEAR(totalArea(buildParticles(sceneOf({in}, 0.02, true))),
+                0.5 * kPi * ((ri + f * t) * (ri + f * t) - ri * ri), 1e-9);
+    // Trimmed to 3 m about the charge, square lattice at 2 mm (≥ 96 spacings across).
+    for (Body* b : {&in, &out}) {
+      b->lattice = Body::Lattice::Square;
+      b->within = {disk(Vec2(0.0, -4.418), 3.0)};
+      const double a = b->add[0].inner_radius_m, c = b->add[0].radius_m;
+      const double exact = 0.5 * (lensArea(3.0, c, 4.418) - lensArea(3.0, a, 4.418));
+      EXPECT_NEAR(BodyAreaProfile(*b, kHalf).total(), exact, 1e-6);
+      EXPECT_NEAR(totalArea(buildParticles(sceneOf({*b}, 0.002, true))), exact, 0.005 * exact)
+          << b->name << " " << f;
+    }
+  }
+}
+
 // Particle counts of the paper's half models at dx = 5 mm, printed against the paper's.
 TEST(Lattice, PaperSceneParticleCounts) {
   struct Row {
