@@ -606,7 +606,9 @@ TEST(CaseFile, PaperScenesAsSpecified) {
   const Scene d25 = loadCase(repo("cases/double_hull_25.toml"));
   ASSERT_EQ(d25.bodies.size(), 5u);
   ASSERT_TRUE(d25.bodies[2].fill_below_y_m.has_value());
-  EXPECT_NEAR(*d25.bodies[2].fill_below_y_m, -2.763017, 1e-9);
+  EXPECT_NEAR(*d25.bodies[2].fill_below_y_m, -2.763017, 5e-7);  // fill = 25 % of the whole gap
+  ASSERT_TRUE(d25.bodies[2].fill.has_value());
+  EXPECT_EQ(d25.bodies[2].fill->reading, Body::Fill::Reading::WholeGap);
   const Scene d0 = loadCase(repo("cases/double_hull_0.toml"));
   EXPECT_EQ(d0.bodies.size(), 4u);
   const Scene d100 = loadCase(repo("cases/double_hull_100.toml"));
