@@ -14,8 +14,8 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
-#include "verification/problems.hpp"
 #include "render/line_plot.hpp"
+#include "verification/problems.hpp"
 
 namespace undex::app {
 namespace fs = std::filesystem;
@@ -180,9 +180,12 @@ int stabilityMap(const StudyOptions& o) {
   }
   {
     Sweep s{"tension", "particles across the tension box", {4, 8, 16, 24}, {}, {}};
-    s.rows = {"artificial stress", "no artificial stress"};
+    s.rows = {"artificial stress", "no artificial stress", "quadratic solid grad. + art. stress",
+              "quadratic solid grad., none"};
     s.run = [](std::size_t row, double across) {
-      return verification::steelTensionBox(int(across), row == 0);
+      return verification::steelTensionBox(
+          int(across), row % 2 == 0, 0.3,
+          row < 2 ? SolidGradient::Kernel : SolidGradient::Quadratic);
     };
     sweeps.push_back(s);
   }
@@ -190,11 +193,22 @@ int stabilityMap(const StudyOptions& o) {
     // Resolution across a thin shell: the hull plates of the paper scenes are 4–6 particles
     // thick at dx = 5 mm. The CSV's error column is the bending-period error (see problems.hpp).
     Sweep s{"shell", "particles across a vibrating steel plate", {1, 2, 3, 4, 6, 8}, {}, {}};
-    s.rows = {"art. stress (5 m/s)", "none (5 m/s)", "art. stress + gradient corr. (5 m/s)",
-              "art. stress (200 m/s)", "none (200 m/s)"};
+    // Rows 5–7: the consistent solid gradients (numerics.solid_gradient, sph/solid_stress.hpp).
+    s.rows = {"art. stress (5 m/s)",
+              "none (5 m/s)",
+              "art. stress + gradient corr. (5 m/s)",
+              "art. stress (200 m/s)",
+              "none (200 m/s)",
+              "quadratic solid grad. (5 m/s)",
+              "Bonet-Lok linear solid grad. (5 m/s)",
+              "quadratic + art. stress (200 m/s)"};
     s.run = [](std::size_t row, double across) {
-      const bool art = row == 0 || row == 2 || row == 3;
-      return verification::steelPlateBending(int(across), art, row == 2, row < 3 ? 5.0 : 200.0);
+      const bool art = row == 0 || row == 2 || row == 3 || row == 7;
+      const double v0 = row < 3 || row == 5 || row == 6 ? 5.0 : 200.0;
+      const SolidGradient solid = row == 5 || row == 7 ? SolidGradient::Quadratic
+                                  : row == 6           ? SolidGradient::Linear
+                                                       : SolidGradient::Kernel;
+      return verification::steelPlateBending(int(across), art, row == 2, v0, solid);
     };
     s.accuracy_bound = 0.25;
     sweeps.push_back(s);

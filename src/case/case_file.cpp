@@ -359,6 +359,7 @@ void parseNumerics(const Reader& top, Scene& scene) {
             "pair_precision",
             "pair_kernel",
             "gradient_correction",
+            "solid_gradient",
             "cfl",
             "av_alpha",
             "av_beta",
@@ -399,6 +400,23 @@ void parseNumerics(const Reader& top, Scene& scene) {
                        ? PairKernel::Vector
                        : PairKernel::Scalar;
   nm.gradient_correction = r.boolean("gradient_correction", nm.gradient_correction);
+  const std::string solid = r.choice("solid_gradient", {"kernel", "linear", "quadratic"}, "kernel");
+  nm.solid_gradient = solid == "quadratic" ? SolidGradient::Quadratic
+                      : solid == "linear"  ? SolidGradient::Linear
+                                           : SolidGradient::Kernel;
+  if (nm.solid_gradient != SolidGradient::Kernel) {
+    // The conjugate solid force (sph/solid_stress.hpp) is written for the plane and the scalar
+    // pair loop so far: r–z needs its hoop work in the conjugate form, the batched loop the
+    // skipped strong pairs.
+    if (nm.geometry != GeometryKind::PlaneStrain)
+      r.fail("solid_gradient", "'" + solid +
+                                   "' is plane strain only so far; with geometry = "
+                                   "\"axisymmetric\" use \"kernel\"");
+    if (nm.pair_kernel != PairKernel::Scalar)
+      r.fail("solid_gradient", "'" + solid +
+                                   "' needs pair_kernel = \"scalar\" (the batched loop has the "
+                                   "kernel form only)");
+  }
   nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
   r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);
   nm.av_alpha = r.quantity("av_alpha", Dimension::Dimensionless, nm.av_alpha);
@@ -747,24 +765,6 @@ Shape parseShape(const Reader& r) {
   return s;
 }
 
-void parseBodies(const Reader& top, Scene& scene) {
-  const toml::node* n = top.node("bodies");
-  if (!n) throw InputError(top.file(), 0, "bodies", "missing [[bodies]]: a scene needs a body");
-  auto a = n->as_array();
-  if (!a || !a->is_array_of_tables() || a->empty())
-    throw InputError(top.file(), lineOf(*n), "bodies",
-                     "expected an array of tables [[bodies]], got " + typeName(*n));
-  std::vector<std::string> material_names;
-  for (const Material& m : scene.materials) material_names.push_back(m.name);
-  std::vector<std::string> body_names;
-  for (std::size_t i = 0; i < a->size(); ++i) {
-    const toml::table& t = *a->get(i)->as_table();
-    const std::string path = "bodies[" + std::to_string(i) + "]";
-    std::vector<std::string> keys = kShapeKeys;
-    keys.insert(keys.begin(), {"name", "material"});
-    keys.insert(keys.end(), {"subtract", "subtract_bodies", "within", "fill_below_y", "fill",
-                             "velocity", "lattice"});
-    Reader r(top.file(), t, path, keys);
 // `fill = {fraction = f, reading = "..."}`: the interlayer fill of an annulus body, applied to it
 // (geometry/fill_level.hpp applyFill) once its holes and trims are known.
 void parseFill(const Reader& r, const Scene& scene, Body& b) {
@@ -803,6 +803,24 @@ void parseFill(const Reader& r, const Scene& scene, Body& b) {
   applyFill(b, scene.numerics.symmetry);
 }
 
+void parseBodies(const Reader& top, Scene& scene) {
+  const toml::node* n = top.node("bodies");
+  if (!n) throw InputError(top.file(), 0, "bodies", "missing [[bodies]]: a scene needs a body");
+  auto a = n->as_array();
+  if (!a || !a->is_array_of_tables() || a->empty())
+    throw InputError(top.file(), lineOf(*n), "bodies",
+                     "expected an array of tables [[bodies]], got " + typeName(*n));
+  std::vector<std::string> material_names;
+  for (const Material& m : scene.materials) material_names.push_back(m.name);
+  std::vector<std::string> body_names;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table& t = *a->get(i)->as_table();
+    const std::string path = "bodies[" + std::to_string(i) + "]";
+    std::vector<std::string> keys = kShapeKeys;
+    keys.insert(keys.begin(), {"name", "material"});
+    keys.insert(keys.end(), {"subtract", "subtract_bodies", "within", "fill_below_y", "fill",
+                             "velocity", "lattice"});
+    Reader r(top.file(), t, path, keys);
     Body b;
     b.case_line = r.line();
     b.name = r.string("name", "a string naming the body");
@@ -859,6 +877,7 @@ void parseFill(const Reader& r, const Scene& scene, Body& b) {
       }
     }
     b.fill_below_y_m = r.optQuantity("fill_below_y", Dimension::Length);
+    if (r.has("fill")) parseFill(r, scene, b);
     b.initial_velocity_m_s = r.optVec2("velocity", Dimension::Velocity).value_or(Vec2::Zero());
     body_names.push_back(b.name);
     scene.bodies.push_back(std::move(b));
@@ -877,7 +896,6 @@ void parseDetonation(const Reader& top, Scene& scene) {
   d.mode = mode == "none"            ? Detonation::Mode::None
            : mode == "instantaneous" ? Detonation::Mode::Instantaneous
                                      : Detonation::Mode::Programmed;
-    if (r.has("fill")) parseFill(r, scene, b);
   d.burn_width_h = r.quantity("burn_width", Dimension::Dimensionless, d.burn_width_h);
   r.require("burn_width", d.burn_width_h > 0.0 && d.burn_width_h <= 100.0, "within (0, 100]",
             d.burn_width_h);

@@ -86,6 +86,12 @@ enum class PairPrecision { Float64, Float32 };
 // The pair loop's code: one pair at a time (scalar), or batches of pairs in the vector units
 // (sph/pair_batch.hpp); both give the same bits.
 enum class PairKernel { Scalar, Vector };
+// The stress divergence between two particles that both carry strength (sph/solid_stress.hpp):
+// the SPH pair form of the rest of the solver (kernel), or the energy-conjugate force of a
+// consistent velocity gradient, exact for linear fields (linear: Bonet & Lok 1999's corrected
+// kernel gradient) or for quadratic ones (quadratic: a least-squares fit on the second-order
+// Taylor basis), which is what lets a plate a few particles thick bend as a plate.
+enum class SolidGradient { Kernel, Linear, Quadratic };
 
 struct SymmetryPlane {
   int axis = 0;  // 0: plane x = offset (normal along x); 1: plane y = offset
@@ -120,6 +126,7 @@ struct Numerics {
   // (Randles & Libersky 1996), exact for linear fields at free surfaces. Off by default (the
   // paper's scheme); `undex study stability --only shell` charts what it does to a thin plate.
   bool gradient_correction = false;
+  SolidGradient solid_gradient = SolidGradient::Kernel;
   // Pair stress: each particle's own (false) or the Hu & Adams (2006) density-weighted average.
   bool density_weighted_stress = true;
   double av_alpha = 1.0, av_beta = 2.0;  // Monaghan artificial viscosity

@@ -20,12 +20,24 @@ constexpr unsigned char kStrength = 1;   // particle carries deviatoric stress
 constexpr unsigned char kArtStress = 2;  // particle has a non-zero artificial stress
 constexpr unsigned char kGhost = 4;      // mirror ghost (rates discarded)
 constexpr unsigned char kActive = 8;     // moving or stressed (not quiescent)
+// h Σ_j V_j |∇W_ij| inside a 2D lattice for the cubic spline (2πh ∫|W'| r dr = 15/7): the
+// kernel form's stiffness, which its signal-speed time-step bound is stable for.
+constexpr double kKernelStiffness = 15.0 / 7.0;
+// Calibrated on the plate of `undex study stability --only shell` (quadratic fit, no bound):
+// stable at CFL 0.2 for 3–6 particles across, blown up at 0.25 (3 across) and 0.3 (3 and 4).
+// With the factor 1.5 the worst surface particle runs at an effective CFL 0.16 (margin 1.25)
+// and interior particles keep the kernel form's bound.
+constexpr double kSolidStiffnessScale = 1.5;
 
 }  // namespace
 
 template <int Dim>
 PairRates<Dim>::PairRates(std::vector<Material> materials, Numerics numerics)
-    : mats_(std::move(materials)), num_(std::move(numerics)), geom_{num_.geometry} {
+    : mats_(std::move(materials)),
+      num_(std::move(numerics)),
+      geom_{num_.geometry},
+      solid_(num_.solid_gradient == SolidGradient::Linear ? SolidGradient::Linear
+                                                          : SolidGradient::Quadratic) {
   // Quiescence thresholds per material, from its reference state (see Numerics::skip_quiescent).
   for (const Material& mat : mats_) {
     const double c2 = eos::evaluate(mat.eos, mat.density0_kg_m3, mat.e0_J_kg).sound_speed2;
@@ -64,12 +76,14 @@ void PairRates<Dim>::release() {
   auto release = [](auto& a) { std::decay_t<decltype(a)>().swap(a); };
   release(slot_x_), release(slot_h_), release(cell_active_);
   slots64_.release(), slots32_.release();
+  solid_.release();
 }
 
 template <int Dim>
 std::size_t PairRates<Dim>::bytes() const {
   auto b = [](const auto& a) { return a.capacity() * sizeof(a[0]); };
-  return b(slot_x_) + b(slot_h_) + slots64_.bytes() + slots32_.bytes() + b(cell_active_);
+  return b(slot_x_) + b(slot_h_) + slots64_.bytes() + slots32_.bytes() + b(cell_active_) +
+         solid_.bytes();
 }
 
 template <int Dim>
@@ -187,6 +201,19 @@ void PairRates<Dim>::pairLoop() {
   if (correct) slot_M.assign(slot_in.size(), MatR::Zero());
   auto& slot_ring = slots<R>().ring;
   if (axisymmetric) slot_ring.assign(slot_in.size(), Eigen::Matrix<R, 2, 1>::Zero());
+  // numerics.solid_gradient ≠ kernel: pairs of strong particles of one material get their stress
+  // divergence from SolidStress (collected here, evaluated after the loop); a strong particle's
+  // density rate and velocity gradient come from there too, so the loop leaves them out.
+  const bool conj = conjugateSolid();
+  const auto& order = grid_->order();
+  auto strongPair = [&](std::uint32_t k, std::uint32_t l) {
+    return (slot_in[k].flags & slot_in[l].flags & kStrength) &&
+           P_->mat[order[k]] == P_->mat[order[l]];
+  };
+  if (conj)
+    solid_.begin(
+        slot_in.size(), [&](std::size_t k) { return bool(slot_in[k].flags & kStrength); },
+        std::size_t((grid_->rows() + kStripeRows - 1) / kStripeRows));
   // One pair (slots k, l) within the kernel support: returns whether it interacted.
   auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij) -> bool {
     const SlotIn<R>& A = slot_in[k];
@@ -200,8 +227,9 @@ void PairRates<Dim>::pairLoop() {
     const R vdot = vij.dot(gradW);
     const R Vi = A.V, Vj = B.V;
     const auto cont = equations::continuity(form, A.m, B.m, A.rho, B.rho, Vi, Vj, vdot);
-    oa.drho += cont.drho_i;
-    ob.drho += cont.drho_j;
+    const bool own_rho_i = conj && (A.flags & kStrength), own_rho_j = conj && (B.flags & kStrength);
+    if (!own_rho_i) oa.drho += cont.drho_i;
+    if (!own_rho_j) ob.drho += cont.drho_j;
     R wi = cont.w_i, wj = cont.w_j;
     const auto visc_p =
         equations::viscousPressure<R>(dx, vij, r2, hij, A.c, B.c, A.rho, B.rho, alpha, beta);
@@ -209,6 +237,7 @@ void PairRates<Dim>::pairLoop() {
     oa.mu_max = std::max(oa.mu_max, visc_p.mu);
     ob.mu_max = std::max(ob.mu_max, visc_p.mu);
     MatR si = A.sigma, sj = B.sigma;
+    if (conj && strongPair(k, l)) si.setZero(), sj.setZero();  // SolidStress has their stress
     if ((A.flags | B.flags) & kArtStress) {
       const R fn = equations::artificialStressFactor(Kernel::template value<R>(r, hij),
                                                      Kernel::template value<R>(hij * inv_hdx, hij),
@@ -253,7 +282,7 @@ void PairRates<Dim>::pairLoop() {
         slot_ring[l] += Eigen::Matrix<R, 2, 1>(d.axial_momentum_j, d.energy_j);
       }
     }
-    if ((A.flags | B.flags) & kStrength) {
+    if (!conj && ((A.flags | B.flags) & kStrength)) {
       const MatR vg = vij * gradW.transpose();
       const R ai = wi / Vi, aj = wj / Vj;
       equations::addVelocityGradient(oa.L, ai, vg);
@@ -272,6 +301,7 @@ void PairRates<Dim>::pairLoop() {
     forEachPairInSupport(
         stripe, Kernel::kSupport,
         [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2, double hij) {
+          if (conj && strongPair(k, l)) solid_.addPair(std::size_t(stripe), k, l);
           if constexpr (std::is_same_v<R, double>)
             local += interact(k, l, dx, r2, hij);
           else
@@ -279,6 +309,19 @@ void PairRates<Dim>::pairLoop() {
         });
     return local;
   });
+  if (conj)
+    solid_.finish(
+        [&](std::size_t k) {
+          const SlotIn<R>& s = slot_in[k];
+          typename SolidStress<Dim>::Node node;
+          node.x = slot_x_[k], node.h = slot_h_[k];
+          node.v = s.v.template cast<double>();
+          node.V = double(s.V), node.rho = double(s.rho);
+          node.sigma = s.sigma.template cast<double>();
+          node.mat = P_->mat[order[k]];
+          return node;
+        },
+        [&](std::size_t k) { return !(slot_in[k].flags & kGhost); }, num_.kernel);
 }
 
 template <int Dim>
@@ -413,12 +456,17 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     const std::uint32_t i = order[k];
     if (i >= nr) continue;
     const SlotOut<R> so = batched() ? outFromColumns(k) : set.out[k];
-    const Vec<Dim> o_dv = so.dv.template cast<double>();
+    Vec<Dim> o_dv = so.dv.template cast<double>();
     Mat<Dim> o_L = so.L.template cast<double>();
-    const double o_drho = so.drho, o_de = so.de, o_mu_max = so.mu_max;
+    double o_drho = so.drho, o_de = so.de;
+    const double o_mu_max = so.mu_max;
     const Material& mat = mats_[P_->mat[i]];
     const bool strong = mat.hasStrength() && !P_->failed[i];
-    if (strong && num_.gradient_correction) {
+    if (conjugateSolid() && strong) {  // sph/solid_stress.hpp: L, ρ̇ and the stress force
+      const auto& sr = solid_.rates(k);
+      o_L = sr.L, o_drho += sr.drho;
+      o_dv += sr.force, o_de += sr.power;
+    } else if (strong && num_.gradient_correction) {
       // Normalised velocity gradient (Randles & Libersky 1996; Bonet & Lok 1999): L_i M_i⁻¹ with
       // M_i = −Σ_j (w_i/V_i) x_ij ⊗ ∇W_ij, so that a linear velocity field gives its exact
       // gradient also where the kernel support is cut by a free surface (M ≈ I inside). Where
@@ -459,6 +507,14 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     const double a = P_->dv[i].norm();
     const double dt_f = a > 0.0 ? std::sqrt(h / a) : dt_cv * 1e3;
     dt_bound = std::min({dt_bound, dt_cv, dt_f});
+    if (conjugateSolid() && strong) {
+      // The consistent gradient's operator is stiffer than the kernel's where the support is cut
+      // (h Σ|g| 5.9 at a plate's surface, 2.2 inside, against the kernel form's 15/7): the
+      // signal-speed bound scaled by kSolidStiffnessScale·(15/7)/(h Σ|g|) where that is below 1.
+      const double ratio =
+          kSolidStiffnessScale * kKernelStiffness / (h * solid_.rates(k).stiffness);
+      if (ratio < 1.0) dt_bound = std::min(dt_bound, dt_cv * ratio);
+    }
   }
   dt_bound_ = dt_bound;  // this process's; Simulation reduces it
 }

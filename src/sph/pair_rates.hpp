@@ -27,6 +27,7 @@
 #include "sph/integrator.hpp"
 #include "sph/pair_batch.hpp"
 #include "sph/particles.hpp"
+#include "sph/solid_stress.hpp"
 
 namespace undex {
 
@@ -131,6 +132,10 @@ class PairRates {
   template <class R>
   batch::SlotRecords<R, Dim> records();
   bool batched() const { return num_.pair_kernel == PairKernel::Vector; }
+  // numerics.solid_gradient ≠ kernel: the stress divergence of same-material pairs that both carry
+  // strength, their velocity gradient and density rate (sph/solid_stress.hpp).
+  bool conjugateSolid() const { return num_.solid_gradient != SolidGradient::Kernel; }
+  SolidStress<Dim> solid_;
   std::vector<unsigned char> cell_active_;     // cell holds a non-quiescent particle
   std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]
 };

@@ -138,7 +138,10 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
   timings_.eos += secondsSince(t0);
   t0 = Clock::now();
   const double hmax = maxSmoothingLength();  // ghosts copy h, so this holds for them too
-  ghosts_.build(P_, 2.0 * hmax);
+  // The kernel support 2 h; with a consistent solid gradient (sph/solid_stress.hpp) a ghost within
+  // the support of a real particle needs its own fit, which reaches another 2 h.
+  const double reach = num_.solid_gradient == SolidGradient::Kernel ? 2.0 : 4.0;
+  ghosts_.build(P_, reach * hmax);
   timings_.ghosts += secondsSince(t0);
   const std::size_t n = P_.size();
   t0 = Clock::now();

@@ -270,7 +270,7 @@ SphericalFreeFieldResult freeFieldSphericalCharge(const std::string& case_path, 
   return out;
 }
 
-ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl) {
+ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, SolidGradient solid) {
   Material steel = materialPreset("steel");
   steel.strength = StrengthModel::Elastic;
   steel.failure.model = failure::Model::None;
@@ -278,6 +278,7 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl) {
   Numerics num;
   num.dx_m = 1e-3;
   num.cfl = cfl;
+  num.solid_gradient = solid;
   const double L = across * num.dx_m;
   // Mirror walls on all four sides: the tension cannot relax, as in a periodic box.
   num.symmetry = {{0, -0.5 * L}, {0, 0.5 * L}, {1, -0.5 * L}, {1, 0.5 * L}};
@@ -312,7 +313,7 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl) {
 }
 
 ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradient_correction,
-                                double v0) {
+                                double v0, SolidGradient solid) {
   Material steel = materialPreset("steel");
   steel.strength = StrengthModel::Elastic;
   steel.failure.model = failure::Model::None;
@@ -321,6 +322,7 @@ ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradien
   Numerics num;
   num.dx_m = t / across;
   num.gradient_correction = gradient_correction;
+  num.solid_gradient = solid;
   num.symmetry = {{0, -0.5 * L}, {0, 0.5 * L}};
   const int along = 10 * across;
   InitialParticles<2> init;
