@@ -234,7 +234,11 @@ int stabilityMap(const StudyOptions& o) {
     render::PlotSeries poor{
         "stable, |error| > " + fmt::format("{:g}", sw.accuracy_bound), {}, {}, true, 7};  // brown
     std::vector<render::PlotSeries> good;
+    // Sweeps with an accuracy bound (the shell): also the error itself per row, log10 |error|
+    // against the parameter, so that 5 % and 30 % do not look alike as they do on the map.
+    std::vector<render::PlotSeries> errors;
     for (std::size_t row = 0; row < sw.rows.size(); ++row) {
+      errors.push_back({sw.rows[row], {}, {}, false, -1});
       render::PlotSeries g{sw.rows[row] + " (row " + std::to_string(row) + ")",
                            {},
                            {},
@@ -253,6 +257,10 @@ int stabilityMap(const StudyOptions& o) {
             sw.name, sw.rows[row], v, ok ? "stable  " : "UNSTABLE", r.energy_drift,
             r.interpenetrated, r.error, r.min_distance_dx, r.max_gap_dx);
         std::fflush(stdout);
+        if (ok && std::isfinite(r.error) && r.error != 0.0) {
+          errors.back().x.push_back(v);
+          errors.back().y.push_back(std::log10(std::abs(r.error)));
+        }
         const bool accurate = !(std::abs(r.error) > sw.accuracy_bound);  // NaN bound: always
         render::PlotSeries& dest = !ok ? bad : accurate ? g : poor;
         dest.x.push_back(v);
@@ -265,6 +273,23 @@ int stabilityMap(const StudyOptions& o) {
     for (auto& g : good)
       if (!g.x.empty()) plot.addSeries(g);
     plot.write(o.output / ("stability_" + sw.name + ".png"));
+    if (std::isfinite(sw.accuracy_bound)) {
+      render::LinePlot chart(render::LinePlotOptions{
+          .title = sw.name + ": log10 |error| of the stable runs (dashed: 5 % and 3 %)",
+          .x_title = sw.parameter,
+          .x_unit = "-",
+          .y_title = "log10 |error|",
+          .y_unit = "-"});
+      for (auto& e : errors)
+        if (!e.x.empty()) chart.addSeries(e);
+      for (double target : {0.05, 0.03})
+        chart.addReference({fmt::format("{:g} %", 100 * target),
+                            {*vmin, *vmax},
+                            {std::log10(target), std::log10(target)},
+                            false,
+                            -1});
+      chart.write(o.output / ("stability_" + sw.name + "_error.png"));
+    }
   }
   io::writeTextAtomically(o.output / "stability.csv", csv);
   fmt::print("undex study: wrote {} and stability_*.png\n", (o.output / "stability.csv").string());

@@ -72,4 +72,5 @@ TEST(StudySmoke, StabilityWritesParseableCsvAndMaps) {
   EXPECT_EQ(shell_unstable, 0);
   for (const char* s : {"density_ratio", "cfl", "tension", "shell"})
     EXPECT_TRUE(fs::exists(out / (std::string("stability_") + s + ".png"))) << s;
+  EXPECT_TRUE(fs::exists(out / "stability_shell_error.png"));  // the shell's error chart
 }
