@@ -341,8 +341,8 @@ std::vector<BadCase> badCases() {
             "dx = \"5 mm\"\npair_kernel = \"vector\"\nsolid_gradient = \"quadratic\""),
        6, "numerics.solid_gradient", "needs pair_kernel = \"scalar\""},
       {"solid gradient in r-z",
-       edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"\nsolid_gradient = \"linear\""),
-       6, "numerics.solid_gradient", "plane strain only so far"},
+       edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"\nsolid_gradient = \"linear\""), 6,
+       "numerics.solid_gradient", "plane strain only so far"},
       // Axisymmetric (r–z) scenes: x is the radius.
       {"bad geometry", edit("dx = \"5 mm\"", "dx = \"5 mm\"\ngeometry = \"spherical\""), 5,
        "numerics.geometry", "axisymmetric"},
@@ -385,9 +385,9 @@ std::vector<BadCase> badCases() {
   };
 }
 
-TEST(CaseFile, BadCasesNameFileLineAndKey) {
-  const auto cases = badCases();
-  EXPECT_GE(cases.size(), 30u);
+// Each case is refused with an InputError naming bad.toml, the line, the key and the fragment,
+// the message starting with file:line.
+void expectNamesFileLineAndKey(const std::vector<BadCase>& cases) {
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.what);
     try {
@@ -399,11 +399,16 @@ TEST(CaseFile, BadCasesNameFileLineAndKey) {
       EXPECT_EQ(e.line(), c.line) << e.what();
       EXPECT_EQ(e.key(), c.key) << e.what();
       EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
-      // The message itself starts with file:line.
       const std::string where = c.line > 0 ? "bad.toml:" + std::to_string(c.line) : "bad.toml";
       EXPECT_EQ(std::string(e.what()).rfind(where, 0), 0u) << e.what();
     }
   }
+}
+
+TEST(CaseFile, BadCasesNameFileLineAndKey) {
+  const auto cases = badCases();
+  EXPECT_GE(cases.size(), 30u);
+  expectNamesFileLineAndKey(cases);
 }
 
 TEST(CaseFile, BadCaseFilesInFolder) {
@@ -874,21 +879,7 @@ TEST(CaseFile, FillBadValuesNameFileLineAndKey) {
                 "fraction = 0.05, reading = \"layer_inner\""),
        16, "bodies[1]", "particles across"},
   };
-  for (const BadCase& c : cases) {
-    SCOPED_TRACE(c.what);
-    try {
-      parseCase(c.text, "bad.toml");
-      ADD_FAILURE() << "accepted";
-    } catch (const InputError& e) {
-      if (std::getenv("UNDEX_SHOW_MESSAGES")) std::printf("%s\n", e.what());
-      EXPECT_EQ(e.file(), "bad.toml");
-      EXPECT_EQ(e.line(), c.line) << e.what();
-      EXPECT_EQ(e.key(), c.key) << e.what();
-      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
-      EXPECT_EQ(std::string(e.what()).rfind("bad.toml:" + std::to_string(c.line), 0), 0u)
-          << e.what();
-    }
-  }
+  expectNamesFileLineAndKey(cases);
   // A fill in an axisymmetric scene.
   std::string rz = fillEdit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"");
   try {
