@@ -23,18 +23,23 @@ void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double r
                   io::kRunInfoMark, scene.numerics.dx_m, resolution_factor, particles));
 }
 
-double runInfoDx(const std::filesystem::path& folder, double fallback) {
+double runInfoNumber(const std::filesystem::path& folder, const std::string& key, double fallback) {
   std::ifstream info(folder / "run_info.toml");
+  const std::string lead = key + " = ";
   std::string line;
   while (std::getline(info, line))
-    if (line.rfind("dx_m = ", 0) == 0) {
+    if (line.rfind(lead, 0) == 0) {
       try {
-        return std::stod(line.substr(7));
+        return std::stod(line.substr(lead.size()));
       } catch (const std::exception&) {
         return fallback;
       }
     }
   return fallback;
+}
+
+double runInfoDx(const std::filesystem::path& folder, double fallback) {
+  return runInfoNumber(folder, "dx_m", fallback);
 }
 
 void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,

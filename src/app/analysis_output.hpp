@@ -3,6 +3,7 @@
 // the run loop only constructs the tracker, feeds it and calls these at the end.
 #pragma once
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "analysis/damage_tracker.hpp"
@@ -17,6 +18,8 @@ void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double r
                   std::size_t particles);
 // dx the run used, from <folder>/run_info.toml; `fallback` (case.toml's dx) without that file.
 double runInfoDx(const std::filesystem::path& folder, double fallback);
+// The number `key = value` of <folder>/run_info.toml; `fallback` without it.
+double runInfoNumber(const std::filesystem::path& folder, const std::string& key, double fallback);
 
 // Writes <out>/damage.csv; with `plots`, damage_K.png, damage_N.png and damage_H.png (shells),
 // damage_plate.png (plates on the axis of an r–z scene), each with a .csv of the plotted numbers

@@ -90,15 +90,34 @@ int main(int argc, char** argv) {
   auto* study = app.add_subcommand(
       "study",
       "speed-accuracy: error vs wall time over resolutions and methods; stability: map "
-      "of stable settings (density ratio, CFL, artificial stress)");
-  study->add_option("which", study_opts.which, "speed-accuracy or stability")
+      "of stable settings (density ratio, CFL, artificial stress); damage: the hull scenes' "
+      "damage metrics over failure models, methods and dx");
+  study->add_option("which", study_opts.which, "speed-accuracy, stability or damage")
       ->required()
-      ->check(CLI::IsMember({"speed-accuracy", "stability"}));
+      ->check(CLI::IsMember({"speed-accuracy", "stability", "damage"}));
   study->add_option("--output", study_opts.output, "output folder")->capture_default_str();
   study->add_flag("--quick", study_opts.quick, "fewer resolutions");
-  study->add_option("--only", study_opts.only,
-                    "run only these problems (sod, water_gas, cj_water, free_field_2d) or sweeps "
-                    "(density_ratio, cfl, tension, shell)");
+  study
+      ->add_option("--only", study_opts.only,
+                   "run only these problems (sod, water_gas, cj_water, free_field_2d) or sweeps "
+                   "(density_ratio, cfl, tension, shell); damage: hulls (single_hull, "
+                   "double_hull_100) and/or settings (ef0.3, ef0.1, ef0.2, ef0.5, jc_weldox, "
+                   "quadratic, wendland)")
+      ->delimiter(',');
+  study
+      ->add_option("--resolution", study_opts.resolution,
+                   "damage: dx factor at which the settings are compared")
+      ->capture_default_str();
+  study
+      ->add_option("--resolutions", study_opts.resolutions,
+                   "damage: dx factors of the baseline's resolution axis")
+      ->delimiter(',')
+      ->capture_default_str();
+  study->add_option("--end-time", study_opts.end_time, "damage: replaces the cases' end time");
+  study->add_option("--threads", study_opts.threads, "damage: OpenMP threads per run (0: all)");
+  study->add_option("--reuse", study_opts.reuse,
+                    "damage: output root of earlier `undex run`s whose <case> folders count as "
+                    "the baseline at their dx");
 
   CLI11_PARSE(app, argc, argv);
   opts.frames = !no_frames;

@@ -1,5 +1,6 @@
 #include "app/report.hpp"
 #include "app/analysis_output.hpp"
+#include "app/run_results.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,35 +28,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double toNumber(const std::string& s) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(s, &used);
-    return used > 0 ? v : kNaN;
-  } catch (const std::exception&) {
-    return kNaN;  // "nan", "inf" spellings the writer never produces, empty cells
-  }
-}
-
-struct Series {
-  std::vector<double> t, v;
-};
-
-// Value at time `t` by linear interpolation; the last value if the run ended before `t`
-// (`ended_early` set). NaN for an empty series.
-double valueAt(const Series& s, double t, bool* ended_early = nullptr) {
-  if (s.t.empty()) return kNaN;
-  if (t >= s.t.back() * (1 - 1e-6)) {
-    if (ended_early && t > s.t.back() * (1 + 1e-6)) *ended_early = true;
-    return s.v.back();
-  }
-  for (std::size_t k = 1; k < s.t.size(); ++k)
-    if (s.t[k] >= t) {
-      const double f = (t - s.t[k - 1]) / (s.t[k] - s.t[k - 1]);
-      return s.v[k - 1] + f * (s.v[k] - s.v[k - 1]);
-    }
-  return s.v.back();
-}
+using Series = TimeSeries;
 
 struct Run {
   std::string name;
@@ -66,8 +39,10 @@ struct Run {
   std::map<std::string, Series> damage;  // damage.csv column → series
   std::map<std::string, Series> probes;  // probes.csv pressure probes
   std::string inner_shell, outer_shell;  // shell body names (equal for a single shell)
-  std::optional<int> fill;               // interlayer fill [%] of double_hull_<fill>
+  std::optional<int> fill;               // interlayer fill [%] of a double hull
+  std::string fill_reading;              // the `fill` key's reading; empty at 0 and 100 %
   double dx_m = kNaN;                    // run_info.toml (after --resolution), else case.toml
+  double particles = kNaN;               // run_info.toml
   const Series* column(const std::string& c) const {
     const auto it = damage.find(c);
     return it == damage.end() ? nullptr : &it->second;
@@ -96,39 +71,19 @@ Run loadRun(const fs::path& folder) {
   }
   const Scene& sc = *r.scene;
   r.dx_m = runInfoDx(folder, sc.numerics.dx_m);
-  double r_min = INFINITY, r_max = -INFINITY;
-  for (int b : sc.analysis.shell_bodies) {
-    const Body& body = sc.bodies[static_cast<std::size_t>(b)];
-    const double rad = body.add[0].kind == Shape::Kind::Annulus ? body.add[0].radius_m : 0.0;
-    if (rad < r_min) r_min = rad, r.inner_shell = body.name;
-    if (rad > r_max) r_max = rad, r.outer_shell = body.name;
-  }
-  if (r.name.rfind("double_hull_", 0) == 0) {
-    const double f = toNumber(r.name.substr(12));
-    if (std::isfinite(f)) r.fill = static_cast<int>(f);
-  }
-  if (std::ifstream d(folder / "damage.csv"); d) {
-    std::string line;
-    std::getline(d, line);
-    const std::vector<std::string> head = io::splitCsvLine(line);
-    while (std::getline(d, line)) {
-      const std::vector<std::string> cells = io::splitCsvLine(line);
-      if (cells.size() != head.size()) continue;
-      const double t = toNumber(cells[0]);
-      for (std::size_t c = 1; c < head.size(); ++c) {
-        r.damage[head[c]].t.push_back(t);
-        r.damage[head[c]].v.push_back(toNumber(cells[c]));
-      }
-    }
-  }
+  r.particles = runInfoNumber(folder, "particles", kNaN);
+  const ShellNames shells = shellNames(sc);
+  r.inner_shell = shells.inner, r.outer_shell = shells.outer;
+  if (const auto f = interlayerFill(sc)) r.fill = f->percent, r.fill_reading = f->reading;
+  r.damage = readTimeColumns(folder / "damage.csv");
   if (std::ifstream p(folder / "probes.csv"); p) {
     std::string line;
     std::getline(p, line);  // probe,quantity,time_s,value_SI
     while (std::getline(p, line)) {
       const std::vector<std::string> cells = io::splitCsvLine(line);
       if (cells.size() != 4 || cells[1] != "pressure") continue;
-      r.probes[cells[0]].t.push_back(toNumber(cells[2]));
-      r.probes[cells[0]].v.push_back(toNumber(cells[3]));
+      r.probes[cells[0]].t.push_back(numberOrNaN(cells[2]));
+      r.probes[cells[0]].v.push_back(numberOrNaN(cells[3]));
     }
   }
   r.ran = !r.damage.empty() || !r.probes.empty();
@@ -183,18 +138,23 @@ class Report {
   }
 
   void runsTable() {
-    md_ << "## Runs\n\n| case | folder | status | dx [m] | last output [ms] "
-           "|\n|---|---|---|---|---|\n";
+    md_ << "## Runs\n\n| case | folder | status | dx [m] | particles | interlayer fill | last "
+           "output [ms] |\n|---|---|---|---|---|---|---|\n";
     for (const Run& r : runs_) {
       double t_last = kNaN;
       for (const auto& [k, s] : r.damage)
         if (!s.t.empty()) t_last = s.t.back();
       for (const auto& [k, s] : r.probes)
         if (!s.t.empty() && !std::isfinite(t_last)) t_last = s.t.back();
-      md_ << fmt::format("| {} | `{}` | {} | {} | {} |\n", r.name, r.folder.string(),
+      const std::string fill =
+          !r.fill ? "—"
+                  : fmt::format("{} %{}", *r.fill,
+                                r.fill_reading.empty() ? "" : " (" + r.fill_reading + ")");
+      md_ << fmt::format("| {} | `{}` | {} | {} | {} | {} | {} |\n", r.name, r.folder.string(),
                          r.ran ? "run" : "not run (" + r.note + ")",
                          std::isfinite(r.dx_m) ? fmt::format("{:.4g}", r.dx_m) : "—",
-                         fmtValue(t_last * 1e3, 3));
+                         std::isfinite(r.particles) ? fmt::format("{:.0f}", r.particles) : "—",
+                         fill, fmtValue(t_last * 1e3, 3));
     }
     md_ << "\nThe paper's resolution is dx = 5 mm (free field 10 mm); a coarser run is not "
            "converged and its numbers are indicative only.\n\n";
@@ -213,22 +173,19 @@ class Report {
   }
 
   void paperTable() {
-    const std::vector<PaperRow> rows = {
+    std::vector<PaperRow> rows = {
         {"single_hull", "crevasse K: opening", "inner", "§2.4 text, Fig. 9 (\"about eight\")", "K",
          8.0},
         {"single_hull", "crevasse: lost-material length", "inner",
          "§2.4 text, Fig. 9 (\"about eight\")", "lost", 8.0},
         {"double_hull_100", "deflection N_A", "", "§2.4 text, Fig. 11a", "N_A", 2.5},
         {"double_hull_100", "deflection N_B", "", "§2.4 text, Fig. 11b", "N_B", 2.0},
-        {"double_hull_100", "inner-shell crevasse K", "inner",
-         "§2.4: no inner crevasse at t < 1.6 ms", "K", 0.0},
-        {"double_hull_75", "inner-shell crevasse K", "inner",
-         "§2.4: no inner crevasse at t < 1.6 ms", "K", 0.0},
-        {"double_hull_50", "inner-shell crevasse K", "inner",
-         "§2.4: no inner crevasse at t < 1.6 ms", "K", 0.0},
-        {"double_hull_25", "inner-shell crevasse K", "inner",
-         "§2.4: no inner crevasse at t < 1.6 ms", "K", 0.0},
     };
+    // §2.4: no inner-shell crevasse before 1.6 ms at any fill: a row for each double hull run.
+    for (const Run& r : runs_)
+      if (r.ran && r.fill && *r.fill > 0)
+        rows.push_back({r.name, "inner-shell crevasse K", "inner",
+                        "§2.4: no inner crevasse at t < 1.6 ms", "K", 0.0});
     md_ << "## Our values next to the paper's\n\n"
            "| case | metric | ours | paper | ours − paper | paper source |\n"
            "|---|---|---|---|---|---|\n";
@@ -257,19 +214,41 @@ class Report {
            "lost length does (8.2 and 1.5: a petal tears off or not).\n"
            "- **Deflection N** at a point on a breached part of the shell is the displacement "
            "of its fragments, not a dent (the single hull's point A).\n"
-           "- **Domain**: water farther than 3 m from the charge is not modelled (no wave "
-           "reaches it by 1.6 ms); the paper's particle counts at dx = 5 mm imply a larger "
-           "domain. So the 50, 75 and 100 % interlayer fills are the same model here and 25 % "
-           "nearly so (README, Case files): orderings between them can only come out equal.\n"
+           "- **Domain and fill**: water farther than 3 m from the charge is not modelled (no "
+           "wave reaches it by 1.6 ms). With the `whole_gap` reading of the interlayer fill, the "
+           "50, 75 and 100 % levels all lie above the modelled interlayer, so those cases are one "
+           "model and 25 % nearly so; the `modelled` reading fills fractions of the interlayer "
+           "that is modelled, the layer readings a part of the gap's thickness all around "
+           "(README, \"The interlayer fill\"). The paper's particle counts at dx = 5 mm fit an "
+           "untrimmed model with coarser interlayer water, not one of these.\n"
            "- **2D plane strain**: the charge is a line charge of 51.2 kg per metre, as in the "
            "paper's 2D model; the empirical free-field formulas are for spherical charges.\n\n";
   }
 
-  // Runs of the double hull by fill level, ascending.
-  std::vector<const Run*> doubleHulls() const {
+  // The fill readings of the partly filled double hulls among the runs ("" if there are none:
+  // then only 0 % and 100 %, which every reading shares).
+  std::vector<std::string> fillReadings() const {
+    std::vector<std::string> out;
+    for (const Run& r : runs_)
+      if (r.ran && r.fill && *r.fill > 0 && *r.fill < 100 &&
+          std::find(out.begin(), out.end(), r.fill_reading) == out.end())
+        out.push_back(r.fill_reading);
+    if (out.empty()) out.push_back("");
+    return out;
+  }
+  // The double hull run at `percent` interlayer water (the first one given).
+  const Run* doubleHullAt(int percent, const std::string& reading = "") const {
+    for (const Run& r : runs_)
+      if (r.ran && r.fill && *r.fill == percent &&
+          (percent == 0 || percent == 100 || r.fill_reading == reading))
+        return &r;
+    return nullptr;
+  }
+  // Runs of the double hull in one fill reading (with the shared 0 and 100 %), by fill, ascending.
+  std::vector<const Run*> doubleHulls(const std::string& reading) const {
     std::vector<const Run*> out;
     for (int f : {0, 25, 50, 75, 100})
-      if (const Run* r = find("double_hull_" + std::to_string(f))) out.push_back(r);
+      if (const Run* r = doubleHullAt(f, reading)) out.push_back(r);
     return out;
   }
 
@@ -298,51 +277,59 @@ class Report {
   void orderings() {
     md_ << "## The paper's orderings between cases\n\n"
            "| claim | paper | ours | verdict |\n|---|---|---|---|\n";
-    const auto dh = doubleHulls();
-    auto series = [&](const std::function<std::string(const Run*)>& col) {
-      std::vector<std::pair<std::string, double>> v;
-      for (const Run* r : dh) v.emplace_back(fmt::format("{} %", *r->fill), at(r, col(r), nullptr));
-      return v;
-    };
     auto finiteOnly = [](std::vector<std::pair<std::string, double>> v) {
       std::vector<double> out;
       for (auto& [k, x] : v)
         if (std::isfinite(x)) out.push_back(x);
       return out;
     };
-    const auto k_outer = series([](const Run* r) { return "K_" + r->outer_shell + "_over_R"; });
-    orderingLine("more interlayer water ⇒ smaller outer-shell crevasse K", "Fig. 10", k_outer, 2,
-                 [&] {
-                   const auto v = finiteOnly(k_outer);
-                   return std::is_sorted(v.rbegin(), v.rend());
-                 });
-    const auto n_a = series([](const Run*) { return std::string("N_A_over_R"); });
-    orderingLine("more interlayer water ⇒ larger deflection N_A", "Fig. 11a", n_a, 2, [&] {
-      const auto v = finiteOnly(n_a);
-      return std::is_sorted(v.begin(), v.end());
-    });
-    const auto n_b = series([](const Run*) { return std::string("N_B_over_R"); });
-    orderingLine("N_B smallest at 75 % fill", "Fig. 11b", n_b, 2, [&]() -> std::optional<bool> {
-      double best = INFINITY, at75 = kNaN;
-      for (const auto& [k, v] : n_b) {
-        if (std::isfinite(v)) best = std::min(best, v);
-        if (k == "75 %") at75 = v;
-      }
-      if (!std::isfinite(at75)) return std::nullopt;  // the 75 % case is needed
-      return at75 <= best;
-    });
-    for (const std::string role : {"outer", "inner"}) {
-      const auto h = series([&](const Run* r) {
-        return "H_" + (role == "outer" ? r->outer_shell : r->inner_shell) + "_over_R";
-      });
-      orderingLine("more interlayer water ⇒ larger plastic zone H (" + role + " shell)", "Fig. 8",
-                   h, 2, [&] {
-                     const auto v = finiteOnly(h);
-                     return std::is_sorted(v.begin(), v.end());
+    // The claims between fills, once per fill reading (README, "The interlayer fill").
+    for (const std::string& reading : fillReadings()) {
+      const auto dh = doubleHulls(reading);
+      const std::string in = reading.empty() ? "" : " [fill: " + reading + "]";
+      auto series = [&](const std::function<std::string(const Run*)>& col) {
+        std::vector<std::pair<std::string, double>> v;
+        for (const Run* r : dh)
+          v.emplace_back(fmt::format("{} %", *r->fill), at(r, col(r), nullptr));
+        return v;
+      };
+      const auto k_outer = series([](const Run* r) { return "K_" + r->outer_shell + "_over_R"; });
+      orderingLine("more interlayer water ⇒ smaller outer-shell crevasse K" + in, "Fig. 10",
+                   k_outer, 2, [&] {
+                     const auto v = finiteOnly(k_outer);
+                     return std::is_sorted(v.rbegin(), v.rend());
                    });
+      const auto n_a = series([](const Run*) { return std::string("N_A_over_R"); });
+      orderingLine("more interlayer water ⇒ larger deflection N_A" + in, "Fig. 11a", n_a, 2, [&] {
+        const auto v = finiteOnly(n_a);
+        return std::is_sorted(v.begin(), v.end());
+      });
+      const auto n_b = series([](const Run*) { return std::string("N_B_over_R"); });
+      orderingLine("N_B smallest at 75 % fill" + in, "Fig. 11b", n_b, 2,
+                   [&]() -> std::optional<bool> {
+                     double best = INFINITY, at75 = kNaN;
+                     for (const auto& [k, v] : n_b) {
+                       if (std::isfinite(v)) best = std::min(best, v);
+                       if (k == "75 %") at75 = v;
+                     }
+                     if (!std::isfinite(at75)) return std::nullopt;  // the 75 % case is needed
+                     return at75 <= best;
+                   });
+      for (const std::string role : {"outer", "inner"}) {
+        const auto h = series([&](const Run* r) {
+          return "H_" + (role == "outer" ? r->outer_shell : r->inner_shell) + "_over_R";
+        });
+        orderingLine("more interlayer water ⇒ larger plastic zone H (" + role + " shell)" + in,
+                     "Fig. 8", h, 2, [&] {
+                       const auto v = finiteOnly(h);
+                       return std::is_sorted(v.begin(), v.end());
+                     });
+      }
+    }
+    for (const std::string role : {"outer", "inner"}) {
       const Run* s = find("single_hull");
-      const Run* d0 = find("double_hull_0");
-      const Run* d100 = find("double_hull_100");
+      const Run* d0 = doubleHullAt(0);
+      const Run* d100 = doubleHullAt(100);
       auto hv = [&](const Run* r) {
         return r ? at(r, "H_" + (role == "outer" ? r->outer_shell : r->inner_shell) + "_over_R",
                       nullptr)
@@ -354,7 +341,7 @@ class Report {
                    [&] { return hs >= std::min(h0, h100) && hs <= std::max(h0, h100); });
     }
     const Run* s = find("single_hull");
-    const Run* d0 = find("double_hull_0");
+    const Run* d0 = doubleHullAt(0);
     const double ks = s ? at(s, "K_" + s->inner_shell + "_over_R", nullptr) : kNaN;
     const double k0 = d0 ? at(d0, "K_" + d0->inner_shell + "_over_R", nullptr) : kNaN;
     orderingLine(

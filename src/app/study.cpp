@@ -1,5 +1,6 @@
 // See study.hpp.
 #include "app/study.hpp"
+#include "app/damage_study.hpp"
 
 #include <omp.h>
 
@@ -305,8 +306,12 @@ int runStudy(const StudyOptions& options) {
   omp_set_num_threads(1);
   if (options.which == "speed-accuracy") return speedAccuracy(options);
   if (options.which == "stability") return stabilityMap(options);
+  if (options.which == "damage") {
+    omp_set_num_threads(options.threads > 0 ? options.threads : omp_get_num_procs());
+    return damageStudy(options);
+  }
   throw InputError("command line", 0, "study",
-                   "unknown study '" + options.which + "' (speed-accuracy or stability)");
+                   "unknown study '" + options.which + "' (speed-accuracy, stability or damage)");
 }
 
 }  // namespace undex::app

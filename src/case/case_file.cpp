@@ -533,6 +533,7 @@ const std::vector<std::string> kMaterialKeys = {"preset",
                                                 "D3",
                                                 "D4",
                                                 "D5",
+                                                "failure_strain_rate0",
                                                 "artificial_stress",
                                                 "adaptive_h",
                                                 "explosive"};
@@ -677,6 +678,8 @@ Material parseMaterial(const std::string& file, const std::string& name, const t
   double* d_vals[] = {&m.failure.D1, &m.failure.D2, &m.failure.D3, &m.failure.D4, &m.failure.D5};
   for (int i = 0; i < 5; ++i)
     if (auto v = r.optQuantity(d_keys[i], Dimension::Dimensionless)) *d_vals[i] = *v;
+  if (auto v = r.optQuantity("failure_strain_rate0", Dimension::Rate))
+    positive("failure_strain_rate0", m.failure.strain_rate0 = *v);
   if (m.failure.model != failure::Model::None &&
       !(m.strength == StrengthModel::JohnsonCook ||
         m.strength == StrengthModel::ElasticPerfectlyPlastic))

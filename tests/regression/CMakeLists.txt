@@ -56,7 +56,8 @@ target_compile_definitions(run_outputs_test PRIVATE UNDEX_EXE="$<TARGET_FILE:und
 add_dependencies(run_outputs_test undex)
 # End to end: `undex run` and `undex report` on tiny cases (src/analysis, src/app/report.cpp).
 undex_regression_test(analysis_smoke_test analysis_smoke_test.cpp)
-target_compile_definitions(analysis_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>")
+target_compile_definitions(analysis_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
+  UNDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(analysis_smoke_test undex)
 # The seven paper scenes at coarse resolution, end to end (cases/*.toml).
 undex_regression_test(paper_scenes_smoke_test paper_scenes_smoke_test.cpp)
@@ -65,5 +66,6 @@ target_compile_definitions(paper_scenes_smoke_test PRIVATE UNDEX_EXE="$<TARGET_F
 add_dependencies(paper_scenes_smoke_test undex)
 # `undex study` (it runs the verification problems of src/verification).
 undex_regression_test(study_smoke_test study_smoke_test.cpp)
-target_compile_definitions(study_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>")
+target_compile_definitions(study_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
+  UNDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(study_smoke_test undex)

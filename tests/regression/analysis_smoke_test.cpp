@@ -190,4 +190,37 @@ TEST(AnalysisSmoke, RunWritesDamageAndReportComparesCases) {
   EXPECT_GE(compared, 5);
 }
 
+// The report's comparison between fills: the double hulls at 0 and 100 % are shared by every
+// fill reading, the part fills are compared within their own reading (README, "The interlayer
+// fill"), and the runs table says which fill each run has. dx 40 mm, 10 µs: seconds.
+TEST(AnalysisSmoke, ReportComparesDoubleHullsWithinEachFillReading) {
+  const fs::path dir = fs::path(UNDEX_TEST_OUTPUT_DIR) / "analysis_smoke_fills";
+  fs::remove_all(dir);
+  const std::string out = (dir / "output").string();
+  std::string folders;
+  for (const char* c : {"double_hull_0", "double_hull_modelled_50", "double_hull_layer_inner_50",
+                        "double_hull_100"}) {
+    ASSERT_EQ(
+        run(std::string("run ") + UNDEX_SOURCE_DIR + "/cases/" + c +
+            ".toml --resolution 8 --end-time \"10 us\" --no-frames --threads 1 --output " + out),
+        0)
+        << c;
+    folders += " " + out + "/" + c;
+  }
+  ASSERT_EQ(run("report" + folders + " --output " + (dir / "report").string()), 0);
+  const std::string md = read(dir / "report/report.md");
+  EXPECT_NE(md.find("| 0 % |"), std::string::npos);
+  EXPECT_NE(md.find("| 50 % (modelled) |"), std::string::npos);
+  EXPECT_NE(md.find("| 50 % (layer_inner) |"), std::string::npos);
+  EXPECT_NE(md.find("| 100 % |"), std::string::npos);
+  for (const std::string reading : {"modelled", "layer_inner"}) {
+    const std::size_t at =
+        md.find("| more interlayer water ⇒ larger deflection N_A [fill: " + reading + "] |");
+    ASSERT_NE(at, std::string::npos) << reading;
+    const std::string line = md.substr(at, md.find('\n', at) - at);
+    for (const char* f : {"0 % = ", "50 % = ", "100 % = "})
+      EXPECT_NE(line.find(f), std::string::npos) << reading << ": " << line;
+  }
+}
+
 }  // namespace

@@ -1,10 +1,12 @@
-// `undex study speed-accuracy --quick` end to end: the CSV has a row per problem × method ×
+// `undex study` end to end. speed-accuracy --quick: the CSV has a row per problem × method ×
 // resolution with finite errors for the stable methods, and the charts are written.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -73,4 +75,97 @@ TEST(StudySmoke, StabilityWritesParseableCsvAndMaps) {
   for (const char* s : {"density_ratio", "cfl", "tension", "shell"})
     EXPECT_TRUE(fs::exists(out / (std::string("stability_") + s + ".png"))) << s;
   EXPECT_TRUE(fs::exists(out / "stability_shell_error.png"));  // the shell's error chart
+}
+
+namespace {
+
+std::vector<std::vector<std::string>> readCsvRows(const fs::path& file, std::string& header) {
+  std::ifstream in(file);
+  std::getline(in, header);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(undex::io::splitCsvLine(line));
+  return rows;
+}
+
+int runUndex(const std::string& args, const fs::path& log) {
+  const std::string cmd =
+      std::string("env -u DISPLAY ") + UNDEX_EXE + " " + args + " > " + log.string() + " 2>&1";
+  return std::system(cmd.c_str());
+}
+
+}  // namespace
+
+// `undex study damage` end to end at dx 40 mm to 20 µs (about 8 s): every hull × setting has a
+// row, the settings reach the solver (a lower failure strain fails more of the shell; the
+// quadratic solid gradient takes more steps, its stiffness bound on dt), a second call runs
+// nothing again, and a plain `undex run` of the case given by --reuse stands in for the
+// baseline with the same numbers.
+TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
+  const fs::path out = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_damage";
+  const fs::path log = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_damage.log";
+  fs::remove_all(out);
+  const std::string args =
+      "study damage --resolution 8 --resolutions 8 --end-time \"20 us\" "
+      "--threads 1 --output " +
+      out.string();
+  ASSERT_EQ(runUndex(args, log), 0);
+  std::string header;
+  const auto rows = readCsvRows(out / "damage.csv", header);
+  EXPECT_EQ(header,
+            "hull,setting,label,dx_mm,particles,steps,wall_s,energy_drift,K,lost,H,failed,K_inner,"
+            "H_inner,N_A,N_B,reused,status");
+  ASSERT_EQ(rows.size(), 2u * 7u);  // 2 hulls × 7 settings, the baseline at one resolution
+  std::map<std::string, std::vector<std::string>> single;  // setting → row of the single hull
+  for (const auto& r : rows) {
+    ASSERT_EQ(r.size(), 18u);
+    EXPECT_EQ(r[17], "done") << r[0] << " " << r[1];
+    EXPECT_EQ(r[16], "0");
+    if (r[0] == "single_hull") single[r[1]] = r;
+  }
+  ASSERT_EQ(single.size(), 7u);
+  auto failed = [&](const char* s) { return std::stod(single[s][11]); };
+  // Measured 0.0082, 0.0070, 0.0056, 0.0048: the same load fails more of the shell the lower the
+  // strain it takes. Equal neighbours are allowed (a coarse ring fails whole particles).
+  EXPECT_GE(failed("ef0.1"), failed("ef0.2"));
+  EXPECT_GE(failed("ef0.2"), failed("ef0.3"));
+  EXPECT_GE(failed("ef0.3"), failed("ef0.5"));
+  EXPECT_GT(failed("ef0.1"), failed("ef0.5"));
+  EXPECT_GT(std::stod(single["quadratic"][5]), 1.3 * std::stod(single["ef0.3"][5]));  // 138 / 79
+  for (const char* h : {"single_hull", "double_hull_100"})
+    for (const char* m : {"K", "lost", "N_A", "N_B", "H", "failed"})
+      EXPECT_TRUE(fs::exists(out / (std::string("damage_") + h + "_" + m + ".png"))) << h << m;
+  std::ifstream md(out / "damage.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(text.find("## Which settings reproduce the paper"), std::string::npos);
+
+  // Again: every run is found finished, none is run.
+  ASSERT_EQ(runUndex(args, log), 0);
+  std::ifstream again(log);
+  const std::string again_text((std::istreambuf_iterator<char>(again)), {});
+  EXPECT_EQ(again_text.find("running"), std::string::npos);
+  const auto rows_again = readCsvRows(out / "damage.csv", header);
+  ASSERT_EQ(rows_again.size(), rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_EQ(rows_again[k][16], "1");
+
+  // --reuse: a plain run of the case at the same dx and end time is the baseline.
+  const fs::path plain = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_damage_plain";
+  fs::remove_all(plain);
+  ASSERT_EQ(runUndex(std::string("run ") + UNDEX_SOURCE_DIR +
+                         "/cases/single_hull.toml --resolution 8 --end-time \"20 us\" --threads 1 "
+                         "--no-frames --output " +
+                         plain.string(),
+                     log),
+            0);
+  const fs::path out2 = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_damage_reuse";
+  fs::remove_all(out2);
+  ASSERT_EQ(runUndex("study damage --only single_hull,ef0.3 --resolution 8 --resolutions 8 "
+                     "--end-time \"20 us\" --threads 1 --reuse " +
+                         plain.string() + " --output " + out2.string(),
+                     log),
+            0);
+  const auto reused = readCsvRows(out2 / "damage.csv", header);
+  ASSERT_EQ(reused.size(), 1u);
+  EXPECT_EQ(reused[0][16], "1");
+  for (std::size_t c = 8; c < 16; ++c) EXPECT_EQ(reused[0][c], single["ef0.3"][c]) << c;
+  EXPECT_FALSE(fs::exists(out2 / "damage_runs"));  // nothing was run
 }

@@ -645,6 +645,28 @@ TEST(CaseFile, SchemaExampleParses) {
   EXPECT_DOUBLE_EQ(sc.materials[2].failure.plastic_strain_limit, 0.25);
 }
 
+// Johnson–Cook damage with a reference strain rate of its own (SCHEMA's Weldox 460 E example).
+TEST(CaseFile, JohnsonCookDamageConstantsAndReferenceRate) {
+  const Scene sc = parseCase(
+      edit("preset = \"water\"",
+           "preset = \"water\"\n[materials.steel]\npreset = \"steel\"\nfailure = \"johnson_cook\"\n"
+           "D1 = 0.0705\nD2 = 1.732\nD3 = -0.54\nD4 = -0.015\nD5 = 0\n"
+           "failure_strain_rate0 = \"5e-4 /s\""),
+      "jc.toml");
+  const failure::Params& f = sc.materials[2].failure;
+  EXPECT_EQ(f.model, failure::Model::JohnsonCookDamage);
+  EXPECT_DOUBLE_EQ(f.D2, 1.732);
+  EXPECT_DOUBLE_EQ(f.D4, -0.015);
+  EXPECT_DOUBLE_EQ(f.strain_rate0, 5e-4);
+  // ε_f at σ* = 1/3 (uniaxial tension), ε̇ = 1e4 /s: (0.0705 + 1.732 e^(−0.18)) (1 − 0.015 ln 2e7)
+  EXPECT_NEAR(failure::jcFractureStrain(f, 1.0 / 3.0, 1e4, 0.0),
+              (0.0705 + 1.732 * std::exp(-0.18)) * (1 - 0.015 * std::log(2e7)), 1e-12);
+  EXPECT_THROW(
+      parseCase(edit("preset = \"water\"", "preset = \"water\"\nfailure_strain_rate0 = \"0 /s\""),
+                "jc.toml"),
+      InputError);
+}
+
 TEST(CaseFile, DefaultCaseIsEmbeddedAndSmall) {
   EXPECT_EQ(std::string(kDefaultCaseToml), readFile(repo("cases/default.toml")))
       << "regenerate src/case/default_case.hpp from cases/default.toml";

@@ -1,0 +1,365 @@
+// See damage_study.hpp.
+#include "app/damage_study.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+
+#include "app/analysis_output.hpp"
+#include "app/run_case.hpp"
+#include "app/run_results.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
+#include "render/line_plot.hpp"
+
+namespace undex::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One way of running the scenes; `apply` changes a loaded scene accordingly.
+struct Setting {
+  std::string id, label;
+  std::function<void(Scene&)> apply;
+};
+
+// Sets the failure model of every material that can fail (the hull steel).
+void setFailure(Scene& scene, const failure::Params& f) {
+  for (Material& m : scene.materials)
+    if (m.failure.model != failure::Model::None) m.failure = f;
+}
+
+failure::Params plasticStrain(double eps_f) {
+  failure::Params f;
+  f.model = failure::Model::PlasticStrain;
+  f.plastic_strain_limit = eps_f;
+  return f;
+}
+
+// Johnson & Cook (1985) cumulative damage with the constants Børvik et al. (2001, Eur. J. Mech.
+// A/Solids 20:685, Table 2) fitted for Weldox 460 E, a structural steel of the strength class of
+// the hull's (σ_A = 355 MPa here, 460 MPa nominal there): D1 0.0705, D2 1.732, D3 −0.54,
+// D4 −0.015, D5 0, reference strain rate 5e-4 s⁻¹. The hull keeps its own strength law.
+failure::Params weldox460E() {
+  failure::Params f;
+  f.model = failure::Model::JohnsonCookDamage;
+  f.D1 = 0.0705, f.D2 = 1.732, f.D3 = -0.54, f.D4 = -0.015, f.D5 = 0.0;
+  f.strain_rate0 = 5e-4;
+  return f;
+}
+
+std::vector<Setting> settings() {
+  std::vector<Setting> s;
+  // The baseline first: the case files' own failure model (plastic strain, εf = 0.3).
+  s.push_back({"ef0.3", "plastic strain eps_f 0.3 (baseline)",
+               [](Scene& sc) { setFailure(sc, plasticStrain(0.3)); }});
+  for (double e : {0.1, 0.2, 0.5})
+    s.push_back({fmt::format("ef{:g}", e), fmt::format("plastic strain eps_f {:g}", e),
+                 [e](Scene& sc) { setFailure(sc, plasticStrain(e)); }});
+  s.push_back(
+      {"jc_weldox", "JC damage, Weldox 460 E", [](Scene& sc) { setFailure(sc, weldox460E()); }});
+  s.push_back({"quadratic", "quadratic solid gradient", [](Scene& sc) {
+                 setFailure(sc, plasticStrain(0.3));
+                 sc.numerics.solid_gradient = SolidGradient::Quadratic;
+               }});
+  s.push_back({"wendland", "Wendland C2 kernel", [](Scene& sc) {
+                 setFailure(sc, plasticStrain(0.3));
+                 sc.numerics.kernel = KernelKind::WendlandC2;
+               }});
+  return s;
+}
+
+const std::vector<std::string> kHulls = {"single_hull", "double_hull_100"};
+
+// A run's damage metrics at its end (SI or over the charge radius R, as damage.csv).
+struct Result {
+  std::string hull, setting, label;
+  double dx_mm = kNaN, particles = kNaN, steps = kNaN, wall_s = kNaN, energy_drift = kNaN;
+  // Of the shell the charge touches (the outer one of the double hull), and the inner shell.
+  double K = kNaN, lost = kNaN, H = kNaN, failed = kNaN, K_inner = kNaN, H_inner = kNaN;
+  double N_A = kNaN, N_B = kNaN;
+  bool reused = false;
+  // "done"; "blew up at t = … µs" (the solver's checks stopped it: its metrics are those of the
+  // last output); "failed (exit code n)"; "not run".
+  std::string status = "not run";
+};
+
+// A run that blew up leaves its neighbourhood dump (app/run_case.cpp): it would again.
+bool blewUp(const fs::path& folder) {
+  return fs::exists(folder / "blowup_neighbourhood.csv");
+}
+
+bool finishedRun(const fs::path& folder, double dx_m, double end_time_s) {
+  const auto damage = readTimeColumns(folder / "damage.csv");
+  if (damage.empty() || damage.begin()->second.t.empty()) return false;
+  const double dx_run = runInfoDx(folder, kNaN);
+  return std::abs(dx_run - dx_m) <= 1e-9 * dx_m &&
+         damage.begin()->second.t.back() >= end_time_s * (1 - 1e-6);
+}
+
+void readResult(const fs::path& folder, const Scene& scene, Result& r) {
+  const auto damage = readTimeColumns(folder / "damage.csv");
+  const ShellNames shells = shellNames(scene);
+  auto last = [&](const std::string& column) {
+    const auto it = damage.find(column);
+    return it == damage.end() || it->second.v.empty() ? kNaN : it->second.v.back();
+  };
+  const std::string& struck = shells.outer;
+  r.K = last("K_" + struck + "_over_R");
+  r.lost = last("lost_" + struck + "_over_R");
+  r.H = last("H_" + struck + "_over_R");
+  r.failed = last("failed_" + struck + "_fraction");
+  if (shells.inner != shells.outer) {
+    r.K_inner = last("K_" + shells.inner + "_over_R");
+    r.H_inner = last("H_" + shells.inner + "_over_R");
+  }
+  r.N_A = last("N_A_over_R");
+  r.N_B = last("N_B_over_R");
+  r.particles = runInfoNumber(folder, "particles", kNaN);
+  const auto energy = readTimeColumns(folder / "energy.csv");
+  if (const auto e = energy.find("total_J_per_m"); e != energy.end() && e->second.v.size() > 1) {
+    const double e0 = e->second.v.front(), e1 = e->second.v.back();
+    r.energy_drift = e0 != 0.0 ? (e1 - e0) / std::abs(e0) : kNaN;
+  }
+  if (const auto s = energy.find("step"); s != energy.end() && !s->second.v.empty())
+    r.steps = s->second.v.back();
+  r.status = "done";
+  if (const auto it = damage.begin(); blewUp(folder) && it != damage.end() && !it->second.t.empty())
+    r.status = fmt::format("blew up at t = {:.1f} us", it->second.t.back() * 1e6);
+}
+
+bool wanted(const StudyOptions& o, const std::string& name, const std::vector<std::string>& all) {
+  // `--only` may name hulls, settings or both: a category not named is not filtered.
+  bool any = false;
+  for (const std::string& x : all)
+    any |= std::find(o.only.begin(), o.only.end(), x) != o.only.end();
+  return !any || std::find(o.only.begin(), o.only.end(), name) != o.only.end();
+}
+
+Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, double factor) {
+  RunOptions ro;
+  ro.output_root = o.output / "damage_runs";
+  ro.overwrite = true;  // only unfinished runs get here
+  ro.frames = false;
+  ro.resolution_factor = factor;
+  ro.end_time = o.end_time;
+  ro.threads = o.threads;
+  Scene scene = loadScene(std::string(UNDEX_SOURCE_DIR) + "/cases/" + hull + ".toml", ro);
+  s.apply(scene);
+  Result r{hull, s.id, s.label};
+  r.dx_mm = scene.numerics.dx_m * 1e3;
+  scene.name = fmt::format("{}-{}-dx{:g}mm", hull, s.id, r.dx_mm);
+  // The folder's case.toml is the case file as given; say what the study changed on top of it.
+  scene.source_text = fmt::format(
+                          "# undex study damage ran this case with the setting '{}' ({}) applied "
+                          "on top of the case "
+                          "file below (src/app/damage_study.cpp).\n",
+                          s.id, s.label) +
+                      scene.source_text;
+  const fs::path folder = ro.output_root / scene.name;
+  // The baseline may come from an earlier plain `undex run` of the case at this dx.
+  if (s.id == settings().front().id && !o.reuse.empty() &&
+      finishedRun(o.reuse / hull, scene.numerics.dx_m, scene.numerics.end_time_s)) {
+    fmt::print("undex study damage: {} at dx {:g} mm from {}\n", hull, r.dx_mm,
+               (o.reuse / hull).string());
+    readResult(o.reuse / hull, scene, r);
+    r.reused = true;
+    return r;
+  }
+  if (finishedRun(folder, scene.numerics.dx_m, scene.numerics.end_time_s) ||
+      (blewUp(folder) && std::abs(runInfoDx(folder, kNaN) / scene.numerics.dx_m - 1) < 1e-9)) {
+    fmt::print("undex study damage: {} ran before, not run again\n", folder.string());
+    readResult(folder, scene, r);
+    r.reused = true;
+    return r;
+  }
+  fmt::print("undex study damage: running {} ({})\n", scene.name, s.label);
+  std::fflush(stdout);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rc = runCase(scene, ro);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (rc == kExitDone || rc == kExitBlowUp)
+    readResult(folder, scene, r);
+  else
+    r.status = fmt::format("failed (exit code {})", rc);
+  return r;
+}
+
+std::string cell(double v, int digits = 3) {
+  return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : "—";
+}
+
+// The paper's quoted values and the band within which a run counts as reproducing them: ±20 %,
+// since the paper's K is "about eight" and its N are read off its Fig. 11 curves.
+struct PaperValue {
+  std::string hull, metric;
+  double value;
+  double Result::*field;
+};
+const std::vector<PaperValue> kPaper = {{"single_hull", "K", 8.0, &Result::K},
+                                        {"double_hull_100", "N_A", 2.5, &Result::N_A},
+                                        {"double_hull_100", "N_B", 2.0, &Result::N_B}};
+constexpr double kReproduceBand = 0.2;
+
+struct Metric {
+  std::string id, title;
+  double Result::*field;
+};
+const std::vector<Metric> kMetrics = {
+    {"K", "crevasse K (opening) / R", &Result::K},
+    {"lost", "lost-material length / R", &Result::lost},
+    {"N_A", "deflection N_A / R", &Result::N_A},
+    {"N_B", "deflection N_B / R", &Result::N_B},
+    {"H", "plastic-zone radius H / R (struck shell)", &Result::H},
+    {"failed", "failed fraction of the struck shell", &Result::failed}};
+
+void writeCharts(const StudyOptions& o, const std::vector<Result>& results) {
+  for (const std::string& hull : kHulls)
+    for (const Metric& m : kMetrics) {
+      double x_lo = INFINITY, x_hi = -INFINITY;
+      for (const Result& r : results)
+        if (r.hull == hull && r.status == "done" && std::isfinite(r.*m.field))
+          x_lo = std::min(x_lo, r.dx_mm), x_hi = std::max(x_hi, r.dx_mm);
+      if (!std::isfinite(x_lo)) continue;
+      const double pad = std::max(0.08 * (x_hi - x_lo), 0.1 * x_hi);
+      render::LinePlotOptions po{.title = hull + ": " + m.title + " at the end time",
+                                 .x_title = "dx",
+                                 .x_unit = "mm",
+                                 .y_title = m.id,
+                                 .y_unit = "-"};
+      po.x_range[0] = x_lo - pad, po.x_range[1] = x_hi + pad;
+      render::LinePlot plot(po);
+      int colour = 0;
+      for (const Setting& s : settings()) {
+        render::PlotSeries ps{s.label, {}, {}, false, colour++};
+        for (const Result& r : results)
+          if (r.hull == hull && r.setting == s.id && r.status == "done" &&
+              std::isfinite(r.*m.field))
+            ps.x.push_back(r.dx_mm), ps.y.push_back(r.*m.field);
+        ps.markers = ps.x.size() < 2;
+        if (!ps.x.empty()) plot.addSeries(ps);
+      }
+      for (const PaperValue& p : kPaper)
+        if (p.hull == hull && p.metric == m.id)
+          plot.addReference({fmt::format("paper {:g}", p.value),
+                             {po.x_range[0], po.x_range[1]},
+                             {p.value, p.value},
+                             false,
+                             -1});
+      plot.write(o.output / fmt::format("damage_{}_{}.png", hull, m.id));
+    }
+}
+
+std::string markdown(const StudyOptions& o, const std::vector<Result>& results) {
+  std::string md = "# undex study damage\n\n";
+  md += fmt::format(
+      "Damage metrics at the end time{} of the single hull and the full-interlayer double hull "
+      "(cases/single_hull.toml, cases/double_hull_100.toml), over R = charge radius. One factor "
+      "at a time: each setting at the base resolution (dx × {:g}), the baseline (the cases' own "
+      "settings: plastic-strain failure at eps_f = 0.3, kernel solid gradient, cubic spline) at "
+      "each resolution. K, lost, H and failed are of the shell the charge touches (the outer "
+      "shell of the double hull); K_in and H_in of the double hull's inner shell. Runs reused "
+      "from an earlier study or `undex run` have no wall time here.\n\n",
+      o.end_time.empty() ? "" : " (" + o.end_time + ")", o.resolution);
+  md +=
+      "| hull | setting | dx [mm] | status | particles | steps | wall [s] | drift | K | lost | "
+      "N_A | N_B | H | failed | K_in | H_in |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+      "---|---|---|---|\n";
+  for (const Result& r : results)
+    md += fmt::format(
+        "| {} | {} | {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} "
+        "| {} |\n",
+        r.hull, r.label, r.dx_mm, r.status, cell(r.particles, 7), cell(r.steps, 7),
+        cell(r.wall_s, 4), cell(r.energy_drift, 2), cell(r.K), cell(r.lost), cell(r.N_A),
+        cell(r.N_B), cell(r.H), cell(r.failed, 2), cell(r.K_inner), cell(r.H_inner));
+  md += fmt::format(
+      "\n## Which settings reproduce the paper\n\nWithin ±{:.0f} % of the paper's single-hull K "
+      "≈ 8 (§2.4, Fig. 9) and the full double hull's N_A = 2.5, N_B = 2.0 (Fig. 11): the paper "
+      "reads its K as \"about eight\" and its N off curves, so a closer band would claim more "
+      "than it gives.\n\n| setting | dx [mm] | single hull K | double hull N_A | double hull N_B "
+      "| all three |\n|---|---|---|---|---|---|\n",
+      100 * kReproduceBand);
+  std::vector<std::pair<std::string, double>> keys;  // (setting, dx) in the order run
+  for (const Result& r : results)
+    if (std::find(keys.begin(), keys.end(), std::pair{r.setting, r.dx_mm}) == keys.end())
+      keys.emplace_back(r.setting, r.dx_mm);
+  for (const auto& [setting, dx] : keys) {
+    std::string label, row;
+    int hits = 0, known = 0;
+    for (const PaperValue& p : kPaper) {
+      double v = kNaN;
+      for (const Result& r : results)
+        if (r.setting == setting && r.dx_mm == dx && r.hull == p.hull) {
+          label = r.label;
+          if (r.status == "done") v = r.*p.field;  // a blown-up run reproduces nothing
+        }
+      const bool ok = std::abs(v / p.value - 1.0) <= kReproduceBand;
+      known += std::isfinite(v), hits += ok;
+      row += std::isfinite(v) ? fmt::format(" {} {} |", cell(v), ok ? "yes" : "no")
+                              : " not run or blew up |";
+    }
+    md += fmt::format("| {} | {:g} |{} {} |\n", label, dx, row,
+                      known < 3   ? "—"
+                      : hits == 3 ? "**yes**"
+                                  : "no");
+  }
+  md +=
+      "\nCharts: damage_<hull>_<metric>.png (x: dx; the paper's value dashed where it quotes "
+      "one).\n";
+  return md;
+}
+
+}  // namespace
+
+int damageStudy(const StudyOptions& o) {
+  const std::vector<Setting> all = settings();
+  std::vector<std::string> hull_names = kHulls, setting_ids;
+  for (const Setting& s : all) setting_ids.push_back(s.id);
+  std::vector<Result> results;
+  std::string csv =
+      "hull,setting,label,dx_mm,particles,steps,wall_s,energy_drift,K,lost,H,failed,K_inner,"
+      "H_inner,N_A,N_B,reused,status\n";
+  auto record = [&](const Result& r) {
+    results.push_back(r);
+    csv += fmt::format(
+        "{},{},{},{:g},{},{},{:.4g},{:.4g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
+        "{:.6g},{:.6g},{},{}\n",
+        r.hull, r.setting, io::csvCell(r.label), r.dx_mm, r.particles, r.steps, r.wall_s,
+        r.energy_drift, r.K, r.lost, r.H, r.failed, r.K_inner, r.H_inner, r.N_A, r.N_B,
+        r.reused ? 1 : 0, io::csvCell(r.status));
+    // Written after every run, so that an interrupted study keeps what it measured.
+    io::writeTextAtomically(o.output / "damage.csv", csv);
+  };
+  for (const std::string& hull : kHulls) {
+    if (!wanted(o, hull, hull_names)) continue;
+    for (const Setting& s : all) {
+      if (!wanted(o, s.id, setting_ids)) continue;
+      // The baseline at every resolution (coarse first: the quick answers first), the other
+      // settings at the base resolution.
+      std::vector<double> factors = {o.resolution};
+      if (&s == &all.front()) {
+        factors = o.resolutions;
+        if (std::find(factors.begin(), factors.end(), o.resolution) == factors.end())
+          factors.push_back(o.resolution);
+        std::sort(factors.rbegin(), factors.rend());
+      }
+      for (double f : factors) record(runOne(o, hull, s, f));
+    }
+  }
+  writeCharts(o, results);
+  io::writeTextAtomically(o.output / "damage.md", markdown(o, results));
+  fmt::print("undex study: wrote {}, {} and damage_*.png\n", (o.output / "damage.csv").string(),
+             (o.output / "damage.md").string());
+  return 0;
+}
+
+}  // namespace undex::app
