@@ -182,6 +182,7 @@ Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, 
     r.reused = true;
     return r;
   }
+  if (o.collect_only) return r;  // status "not run"
   fmt::print("undex study damage: running {} ({})\n", scene.name, s.label);
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();

@@ -115,6 +115,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   study->add_option("--end-time", study_opts.end_time, "damage: replaces the cases' end time");
   study->add_option("--threads", study_opts.threads, "damage: OpenMP threads per run (0: all)");
+  study->add_flag("--collect-only", study_opts.collect_only,
+                  "damage: run nothing; the table and charts of the runs already finished");
   study->add_option("--reuse", study_opts.reuse,
                     "damage: output root of earlier `undex run`s whose <case> folders count as "
                     "the baseline at their dx");

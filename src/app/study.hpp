@@ -23,6 +23,7 @@ struct StudyOptions {
   // A folder of earlier `undex run`s (e.g. scripts/paper_study.sh's output root): its
   // <case> folders count as the baseline at the dx they were run at, instead of running again.
   std::filesystem::path reuse;
+  bool collect_only = false;  // run nothing: table and charts of the runs already finished
 };
 
 int runStudy(const StudyOptions& options);

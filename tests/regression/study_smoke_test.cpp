@@ -168,4 +168,16 @@ TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
   EXPECT_EQ(reused[0][16], "1");
   for (std::size_t c = 8; c < 16; ++c) EXPECT_EQ(reused[0][c], single["ef0.3"][c]) << c;
   EXPECT_FALSE(fs::exists(out2 / "damage_runs"));  // nothing was run
+
+  // --collect-only in an empty folder: every row "not run", nothing run.
+  const fs::path out3 = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_damage_collect";
+  fs::remove_all(out3);
+  ASSERT_EQ(runUndex("study damage --collect-only --resolution 8 --resolutions 8 --output " +
+                         out3.string(),
+                     log),
+            0);
+  const auto collected = readCsvRows(out3 / "damage.csv", header);
+  ASSERT_EQ(collected.size(), 2u * 7u);
+  for (const auto& r : collected) EXPECT_EQ(r[17], "not run");
+  EXPECT_FALSE(fs::exists(out3 / "damage_runs"));
 }
