@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The paper's whole study in one command: the seven scenes (free field, single hull, double hull
-# at 0/25/50/75/100 % interlayer water) and `undex report` on them.
+# at 0/25/50/75/100 % interlayer water, the part fills in the `modelled` reading: README, "The
+# interlayer fill") and `undex report` on them. The folders are those scripts/validation_record.sh
+# takes as --runs.
 #   scripts/paper_study.sh [resolution factor, default 1 = paper resolution] [output root]
 # Run times on this 2-vCPU machine: README, "The paper's study".
 set -euo pipefail
@@ -10,7 +12,8 @@ root="${2:-output}"
 B=./build/release/src/app/undex
 [ -x "$B" ] || { echo "build first: ./scripts/setup.sh" >&2; exit 1; }
 unset DISPLAY
-cases=(free_field single_hull double_hull_0 double_hull_25 double_hull_50 double_hull_75 double_hull_100)
+cases=(free_field single_hull double_hull_0 double_hull_modelled_25 double_hull_modelled_50
+  double_hull_modelled_75 double_hull_100)
 start=$(date +%s)
 for c in "${cases[@]}"; do
   t0=$(date +%s)
