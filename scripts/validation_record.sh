@@ -13,35 +13,41 @@
 # tests/validation/reasons.md, the measured reasons for the differences, is kept by hand and
 # copied in as it is.
 set -euo pipefail
+runs="" fills="" damage="" study=""
+while [ $# -gt 1 ]; do
+  # Absolute paths: the script works from the repository root.
+  case "$1" in
+    --runs) runs="$(realpath -m "$2")"; shift 2 ;;
+    --fill-runs) fills="$(realpath -m "$2")"; shift 2 ;;
+    --damage) damage="$(realpath -m "$2")"; shift 2 ;;
+    --study) study="$(realpath -m "$2")"; shift 2 ;;
+    *) break ;;
+  esac
+done
+[ $# -eq 0 ] || { echo "validation_record.sh: unknown argument '$1' (see the script's header)" >&2; exit 2; }
+[ -n "$runs" ] || { echo "validation_record.sh: --runs DIR is needed" >&2; exit 2; }
 cd "$(dirname "$0")/.."
 B=./build/release/src/app/undex
 [ -x "$B" ] || { echo "build first: ./scripts/setup.sh" >&2; exit 1; }
-runs="" fills="" damage="" study=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --runs) runs="$2"; shift 2 ;;
-    --fill-runs) fills="$2"; shift 2 ;;
-    --damage) damage="$2"; shift 2 ;;
-    --study) study="$2"; shift 2 ;;
-    *) echo "validation_record.sh: unknown argument '$1' (see the script's header)" >&2; exit 2 ;;
-  esac
-done
-[ -n "$runs" ] || { echo "validation_record.sh: --runs DIR is needed" >&2; exit 2; }
 unset DISPLAY
 dest=tests/validation
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/figures"
 
-# Markdown section `## title` of a file, up to the next `## `.
-section() { awk -v t="## $2" '$0 == t {on = 1; print; next} on && /^## / {exit} on {print}' "$1"; }
+# Markdown section `## title` of a file, up to the next `## `; says so when there is none.
+section() {
+  local text
+  text="$(awk -v t="## $2" '$0 == t {on = 1; print; next} on && /^## / {exit} on {print}' "$1")"
+  if [ -n "$text" ]; then printf '%s\n' "$text"; else printf '## %s\n\n(not in %s)\n\n' "$2" "$1"; fi
+}
 
 paper_cases=(free_field single_hull double_hull_0 double_hull_modelled_25 double_hull_modelled_50
   double_hull_modelled_75 double_hull_100)
 folders=()
 for c in "${paper_cases[@]}"; do folders+=("$runs/$c"); done
 "$B" report "${folders[@]}" --output "$work/paper" > /dev/null
-cp "$work"/paper/report_*.png "$work/figures/"
+for f in "$work"/paper/report_*.png; do [ -f "$f" ] && cp "$f" "$work/figures/"; done
 
 {
   echo "# Validation record"
@@ -62,11 +68,15 @@ cp "$work"/paper/report_*.png "$work/figures/"
   done
   echo "### Figures"
   echo
-  for f in "$work"/figures/report_*.png; do echo "![$(basename "$f" .png)](figures/$(basename "$f"))"; done
+  for f in "$work"/figures/report_*.png; do
+    [ -f "$f" ] && echo "![$(basename "$f" .png)](figures/$(basename "$f"))"
+  done
   echo
+  ffolders=()
   if [ -n "$fills" ]; then
-    ffolders=()
     for d in "$fills"/double_hull_*; do [ -d "$d" ] && ffolders+=("$d"); done
+  fi
+  if [ "${#ffolders[@]}" -gt 0 ]; then
     "$B" report "${ffolders[@]}" --output "$work/fills" > /dev/null
     echo "## The interlayer fill readings"
     echo
@@ -109,14 +119,15 @@ cp "$work"/paper/report_*.png "$work/figures/"
   echo "| test | result | time [s] |"
   echo "|---|---|---|"
   (cd build/release && ctest -L verification -j "$(nproc)" 2>&1 || true) |
-    sed -n 's/^ *[0-9]*\/[0-9]* Test *#[0-9]*: \([^ ]*\) \.*\** *\([A-Za-z*]*\).* \([0-9.]*\) sec$/| \1 | \2 | \3 |/p' |
+    sed -n 's/^ *[0-9]*\/[0-9]* Test *#[0-9]*: \([^ ]*\) \.*\** *\([A-Za-z* ]*[A-Za-z]\).* \([0-9.]*\) sec$/| \1 | \2 | \3 |/p' |
     sort
   echo
-  cat "$dest/reasons.md"
+  if [ -f "$dest/reasons.md" ]; then cat "$dest/reasons.md"; else echo "(no $dest/reasons.md)"; fi
 } > "$work/REPORT.md"
 
+# Replace the old record only now that the new one is complete.
 mkdir -p "$dest/figures"
 rm -f "$dest"/figures/*.png
-cp "$work"/figures/*.png "$dest/figures/"
+for f in "$work"/figures/*.png; do [ -f "$f" ] && cp "$f" "$dest/figures/"; done
 mv "$work/REPORT.md" "$dest/REPORT.md"
 echo "validation_record.sh: wrote $dest/REPORT.md and $(ls "$dest"/figures | wc -l) figures"

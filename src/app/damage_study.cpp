@@ -106,35 +106,39 @@ bool finishedRun(const fs::path& folder, double dx_m, double end_time_s) {
          damage.begin()->second.t.back() >= end_time_s * (1 - 1e-6);
 }
 
-void readResult(const fs::path& folder, const Scene& scene, Result& r) {
+// The metrics at `end_time_s` (a run that went on longer is read at that time); the status from
+// how far the run got: "done" when its last output reached the end time, else why not.
+void readResult(const fs::path& folder, const Scene& scene, double end_time_s, Result& r) {
   const auto damage = readTimeColumns(folder / "damage.csv");
   const ShellNames shells = shellNames(scene);
-  auto last = [&](const std::string& column) {
+  auto at = [&](const std::string& column) {
     const auto it = damage.find(column);
-    return it == damage.end() || it->second.v.empty() ? kNaN : it->second.v.back();
+    return it == damage.end() ? kNaN : valueAt(it->second, end_time_s);
   };
   const std::string& struck = shells.outer;
-  r.K = last("K_" + struck + "_over_R");
-  r.lost = last("lost_" + struck + "_over_R");
-  r.H = last("H_" + struck + "_over_R");
-  r.failed = last("failed_" + struck + "_fraction");
+  r.K = at("K_" + struck + "_over_R");
+  r.lost = at("lost_" + struck + "_over_R");
+  r.H = at("H_" + struck + "_over_R");
+  r.failed = at("failed_" + struck + "_fraction");
   if (shells.inner != shells.outer) {
-    r.K_inner = last("K_" + shells.inner + "_over_R");
-    r.H_inner = last("H_" + shells.inner + "_over_R");
+    r.K_inner = at("K_" + shells.inner + "_over_R");
+    r.H_inner = at("H_" + shells.inner + "_over_R");
   }
-  r.N_A = last("N_A_over_R");
-  r.N_B = last("N_B_over_R");
+  r.N_A = at("N_A_over_R");
+  r.N_B = at("N_B_over_R");
   r.particles = runInfoNumber(folder, "particles", kNaN);
   const auto energy = readTimeColumns(folder / "energy.csv");
   if (const auto e = energy.find("total_J_per_m"); e != energy.end() && e->second.v.size() > 1) {
-    const double e0 = e->second.v.front(), e1 = e->second.v.back();
+    const double e0 = e->second.v.front(), e1 = valueAt(e->second, end_time_s);
     r.energy_drift = e0 != 0.0 ? (e1 - e0) / std::abs(e0) : kNaN;
   }
-  if (const auto s = energy.find("step"); s != energy.end() && !s->second.v.empty())
-    r.steps = s->second.v.back();
-  r.status = "done";
-  if (const auto it = damage.begin(); blewUp(folder) && it != damage.end() && !it->second.t.empty())
-    r.status = fmt::format("blew up at t = {:.1f} us", it->second.t.back() * 1e6);
+  if (const auto st = energy.find("step"); st != energy.end() && !st->second.v.empty())
+    r.steps = std::round(valueAt(st->second, end_time_s));
+  const double t_last =
+      damage.empty() || damage.begin()->second.t.empty() ? 0.0 : damage.begin()->second.t.back();
+  r.status = t_last >= end_time_s * (1 - 1e-6) ? "done"
+             : blewUp(folder) ? fmt::format("blew up at t = {:.1f} us", t_last * 1e6)
+                              : fmt::format("stopped at t = {:.1f} us", t_last * 1e6);
 }
 
 bool wanted(const StudyOptions& o, const std::string& name, const std::vector<std::string>& all) {
@@ -145,7 +149,11 @@ bool wanted(const StudyOptions& o, const std::string& name, const std::vector<st
   return !any || std::find(o.only.begin(), o.only.end(), name) != o.only.end();
 }
 
-Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, double factor) {
+// Runs (or finds) one hull × setting × resolution. `rc` gets undex run's exit code (0 when
+// nothing ran); 128 + signal means the user stopped it.
+Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, double factor,
+              int& rc) {
+  rc = 0;
   RunOptions ro;
   ro.output_root = o.output / "damage_runs";
   ro.overwrite = true;  // only unfinished runs get here
@@ -155,6 +163,7 @@ Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, 
   ro.threads = o.threads;
   Scene scene = loadScene(std::string(UNDEX_SOURCE_DIR) + "/cases/" + hull + ".toml", ro);
   s.apply(scene);
+  scene.outputs.vtp = false;  // the study reads damage.csv and energy.csv only
   Result r{hull, s.id, s.label};
   r.dx_mm = scene.numerics.dx_m * 1e3;
   scene.name = fmt::format("{}-{}-dx{:g}mm", hull, s.id, r.dx_mm);
@@ -171,14 +180,14 @@ Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, 
       finishedRun(o.reuse / hull, scene.numerics.dx_m, scene.numerics.end_time_s)) {
     fmt::print("undex study damage: {} at dx {:g} mm from {}\n", hull, r.dx_mm,
                (o.reuse / hull).string());
-    readResult(o.reuse / hull, scene, r);
+    readResult(o.reuse / hull, scene, scene.numerics.end_time_s, r);
     r.reused = true;
     return r;
   }
   if (finishedRun(folder, scene.numerics.dx_m, scene.numerics.end_time_s) ||
       (blewUp(folder) && std::abs(runInfoDx(folder, kNaN) / scene.numerics.dx_m - 1) < 1e-9)) {
     fmt::print("undex study damage: {} ran before, not run again\n", folder.string());
-    readResult(folder, scene, r);
+    readResult(folder, scene, scene.numerics.end_time_s, r);
     r.reused = true;
     return r;
   }
@@ -186,10 +195,15 @@ Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, 
   fmt::print("undex study damage: running {} ({})\n", scene.name, s.label);
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();
-  const int rc = runCase(scene, ro);
+  try {
+    rc = runCase(scene, ro);
+  } catch (const std::exception& e) {  // input, particle budget, output: this run, not the study
+    r.status = std::string("failed: ") + e.what();
+    return r;
+  }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (rc == kExitDone || rc == kExitBlowUp)
-    readResult(folder, scene, r);
+    readResult(folder, scene, scene.numerics.end_time_s, r);
   else
     r.status = fmt::format("failed (exit code {})", rc);
   return r;
@@ -319,6 +333,11 @@ std::string markdown(const StudyOptions& o, const std::vector<Result>& results) 
   return md;
 }
 
+void finishStudy(const StudyOptions& o, const std::vector<Result>& results) {
+  writeCharts(o, results);
+  io::writeTextAtomically(o.output / "damage.md", markdown(o, results));
+}
+
 }  // namespace
 
 int damageStudy(const StudyOptions& o) {
@@ -353,11 +372,19 @@ int damageStudy(const StudyOptions& o) {
           factors.push_back(o.resolution);
         std::sort(factors.rbegin(), factors.rend());
       }
-      for (double f : factors) record(runOne(o, hull, s, f));
+      for (double f : factors) {
+        int rc = 0;
+        record(runOne(o, hull, s, f, rc));
+        // Stopped by a signal (Ctrl-C, SIGTERM): its checkpoint is kept in its folder (undex run
+        // --resume continues it); the study stops too, with what it has so far.
+        if (rc >= 128) {
+          finishStudy(o, results);
+          return rc;
+        }
+      }
     }
   }
-  writeCharts(o, results);
-  io::writeTextAtomically(o.output / "damage.md", markdown(o, results));
+  finishStudy(o, results);
   fmt::print("undex study: wrote {}, {} and damage_*.png\n", (o.output / "damage.csv").string(),
              (o.output / "damage.md").string());
   return 0;
