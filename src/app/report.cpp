@@ -30,6 +30,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using Series = TimeSeries;
 
+// Two cases whose values differ by less than this fraction are equal for an ordering: 1 % is
+// finer than the paper's figures can be read, and far above the runs' own noise (energy drift
+// 3e-4, reruns equal to 6 digits).
+constexpr double kOrderingTolerance = 0.01;
+
 struct Run {
   std::string name;
   fs::path folder;
@@ -265,11 +270,12 @@ class Report {
     for (const auto& [k, v] : values)
       if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
     const std::optional<bool> h = finite < min_cases ? std::nullopt : holds();
-    // Equal values (the trimmed fills) neither confirm nor contradict an ordering.
-    const std::string verdict = !h         ? "not enough cases run"
-                                : lo == hi ? "**no difference** (equal values)"
-                                : *h       ? "**holds**"
-                                           : "**does not hold**";
+    // Equal values (within the tolerance) neither confirm nor contradict an ordering.
+    const bool equal = hi - lo <= kOrderingTolerance * std::max(std::abs(lo), std::abs(hi));
+    const std::string verdict = !h      ? "not enough cases run"
+                                : equal ? "**no difference** (equal within 1 %)"
+                                : *h    ? "**holds**"
+                                        : "**does not hold**";
     md_ << fmt::format("| {} | {} | {} | {} |\n", claim, source, vals.empty() ? "—" : vals,
                        verdict);
   }
@@ -283,27 +289,46 @@ class Report {
         if (std::isfinite(x)) out.push_back(x);
       return out;
     };
-    // The claims between fills, once per fill reading (README, "The interlayer fill").
+    // The claims between fills, once per fill reading (README, "The interlayer fill"). The
+    // monotone ones also without the empty interlayer, whose inner shell may be breached (then
+    // its N is a fragment's flight): "[…, without 0 %]". Neighbours within kOrderingTolerance
+    // of each other count as equal, neither for nor against an ordering.
     for (const std::string& reading : fillReadings()) {
       const auto dh = doubleHulls(reading);
-      const std::string in = reading.empty() ? "" : " [fill: " + reading + "]";
-      auto series = [&](const std::function<std::string(const Run*)>& col) {
+      auto series = [&](const std::function<std::string(const Run*)>& col, int min_fill = 0) {
         std::vector<std::pair<std::string, double>> v;
         for (const Run* r : dh)
-          v.emplace_back(fmt::format("{} %", *r->fill), at(r, col(r), nullptr));
+          if (*r->fill >= min_fill)
+            v.emplace_back(fmt::format("{} %", *r->fill), at(r, col(r), nullptr));
         return v;
       };
-      const auto k_outer = series([](const Run* r) { return "K_" + r->outer_shell + "_over_R"; });
-      orderingLine("more interlayer water ⇒ smaller outer-shell crevasse K" + in, "Fig. 10",
-                   k_outer, 2, [&] {
-                     const auto v = finiteOnly(k_outer);
-                     return std::is_sorted(v.rbegin(), v.rend());
-                   });
-      const auto n_a = series([](const Run*) { return std::string("N_A_over_R"); });
-      orderingLine("more interlayer water ⇒ larger deflection N_A" + in, "Fig. 11a", n_a, 2, [&] {
-        const auto v = finiteOnly(n_a);
-        return std::is_sorted(v.begin(), v.end());
-      });
+      auto monotone = [&](const std::string& claim, const std::string& source,
+                          const std::function<std::string(const Run*)>& col, bool rising) {
+        for (int min_fill : {0, 1}) {
+          const auto v = series(col, min_fill);
+          std::string in = reading.empty() ? "" : "fill: " + reading;
+          if (min_fill > 0) in += std::string(in.empty() ? "" : ", ") + "without 0 %";
+          orderingLine(claim + (in.empty() ? "" : " [" + in + "]"), source, v, 2, [&] {
+            // Against the claim: any later case below an earlier one (rising) by more than
+            // the tolerance; every pair, so that small steps cannot add up unseen.
+            const auto f = finiteOnly(v);
+            for (std::size_t i = 0; i < f.size(); ++i)
+              for (std::size_t j = i + 1; j < f.size(); ++j) {
+                const double along = rising ? f[j] - f[i] : f[i] - f[j];
+                if (along < -kOrderingTolerance * std::max(std::abs(f[i]), std::abs(f[j])))
+                  return false;
+              }
+            return true;
+          });
+        }
+      };
+      const std::string in = reading.empty() ? "" : " [fill: " + reading + "]";
+      monotone(
+          "more interlayer water ⇒ smaller outer-shell crevasse K", "Fig. 10",
+          [](const Run* r) { return "K_" + r->outer_shell + "_over_R"; }, false);
+      monotone(
+          "more interlayer water ⇒ larger deflection N_A", "Fig. 11a",
+          [](const Run*) { return std::string("N_A_over_R"); }, true);
       const auto n_b = series([](const Run*) { return std::string("N_B_over_R"); });
       orderingLine("N_B smallest at 75 % fill" + in, "Fig. 11b", n_b, 2,
                    [&]() -> std::optional<bool> {
@@ -315,16 +340,13 @@ class Report {
                      if (!std::isfinite(at75)) return std::nullopt;  // the 75 % case is needed
                      return at75 <= best;
                    });
-      for (const std::string role : {"outer", "inner"}) {
-        const auto h = series([&](const Run* r) {
-          return "H_" + (role == "outer" ? r->outer_shell : r->inner_shell) + "_over_R";
-        });
-        orderingLine("more interlayer water ⇒ larger plastic zone H (" + role + " shell)" + in,
-                     "Fig. 8", h, 2, [&] {
-                       const auto v = finiteOnly(h);
-                       return std::is_sorted(v.begin(), v.end());
-                     });
-      }
+      for (const std::string role : {"outer", "inner"})
+        monotone(
+            "more interlayer water ⇒ larger plastic zone H (" + role + " shell)", "Fig. 8",
+            [role](const Run* r) {
+              return "H_" + (role == "outer" ? r->outer_shell : r->inner_shell) + "_over_R";
+            },
+            true);
     }
     for (const std::string role : {"outer", "inner"}) {
       const Run* s = find("single_hull");
@@ -348,7 +370,8 @@ class Report {
         "inner-shell crevasse of the empty double hull grows faster than the single hull's",
         "Fig. 9", {{"single", ks}, {"double 0 % (inner)", k0}}, 2, [&] { return k0 > ks; });
     md_ << "\nOrderings are checked on the values at the comparison time (the crevasse-rate claim "
-           "by the crevasse reached then). The paper does not say which shell of the double hull "
+           "by the crevasse reached then); values within 1 % of each other count as equal. The "
+           "paper does not say which shell of the double hull "
            "its H refers to; both are shown.\n\n";
   }
 
