@@ -170,8 +170,7 @@ Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, 
   // The folder's case.toml is the case file as given; say what the study changed on top of it.
   scene.source_text = fmt::format(
                           "# undex study damage ran this case with the setting '{}' ({}) applied "
-                          "on top of the case "
-                          "file below (src/app/damage_study.cpp).\n",
+                          "on top of the case file below (src/app/damage_study.cpp).\n",
                           s.id, s.label) +
                       scene.source_text;
   const fs::path folder = ro.output_root / scene.name;
