@@ -239,18 +239,26 @@ const std::vector<Metric> kMetrics = {
 void writeCharts(const StudyOptions& o, const std::vector<Result>& results) {
   for (const std::string& hull : kHulls)
     for (const Metric& m : kMetrics) {
-      double x_lo = INFINITY, x_hi = -INFINITY;
+      double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
       for (const Result& r : results)
-        if (r.hull == hull && r.status == "done" && std::isfinite(r.*m.field))
+        if (r.hull == hull && r.status == "done" && std::isfinite(r.*m.field)) {
           x_lo = std::min(x_lo, r.dx_mm), x_hi = std::max(x_hi, r.dx_mm);
+          y_lo = std::min(y_lo, r.*m.field), y_hi = std::max(y_hi, r.*m.field);
+        }
       if (!std::isfinite(x_lo)) continue;
+      for (const PaperValue& p : kPaper)
+        if (p.hull == hull && p.metric == m.id)
+          y_lo = std::min(y_lo, p.value), y_hi = std::max(y_hi, p.value);
       const double pad = std::max(0.08 * (x_hi - x_lo), 0.1 * x_hi);
-      render::LinePlotOptions po{.title = hull + ": " + m.title + " at the end time",
+      render::LinePlotOptions po{.title = hull + ": " + m.id + " at the end time",
                                  .x_title = "dx",
                                  .x_unit = "mm",
-                                 .y_title = m.id,
+                                 .y_title = m.title,
                                  .y_unit = "-"};
       po.x_range[0] = x_lo - pad, po.x_range[1] = x_hi + pad;
+      // Room below and above, so that the paper's line is not drawn on the frame.
+      const double y_pad = 0.06 * std::max(y_hi - y_lo, 0.1 * std::abs(y_hi) + 1e-12);
+      po.y_range[0] = y_lo - y_pad, po.y_range[1] = y_hi + y_pad;
       render::LinePlot plot(po);
       int colour = 0;
       for (const Setting& s : settings()) {
