@@ -39,7 +39,7 @@ mkdir -p "$work/figures"
 section() {
   local text
   text="$(awk -v t="## $2" '$0 == t {on = 1; print; next} on && /^## / {exit} on {print}' "$1")"
-  if [ -n "$text" ]; then printf '%s\n' "$text"; else printf '## %s\n\n(not in %s)\n\n' "$2" "$1"; fi
+  if [ -n "$text" ]; then printf '%s\n\n' "$text"; else printf '## %s\n\n(not in %s)\n\n' "$2" "$1"; fi
 }
 
 paper_cases=(free_field single_hull double_hull_0 double_hull_modelled_25 double_hull_modelled_50
