@@ -91,6 +91,7 @@ struct Result {
   // "done"; "blew up at t = … µs" (the solver's checks stopped it: its metrics are those of the
   // last output); "failed (exit code n)"; "not run".
   std::string status = "not run";
+  bool done() const { return status == "done"; }  // reached the end time: charted, judged
 };
 
 // A run that blew up leaves its neighbourhood dump (app/run_case.cpp): it would again.
@@ -98,12 +99,15 @@ bool blewUp(const fs::path& folder) {
   return fs::exists(folder / "blowup_neighbourhood.csv");
 }
 
+// The folder's run used this dx (run_info.toml, after --resolution).
+bool ranAtDx(const fs::path& folder, double dx_m) {
+  return std::abs(runInfoDx(folder, kNaN) - dx_m) <= 1e-9 * dx_m;
+}
+
 bool finishedRun(const fs::path& folder, double dx_m, double end_time_s) {
   const auto damage = readTimeColumns(folder / "damage.csv");
   if (damage.empty() || damage.begin()->second.t.empty()) return false;
-  const double dx_run = runInfoDx(folder, kNaN);
-  return std::abs(dx_run - dx_m) <= 1e-9 * dx_m &&
-         damage.begin()->second.t.back() >= end_time_s * (1 - 1e-6);
+  return ranAtDx(folder, dx_m) && damage.begin()->second.t.back() >= end_time_s * (1 - 1e-6);
 }
 
 // The metrics at `end_time_s` (a run that went on longer is read at that time); the status from
@@ -151,8 +155,8 @@ bool wanted(const StudyOptions& o, const std::string& name, const std::vector<st
 
 // Runs (or finds) one hull × setting × resolution. `rc` gets undex run's exit code (0 when
 // nothing ran); 128 + signal means the user stopped it.
-Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, double factor,
-              int& rc) {
+Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, bool baseline,
+              double factor, int& rc) {
   rc = 0;
   RunOptions ro;
   ro.output_root = o.output / "damage_runs";
@@ -175,7 +179,7 @@ Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, 
                       scene.source_text;
   const fs::path folder = ro.output_root / scene.name;
   // The baseline may come from an earlier plain `undex run` of the case at this dx.
-  if (s.id == settings().front().id && !o.reuse.empty() &&
+  if (baseline && !o.reuse.empty() &&
       finishedRun(o.reuse / hull, scene.numerics.dx_m, scene.numerics.end_time_s)) {
     fmt::print("undex study damage: {} at dx {:g} mm from {}\n", hull, r.dx_mm,
                (o.reuse / hull).string());
@@ -184,7 +188,7 @@ Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, 
     return r;
   }
   if (finishedRun(folder, scene.numerics.dx_m, scene.numerics.end_time_s) ||
-      (blewUp(folder) && std::abs(runInfoDx(folder, kNaN) / scene.numerics.dx_m - 1) < 1e-9)) {
+      (blewUp(folder) && ranAtDx(folder, scene.numerics.dx_m))) {
     fmt::print("undex study damage: {} ran before, not run again\n", folder.string());
     readResult(folder, scene, scene.numerics.end_time_s, r);
     r.reused = true;
@@ -241,7 +245,7 @@ void writeCharts(const StudyOptions& o, const std::vector<Result>& results) {
     for (const Metric& m : kMetrics) {
       double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
       for (const Result& r : results)
-        if (r.hull == hull && r.status == "done" && std::isfinite(r.*m.field)) {
+        if (r.hull == hull && r.done() && std::isfinite(r.*m.field)) {
           x_lo = std::min(x_lo, r.dx_mm), x_hi = std::max(x_hi, r.dx_mm);
           y_lo = std::min(y_lo, r.*m.field), y_hi = std::max(y_hi, r.*m.field);
         }
@@ -264,8 +268,7 @@ void writeCharts(const StudyOptions& o, const std::vector<Result>& results) {
       for (const Setting& s : settings()) {
         render::PlotSeries ps{s.label, {}, {}, false, colour++};
         for (const Result& r : results)
-          if (r.hull == hull && r.setting == s.id && r.status == "done" &&
-              std::isfinite(r.*m.field))
+          if (r.hull == hull && r.setting == s.id && r.done() && std::isfinite(r.*m.field))
             ps.x.push_back(r.dx_mm), ps.y.push_back(r.*m.field);
         ps.markers = ps.x.size() < 2;
         if (!ps.x.empty()) plot.addSeries(ps);
@@ -322,7 +325,7 @@ std::string markdown(const StudyOptions& o, const std::vector<Result>& results) 
       for (const Result& r : results)
         if (r.setting == setting && r.dx_mm == dx && r.hull == p.hull) {
           label = r.label;
-          if (r.status == "done") v = r.*p.field;  // a blown-up run reproduces nothing
+          if (r.done()) v = r.*p.field;  // a blown-up run reproduces nothing
         }
       const bool ok = std::abs(v / p.value - 1.0) <= kReproduceBand;
       known += std::isfinite(v), hits += ok;
@@ -349,7 +352,7 @@ void finishStudy(const StudyOptions& o, const std::vector<Result>& results) {
 
 int damageStudy(const StudyOptions& o) {
   const std::vector<Setting> all = settings();
-  std::vector<std::string> hull_names = kHulls, setting_ids;
+  std::vector<std::string> setting_ids;
   for (const Setting& s : all) setting_ids.push_back(s.id);
   std::vector<Result> results;
   std::string csv =
@@ -367,7 +370,7 @@ int damageStudy(const StudyOptions& o) {
     io::writeTextAtomically(o.output / "damage.csv", csv);
   };
   for (const std::string& hull : kHulls) {
-    if (!wanted(o, hull, hull_names)) continue;
+    if (!wanted(o, hull, kHulls)) continue;
     for (const Setting& s : all) {
       if (!wanted(o, s.id, setting_ids)) continue;
       // The baseline at every resolution (coarse first: the quick answers first), the other
@@ -381,7 +384,7 @@ int damageStudy(const StudyOptions& o) {
       }
       for (double f : factors) {
         int rc = 0;
-        record(runOne(o, hull, s, f, rc));
+        record(runOne(o, hull, s, &s == &all.front(), f, rc));
         // Stopped by a signal (Ctrl-C, SIGTERM): its checkpoint is kept in its folder (undex run
         // --resume continues it); the study stops too, with what it has so far.
         if (rc >= 128) {
