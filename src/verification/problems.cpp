@@ -28,13 +28,15 @@ using Clock = std::chrono::steady_clock;
 // the elastic state the EOS holds, not in e or v). With `observe`, it is called after every
 // `every_s` of simulated time (0: after every step).
 template <class Sim>
+// observe: called after each step (or every every_s); stop: ends the run early when true.
 bool advance(Sim& sim, double t_end, ProblemResult& r, double energy_scale = 0.0,
-             const std::function<void()>& observe = {}, double every_s = 0.0) {
+             const std::function<void()>& observe = {}, double every_s = 0.0,
+             const std::function<bool()>& stop = {}) {
   const double E0 = sim.energy().total();
   const auto t0 = Clock::now();
   try {
     if (!observe) sim.advanceTo(t_end);
-    while (observe && sim.time() < t_end * (1.0 - 1e-12)) {
+    while (observe && sim.time() < t_end * (1.0 - 1e-12) && !(stop && stop())) {
       if (every_s > 0.0)
         sim.advanceTo(std::min(sim.time() + every_s, t_end));
       else
@@ -347,13 +349,28 @@ ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradien
   const double T = 2.0 * kPi / omega;
   ProblemResult res;
   Simulation<2> sim({steel}, num, init);
-  double ke_min = INFINITY, t_min = 0.0;
-  const auto track = [&] {
-    const double ke = sim.energy().kinetic_J;
-    if (ke < ke_min) ke_min = ke, t_min = sim.time();
+  // The mode's amplitude a(t) = ∫ P dt, P = Σ m v_y cos(kx) its modal momentum (trapezoidal in
+  // time): a rises from 0, peaks at T/4 and is back at 0 at T/2. The uniform-through-thickness
+  // start also excites the plate's thickness modes (~17× the frequency); in a they are 17×
+  // weaker than in P or in the kinetic energy, whose shallow minimum at T/4 they shifted by up
+  // to 4 % of T/4 (the kernel form read 2.9 % at 16 across by the KE minimum, 6.3 % by a).
+  const auto modal_momentum = [&] {
+    const auto& Q = sim.particles();
+    double p = 0.0;
+    for (std::size_t i = 0; i < Q.n_real; ++i) p += Q.m[i] * Q.v[i].y() * std::cos(k * Q.x[i].x());
+    return p;
   };
-  if (!advance(sim, 0.5 * T, res, 0.0, track)) return res;
-  res.error = (t_min - 0.25 * T) / (0.25 * T);
+  double p_prev = modal_momentum(), t_prev = 0.0, amplitude = 0.0, t_half = NAN;
+  const auto track = [&] {
+    const double p = modal_momentum(), t_now = sim.time();
+    const double a = amplitude + 0.5 * (p_prev + p) * (t_now - t_prev);
+    if (amplitude > 0.0 && a <= 0.0)
+      t_half = t_prev + (t_now - t_prev) * amplitude / (amplitude - a);
+    amplitude = a, p_prev = p, t_prev = t_now;
+  };
+  // Up to 1.5 T: a plate twice too soft still returns within the run.
+  if (!advance(sim, 1.5 * T, res, 0.0, track, 0.0, [&] { return !std::isnan(t_half); })) return res;
+  res.error = (t_half - 0.5 * T) / (0.5 * T);
   const auto& P = sim.particles();
   double dmin = INFINITY, gap = 0.0;
   for (std::size_t i = 0; i < P.n_real; ++i) {

@@ -112,11 +112,12 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl = 0
 
 // A thin elastic steel plate (plane strain) `across` particles thick (t = 8 mm, dx = t/across),
 // 10 t long between two mirror planes, set vibrating in its first mode of wavelength L: v_y =
-// v0 cos(2πx/L), v0 = 5 m/s (peak bending stress ≈ 0.3 GPa, elastic). Runs half a period.
-// error = (t_KE,min − T/4)/(T/4), the time of the first kinetic-energy minimum against the
-// quarter period of the Timoshenko beam (Euler–Bernoulli with the first-order shear and rotary
-// inertia correction, κ = 5/6): a plate too thinly resolved does not bend like a plate.
-// min_distance_dx / max_gap_dx: pairing / a crack opening through the thickness.
+// v0 cos(2πx/L), v0 = 5 m/s (peak bending stress ≈ 0.3 GPa, elastic), until the mode is back
+// through zero. error = (t_½ − T/2)/(T/2), t_½ the time the mode's amplitude ∫Σ m v_y cos(kx) dt
+// returns to zero, against the half period of the Timoshenko beam (Euler–Bernoulli with the
+// first-order shear and rotary inertia correction, κ = 5/6; the exact plane-strain flexural (A0
+// Rayleigh–Lamb) period at this kt = 0.63 is 0.38 % shorter): a plate too thinly resolved does not
+// bend like a plate. min_distance_dx / max_gap_dx: pairing / a crack opening through the thickness.
 // With gradient_correction the velocity gradient is normalised (Numerics::gradient_correction).
 // v0: the velocity amplitude [m/s] (50 m/s: peak bending stress ≈ 3 GPa, still elastic here).
 // solid: numerics.solid_gradient (sph/solid_stress.hpp).

@@ -61,9 +61,10 @@ TEST(Stability, CflAboveTheStableLimitIsCaught) {
 
 // A thin steel plate vibrating in its first mode between two mirror planes (problems.hpp): SPH
 // plates bend too softly when thinly resolved, and converge to the Timoshenko beam. Measured
-// (default scheme, no artificial stress) period errors: 46 % at 2 particles across, 32 % at 4,
-// 16.5 % at 8, 2.9 % at 16. Bounds: monotone decrease over 2 → 4 → 8, and 16 across within 6 %
-// (twice the measured error; the Timoshenko first-order correction itself is ~1 % at kt = 0.63).
+// (default scheme, no artificial stress) half-period errors: 50.7 % at 2 particles across,
+// 32.4 % at 4, 14.7 % at 8, 6.3 % at 16 (first order in dx from 8 on). Bounds: monotone
+// decrease over 2 → 4 → 8, and 16 across within 8 % (first-order convergence from 8 across
+// would give 7.3 %; the beam formula itself is within 0.4 % of the exact plate, problems.hpp).
 // The paper scenes' hull plates are 5.6 particles thick: their bending is ~25 % too soft.
 TEST(Stability, ThinPlateBendingConvergesToBeamTheory) {
   double previous = INFINITY;
@@ -80,19 +81,20 @@ TEST(Stability, ThinPlateBendingConvergesToBeamTheory) {
   }
   const ProblemResult fine = steelPlateBending(16, false);
   std::printf("plate 16 across: period error %.4f\n", fine.error);
-  EXPECT_LT(std::abs(fine.error), 0.06);
+  EXPECT_LT(std::abs(fine.error), 0.08);
 }
 
 // The consistent solid gradient (numerics.solid_gradient = "quadratic", sph/solid_stress.hpp) on
 // the same plate: the energy-conjugate force of a second-order least-squares gradient. Measured
-// period errors 5.3 % at 4 particles across and 0.6 % at 6 (the kernel form: 32 % and 21 %); it
-// converges to +2.6 % / +2.1 % at 12 / 16 across, which is this measurement's own offset from
-// the Timoshenko formula (the kernel form reaches 2.9 % at 16). At 4 across the thickness's
-// mid-point quadrature alone (Σ y² dA = 5 dx⁴ against t³/12 = 5.33 dx⁴) makes the period 3.3 %
-// long. Bounds: 6.5 % at 4 and 3 % at 6 (the target at 6; at 4 the measured 5.3 % misses
-// its 5 % by 0.3 points, and 6.5 % catches any regression back toward the kernel form's 32 %).
-// Energy: the conjugate pair conserves it exactly in the semi-discrete equations; measured drift
-// 3e-5 over the half period, bound 1e-3 as above. No pairing (nearest 1.000 dx measured).
+// half-period errors 5.03 % at 4 particles across and 1.91 % at 6 (the kernel form: 32.4 % and
+// 20.5 %); it converges to the beam formula, 0.85 / 0.15 / −0.08 % at 8 / 12 / 16 across. At 4
+// across the thickness's mid-point quadrature alone (Σ y² dA = 5 dx⁴ against t³/12 = 5.33 dx⁴)
+// makes the period 3.3 % long, and a gradient exact on the mode with that quadrature is at least
+// that soft (the mode's Rayleigh quotient bounds the discrete frequency from above). Bounds: 6.5 %
+// at 4 and 3 % at 6 (the target at 6; at 4 the measured 5.03 % misses its 5 % by 0.03
+// points, and 6.5 % catches any regression back toward the kernel form's 32 %). Energy: the
+// conjugate pair conserves it exactly in the semi-discrete equations; measured drift 3e-5 over the
+// half period, bound 1e-3 as above. No pairing (nearest 1.000 dx measured).
 TEST(Stability, QuadraticSolidGradientBendsThinPlatesLikeBeams) {
   const ProblemResult four = steelPlateBending(4, false, false, 5.0, SolidGradient::Quadratic);
   const ProblemResult six = steelPlateBending(6, false, false, 5.0, SolidGradient::Quadratic);
