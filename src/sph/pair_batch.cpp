@@ -302,6 +302,10 @@ template void evaluatePairBatch(const SlotRecords<float, 1>&, const BatchSetting
                                 PairBatch<float, 1>&, KernelKind);
 template void evaluatePairBatch(const SlotRecords<float, 2>&, const BatchSettings&,
                                 PairBatch<float, 2>&, KernelKind);
+template void evaluatePairBatch(const SlotRecords<double, 3>&, const BatchSettings&,
+                                PairBatch<double, 3>&, KernelKind);
+template void evaluatePairBatch(const SlotRecords<float, 3>&, const BatchSettings&,
+                                PairBatch<float, 3>&, KernelKind);
 
 UNDEX_PAIR_BATCH_TARGETS void multiplyAddChains(double* s32, long n) {
   double s[32];

@@ -521,5 +521,6 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
 
 template class PairRates<1>;
 template class PairRates<2>;
+template class PairRates<3>;
 
 }  // namespace undex

@@ -142,5 +142,6 @@ class PairRates {
 
 extern template class PairRates<1>;
 extern template class PairRates<2>;
+extern template class PairRates<3>;
 
 }  // namespace undex

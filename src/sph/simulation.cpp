@@ -328,9 +328,13 @@ ParticleView Simulation<Dim>::view(const std::string& case_name,
     const double s_out = Dim < 3 ? -S.trace() / (3 - Dim) : 0.0;
     // 6 components xx yy zz xy yz xz; out-of-plane diagonal from tr S = 0.
     vb_sig_[6 * i + 0] = S(0, 0) - p;
-    vb_sig_[6 * i + 1] = (Dim >= 2 ? S(Dim - 1, Dim - 1) : s_out) - p;
-    vb_sig_[6 * i + 2] = s_out - p;
-    if constexpr (Dim == 2) vb_sig_[6 * i + 3] = S(0, 1);
+    vb_sig_[6 * i + 1] = (Dim >= 2 ? S(1, 1) : s_out) - p;
+    vb_sig_[6 * i + 2] = (Dim == 3 ? S(Dim - 1, Dim - 1) : s_out) - p;
+    if constexpr (Dim >= 2) vb_sig_[6 * i + 3] = S(0, 1);
+    if constexpr (Dim == 3) {
+      vb_sig_[6 * i + 4] = S(1, Dim - 1);
+      vb_sig_[6 * i + 5] = S(0, Dim - 1);
+    }
     vb_vm_[i] = strength::vonMises<Dim>(S);
   }
   ParticleView pv;
@@ -369,5 +373,6 @@ ParticleView Simulation<Dim>::view(const std::string& case_name,
 
 template class Simulation<1>;
 template class Simulation<2>;
+template class Simulation<3>;
 
 }  // namespace undex

@@ -144,5 +144,6 @@ class Simulation {
 
 extern template class Simulation<1>;
 extern template class Simulation<2>;
+extern template class Simulation<3>;
 
 }  // namespace undex

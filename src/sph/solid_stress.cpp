@@ -1,4 +1,13 @@
 // The conjugate stress divergence of a consistent gradient; see solid_stress.hpp.
+// GCC 12 reports Eigen's LDLT of the 9 × 9 moment matrix of the 3D quadratic fit as maybe reading
+// an uninitialised sign vector (a false positive in Eigen's BooleanRedux.h: the factorisation sets
+// it first). The warning's location is in the Eigen headers, so it is silenced for them alone.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#pragma GCC diagnostic pop
+
 #include "sph/solid_stress.hpp"
 
 #include <algorithm>
@@ -235,5 +244,6 @@ void SolidStress<Dim>::release() {
 
 template class SolidStress<1>;
 template class SolidStress<2>;
+template class SolidStress<3>;
 
 }  // namespace undex

@@ -128,5 +128,6 @@ class SolidStress {
 
 extern template class SolidStress<1>;
 extern template class SolidStress<2>;
+extern template class SolidStress<3>;
 
 }  // namespace undex
