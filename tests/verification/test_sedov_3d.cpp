@@ -106,12 +106,18 @@ Sedov3dRun runSedov3d(int cells_per_metre, double R_target) {
 
 }  // namespace
 
-// Known fragility, not yet understood: at 30 cells/m (r_dep = 0.08 or 0.12 m) and at 40 cells/m
-// (0.1 m) this run blows up at step 65-66, a hot-core particle's state turning NaN within one
-// step from a sane one (ρ 0.012 kg/m³, e 86 J/kg, h at the 2 h0 cap, 83 real neighbours), with
-// 1 or 2 threads, with or without the periodic re-sort and the quiescent-pair skip. The r-z run
-// does not (30 and 20 cells/m run through). So the test runs where the 3D blast does run through,
-// 45 cells/m with the r-z test's r_dep, and the blow-up is the next thing to find.
+// Where it fails (measured): at 30 cells/m (r_dep 0.067, 0.08, 0.12, 0.134 m) and at 40 (0.1 m)
+// the run blows up at step 55-66. Cause: the default continuity, the paper's Eq. 6 (own mass,
+// dρ_i/dt = m_i Σ v_ij·∇W), gives a particle the relative rate V_i Σ v_ij·∇W, and a hot-core
+// particle expanded ~80× (V_i ≫ its neighbours' V_j, h held at the 2 h0 cap) overshoots below
+// zero density in one step. The density floor then holds ρ while the pdV work goes on, e turns
+// negative and the ideal gas's sound speed is NaN. Tried: a floor of 1e-9 ρ0 (the same),
+// an h cap of 3 h0 (blows up at step 38 / 93); a time-step bound dt ≤ 3 ρ/|dρ/dt| runs through (R
+// +2.3 %, energy 6e-4) but takes 6× the steps, as the core's few particles bind it all run; the
+// volume form Eq. 3 runs through but puts the front 12-17 % behind. The r-z run, with the same Eq.
+// 6, runs through at 20 and 30 cells/m. So this test runs at 45 cells/m, where the core (3 dx
+// across r_dep) is resolved enough for Eq. 6; a robust remedy for strongly expanding particles is
+// open.
 TEST(Verification3d, SedovBlastMatchesSelfSimilarSolution) {
   const char* env = std::getenv("UNDEX_SEDOV3D_CELLS");
   const int cells = env ? std::atoi(env) : 45;
