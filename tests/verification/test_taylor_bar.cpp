@@ -1,4 +1,5 @@
 // Taylor bar impact in r–z (issue: verification 3), and the same bar as a 3D quarter model: 4340
+// steel, Johnson–Cook (1983) constants
 // (preset steel_4340), L0 = 25.4 mm, D0 = 7.62 mm at 208 m/s onto a rigid frictionless anvil
 // (the mirror plane z = 0), cases/taylor_bar_4340.toml; the recovered specimen against the
 // measurement (analysis::johnsonCook4340Taylor: L_f = 22.48 mm, D_f = 11.1 mm, W_f = 8.32 mm).
