@@ -33,7 +33,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "analysis/free_field.hpp"
+#include "case/case_file.hpp"
+#include "sph/simulation.hpp"
 #include "verification/problems.hpp"
 
 using namespace undex;
@@ -105,4 +110,91 @@ TEST(SphericalFreeField, DISABLED_Measure) {
       path, envOr("UNDEX_FF_DX", 5e-3), caseMethod(), envOr("UNDEX_FF_END", 0),
       envOr("UNDEX_FF_RMAX", INFINITY), envOr("UNDEX_FF_WATER", 0));
   print(r);
+}
+
+// The same 1 kg charge as a 3D octant (issue 13, verification 2): mirror planes x = 0, y = 0,
+// z = 0, the case's materials and numerics (caseMethod), TNT within R0 and water to 0.65 m on a
+// cubic lattice at dx, programmed burn from the centre; probes at 0.5 m on the z axis, on the x
+// axis and on the lattice diagonal, sampled every 1 µs, against the r–z run of the case at the
+// same dx. Measured at dx = 10 mm (143 849 particles, 338 steps, 2 min on 2 cores):
+//   3D peaks 93.4 / 93.4 / 95.9 MPa (z axis, x axis, diagonal: the cubic lattice's anisotropy,
+//   2.7 %), arrival 0.2246 / 0.2246 / 0.2262 ms, θ 0.085 ms;
+//   r–z 85.7 MPa on its axis, 91.7 MPa at its side, arrivals 0.2210 / 0.2183 ms;
+//   1D reference 133.0 MPa, 0.2228 ms.
+// The r–z axis probe is the low one (its ring sees the mirror ghosts across the axis; 6.5 % below
+// the side at this dx, 2.6 % at 5 mm): the 3D probes are compared with the r–z side probe, which
+// sits in the lattice as they do, within 5 % (measured +1.8 / +1.8 / +4.6 %; against the r–z axis
+// they are 9-12 % higher). Arrival against the 1D reference within 2 % (the r–z test's bound;
+// measured +0.8 / +1.5 %, the r–z side −2.0 %). Both geometries sit ~30 % below the 1D peak at
+// R0/dx = 5 (the smeared front), 3D the closer (−28 … −30 % against −31 / −36 %).
+TEST(SphericalFreeField, OneKilogramOctantIn3dMatchesRzAtTheSameDx) {
+  const double dx = 10e-3, R_water = 0.65, r_probe = 0.5, t_end = 3.4e-4;
+  const std::string path = std::string(UNDEX_SOURCE_DIR) + "/cases/free_field_sphere_1kg.toml";
+  const SphericalFreeFieldResult rz =
+      freeFieldSphericalCharge(path, dx, caseMethod(), t_end, 0.55, R_water);
+  Scene scene = loadCase(path);
+  scene.numerics.dx_m = dx;
+  caseMethod().applyTo(scene.numerics);
+  for (Material& m : scene.materials)
+    if (m.explosive) m.adaptive_h = caseMethod().adaptive_h;
+  Numerics num = scene.numerics;
+  num.geometry = GeometryKind::PlaneStrain;  // the policy's "no hoop terms"
+  num.symmetry = {SymmetryPlane{0, 0.0, true}, SymmetryPlane{1, 0.0, true},
+                  SymmetryPlane{2, 0.0, true}};
+  int tnt = -1, water = -1;
+  for (std::size_t k = 0; k < scene.materials.size(); ++k)
+    (scene.materials[k].explosive ? tnt : water) = static_cast<int>(k);
+  ASSERT_GE(tnt, 0);
+  ASSERT_GE(water, 0);
+  const double R0 = rz.charge_radius_m;
+  InitialParticles<3> init;
+  for (double x = 0.5 * dx; x < R_water; x += dx)
+    for (double y = 0.5 * dx; y < R_water; y += dx)
+      for (double z = 0.5 * dx; z < R_water; z += dx) {
+        const double d = std::sqrt(x * x + y * y + z * z);
+        if (d >= R_water) continue;
+        init.x.push_back(Vec<3>(x, y, z));
+        init.v.push_back(Vec<3>::Zero());
+        init.volume.push_back(dx * dx * dx);
+        init.mat.push_back(d < R0 ? tnt : water);
+        init.body.push_back(d < R0 ? 0 : 1);
+      }
+  DetonationSetup<3> det;
+  det.mode = Detonation::Mode::Programmed;
+  Simulation<3> sim(scene.materials, num, init, det);
+  const double E0 = sim.energy().total();
+  const std::vector<std::pair<std::string, Vec<3>>> probes = {
+      {"z axis", Vec<3>(0, 0, r_probe)},
+      {"x axis", Vec<3>(r_probe, 0, 0)},
+      {"diagonal", Vec<3>::Ones().normalized() * r_probe}};
+  std::vector<double> t;
+  std::vector<std::vector<double>> p(probes.size());
+  while (sim.time() < t_end * (1.0 - 1e-12)) {
+    sim.advanceTo(std::min(sim.time() + 1e-6, t_end));
+    t.push_back(sim.time());
+    for (std::size_t k = 0; k < probes.size(); ++k)
+      p[k].push_back(sim.samplePressure(probes[k].second));
+  }
+  const double drift = (sim.energy().total() - E0) / E0;
+  std::printf("octant 3D at dx %.0f mm: %zu particles, %ld steps, energy drift %.2e; r-z peaks (",
+              dx * 1e3, sim.particles().n_real, sim.stepCount(), drift);
+  for (const SphericalFreeFieldProbe& q : rz.probes)
+    std::printf(" %s %.1f", q.name.c_str(), q.p_peak_pa * 1e-6);
+  std::printf(" )\n");
+  ASSERT_EQ(rz.probes.size(), 2u);
+  const SphericalFreeFieldProbe& rz_side = rz.probes[1];
+  ASSERT_EQ(rz_side.name, "side_0.5m");
+  for (std::size_t k = 0; k < probes.size(); ++k) {
+    const analysis::PulseMetrics m = analysis::measurePulse(t, p[k]);
+    std::printf(
+        "  3D %-8s peak %.1f MPa (%+.1f %% of the r-z side), arrival %.4f ms (%+.1f %% of "
+        "1D), theta %.4f ms\n",
+        probes[k].first.c_str(), m.p_peak_pa * 1e-6, 100 * (m.p_peak_pa / rz_side.p_peak_pa - 1),
+        m.t_arrival_s * 1e3, 100 * (m.t_arrival_s / rz_side.ref_t_arrival_s - 1), m.theta_s * 1e3);
+    EXPECT_TRUE(m.peak_passed) << probes[k].first;
+    EXPECT_LT(std::abs(m.p_peak_pa / rz_side.p_peak_pa - 1.0), 0.05) << probes[k].first;
+    EXPECT_LT(std::abs(m.t_arrival_s / rz_side.ref_t_arrival_s - 1.0), 0.02) << probes[k].first;
+  }
+  // Energy: measured 7.0e-4 (the r–z run of this charge 2.5e-4 … 7e-4), bound 1e-3 as theirs.
+  EXPECT_LT(std::abs(drift), 1e-3);
 }
