@@ -26,9 +26,9 @@ using Clock = std::chrono::steady_clock;
 // Runs `sim` to t_end and fills the cost and energy fields of `r` (SolverError: blew_up).
 // energy_scale: the drift's denominator where E_0 itself is ~0 (a box whose energy is all in
 // the elastic state the EOS holds, not in e or v). With `observe`, it is called after every
-// `every_s` of simulated time (0: after every step).
+// `every_s` of simulated time (0: after every step); with `stop`, the run ends early once it
+// returns true.
 template <class Sim>
-// observe: called after each step (or every every_s); stop: ends the run early when true.
 bool advance(Sim& sim, double t_end, ProblemResult& r, double energy_scale = 0.0,
              const std::function<void()>& observe = {}, double every_s = 0.0,
              const std::function<bool()>& stop = {}) {

@@ -12,7 +12,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "case/presets.hpp"
@@ -62,7 +64,8 @@ Simulation<2> plateBlast(const Variant& var, PairKernel pair_kernel) {
 }
 
 // Number of particles whose state differs (any bit that == sees) between the two runs.
-long differing(const Particles<2>& a, const Particles<2>& b) {
+template <int Dim>
+long differing(const Particles<Dim>& a, const Particles<Dim>& b) {
   EXPECT_EQ(a.n_real, b.n_real);
   long n = 0;
   for (std::size_t i = 0; i < std::min(a.n_real, b.n_real); ++i)
@@ -158,6 +161,65 @@ TEST(PairBatch, SameBitsAsTheScalarLoop1D) {
     EXPECT_GT(p_max, 1e9);  // the detonation and the collision are under way
     EXPECT_EQ(differ, 0);
   }
+}
+
+// 3D: the plate blast as a slab of a half space (mirror planes x = 0 and z = 0), a TNT sphere
+// under a steel plate in water: 3 × 3 stresses, the artificial stress through the 3D
+// eigen-decomposition, corner ghosts of two planes; float64. Not the same bits here (unlike 1D,
+// plane strain and r–z): the two loops agree to the last bit until the blast reaches the steel
+// (step ~10), then differ by round-off in the strength pairs, 3.6e-16 of the rates at step 10,
+// growing to 5e-15 by step 30 (measured; the 3 × 3 products are where the order of the adds is
+// not yet pinned down). So this asserts round-off agreement of the state after 30 steps, relative
+// to each field's largest value (measured 2.7e-16): bound 1e-12, far below any real difference of
+// a pair term.
+TEST(PairBatch, RoundOffAgreementWithTheScalarLoop3D) {
+  auto blast = [](PairKernel kernel) {
+    Numerics num;
+    num.dx_m = 3e-3;
+    num.pair_kernel = kernel;
+    num.symmetry = {SymmetryPlane{0, 0.0}, SymmetryPlane{2, 0.0, true}};
+    InitialParticles<3> init;
+    for (double x = -0.0015; x > -0.036; x -= num.dx_m)
+      for (double y = -0.03; y < 0.024; y += num.dx_m)
+        for (double z = 0.0015; z < 0.036; z += num.dx_m) {
+          const bool tnt = std::sqrt(x * x + (y + 0.012) * (y + 0.012) + z * z) < 0.009;
+          const bool steel = y > 0.0 && y < 0.009;
+          init.x.push_back(Vec<3>(x, y, z));
+          init.volume.push_back(num.dx_m * num.dx_m * num.dx_m);
+          const int mat = tnt ? 0 : steel ? 2 : 1;
+          init.mat.push_back(mat);
+          init.body.push_back(mat);
+        }
+    DetonationSetup<3> det;
+    det.mode = Detonation::Mode::Programmed;
+    det.point = Vec<3>(0.0, -0.012, 0.0);
+    Simulation<3> sim({materialPreset("tnt"), materialPreset("water"), materialPreset("steel")},
+                      num, init, det);
+    for (int s = 0; s < 30; ++s) sim.step();
+    return sim;
+  };
+  const Simulation<3> a = blast(PairKernel::Scalar);
+  const Simulation<3> b = blast(PairKernel::Vector);
+  const auto &P = a.particles(), &Q = b.particles();
+  ASSERT_EQ(P.n_real, Q.n_real);
+  double v_max = 0, e_max = 0, s_max = 0, rho_max = 0;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    ASSERT_EQ(P.id[i], Q.id[i]);
+    v_max = std::max(v_max, P.v[i].norm()), e_max = std::max(e_max, std::abs(P.e[i]));
+    rho_max = std::max(rho_max, P.rho[i]);
+    if (P.mat[i] == 2) s_max = std::max(s_max, P.S[i].cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(s_max, 1e8);  // the blast has reached and stressed the plate
+  EXPECT_EQ(a.pairCount(), b.pairCount());
+  double diff = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    diff = std::max({diff, (P.v[i] - Q.v[i]).norm() / v_max, std::abs(P.e[i] - Q.e[i]) / e_max,
+                     std::abs(P.rho[i] - Q.rho[i]) / rho_max,
+                     (P.S[i] - Q.S[i]).cwiseAbs().maxCoeff() / s_max,
+                     (P.x[i] - Q.x[i]).norm() / 3e-3});
+  std::printf("3D vector against scalar loop after 30 steps: largest relative difference %.2e\n",
+              diff);
+  EXPECT_LT(diff, 1e-12);
 }
 
 // Any thread count: the batches follow the stripes, which do not depend on it.
