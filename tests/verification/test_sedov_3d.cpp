@@ -13,6 +13,7 @@
 #include <numbers>
 #include <vector>
 
+#include "density_shells.hpp"
 #include "sph/simulation.hpp"
 #include "verification/exact/sedov.hpp"
 #include "verification/problems.hpp"
@@ -79,28 +80,19 @@ Sedov3dRun runSedov3d(int cells_per_metre, double R_target) {
   double M = 0.0;
   for (std::size_t i = 0; i < P.n_real; ++i) M += P.m[i];
   out.mass_error = (M - M0) / M0;
-  const int bins = cells_per_metre;
-  std::vector<double> sum(bins, 0), cnt(bins, 0), sum_ax(bins, 0), cnt_ax(bins, 0), sum_dg(bins, 0),
-      cnt_dg(bins, 0);
+  test_support::DensityShells all(cells_per_metre, dx), axis(cells_per_metre, dx),
+      diag(cells_per_metre, dx);
   const Vec<3> diagonal = Vec<3>::Ones().normalized();
   for (std::size_t i = 0; i < P.n_real; ++i) {
     const double d = P.x[i].norm();
-    const int b = std::min(bins - 1, int(d / dx));
-    sum[b] += P.rho[i], cnt[b] += 1;
+    all.add(d, P.rho[i]);
     const double cos_axis = P.x[i].z() / d, cos_diag = P.x[i].dot(diagonal) / d;
-    if (cos_axis > std::cos(std::numbers::pi / 6)) sum_ax[b] += P.rho[i], cnt_ax[b] += 1;
-    if (cos_diag > std::cos(std::numbers::pi / 12)) sum_dg[b] += P.rho[i], cnt_dg[b] += 1;
+    if (cos_axis > std::cos(std::numbers::pi / 6)) axis.add(d, P.rho[i]);
+    if (cos_diag > std::cos(std::numbers::pi / 12)) diag.add(d, P.rho[i]);
   }
-  auto peak = [&](const std::vector<double>& s, const std::vector<double>& c, double* rho) {
-    int best = 0;
-    for (int b = 0; b < bins; ++b)
-      if (c[b] > 0 && s[b] / c[b] > (c[best] > 0 ? s[best] / c[best] : 0.0)) best = b;
-    if (rho) *rho = s[best] / c[best];
-    return (best + 0.5) * dx;
-  };
-  out.R_peak = peak(sum, cnt, &out.rho_peak);
-  out.R_axis = peak(sum_ax, cnt_ax, nullptr);
-  out.R_diagonal = peak(sum_dg, cnt_dg, nullptr);
+  out.R_peak = all.densest(&out.rho_peak);
+  out.R_axis = axis.densest();
+  out.R_diagonal = diag.densest();
   return out;
 }
 

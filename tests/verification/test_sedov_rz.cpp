@@ -12,6 +12,7 @@
 #include <numbers>
 #include <vector>
 
+#include "density_shells.hpp"
 #include "sph/simulation.hpp"
 #include "verification/exact/sedov.hpp"
 #include "verification/problems.hpp"
@@ -83,17 +84,15 @@ SedovRun runSedov(int cells_per_metre, double R_target) {
   out.steps = sim.stepCount();
   // Shells of width dx: mean density, overall and in two 30° cones.
   const auto& P = sim.particles();
-  const int bins = cells_per_metre;
-  std::vector<double> sum(bins, 0), cnt(bins, 0), sum_ax(bins, 0), cnt_ax(bins, 0), sum_eq(bins, 0),
-      cnt_eq(bins, 0);
+  test_support::DensityShells all(cells_per_metre, dx), axis(cells_per_metre, dx),
+      equator(cells_per_metre, dx);
   double l1 = 0.0, mass_ref = 0.0;
   for (std::size_t i = 0; i < P.n_real; ++i) {
     const double d = P.x[i].norm();
-    const int b = std::min(bins - 1, int(d / dx));
     const double angle_from_axis = std::atan2(P.x[i].x(), std::abs(P.x[i].y()));  // 0 on the axis
-    sum[b] += P.rho[i], cnt[b] += 1;
-    if (angle_from_axis < std::numbers::pi / 6) sum_ax[b] += P.rho[i], cnt_ax[b] += 1;
-    if (angle_from_axis > std::numbers::pi / 3) sum_eq[b] += P.rho[i], cnt_eq[b] += 1;
+    all.add(d, P.rho[i]);
+    if (angle_from_axis < std::numbers::pi / 6) axis.add(d, P.rho[i]);
+    if (angle_from_axis > std::numbers::pi / 3) equator.add(d, P.rho[i]);
     if (d < 1.2 * out.R_exact) {
       const double ring_volume = P.m[i] / P.rho[i];  // 2π r A
       l1 += std::abs(P.rho[i] - exact.at(d, out.t_s).rho) * ring_volume;
@@ -101,16 +100,9 @@ SedovRun runSedov(int cells_per_metre, double R_target) {
     }
   }
   out.l1_density = l1 / mass_ref;
-  auto peak = [&](const std::vector<double>& s, const std::vector<double>& c, double* rho) {
-    int best = 0;
-    for (int b = 0; b < bins; ++b)
-      if (c[b] > 0 && s[b] / c[b] > (c[best] > 0 ? s[best] / c[best] : 0.0)) best = b;
-    if (rho) *rho = s[best] / c[best];
-    return (best + 0.5) * dx;
-  };
-  out.R_peak = peak(sum, cnt, &out.rho_peak);
-  out.R_axis = peak(sum_ax, cnt_ax, nullptr);
-  out.R_equator = peak(sum_eq, cnt_eq, nullptr);
+  out.R_peak = all.densest(&out.rho_peak);
+  out.R_axis = axis.densest();
+  out.R_equator = equator.densest();
   return out;
 }
 
