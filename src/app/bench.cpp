@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -93,6 +94,38 @@ Scene asAxisymmetric(Scene scene) {
   scene.numerics.geometry = GeometryKind::Axisymmetric;
   scene.domain.given = false;
   return scene;
+}
+
+// The 3D bench scene: the scaled plane-strain case extruded over kSlabLayers particle layers
+// along z, between the mirror planes z = 0 and z = kSlabLayers dx (a hull section of that
+// length with symmetry at both ends: the paper's scene as a slab). The pair count per particle
+// is the 3D one (about 37 at h/dx 1.3 against 10 in 2D); the scene's physics is the 2D scene's,
+// which keeps the quiescent share comparable with the plane-strain rows.
+constexpr int kSlabLayers = 10;
+std::unique_ptr<Simulation<3>> makeSlab(const Scene& scene) {
+  const ParticleLattice lattice = buildParticles(scene);
+  const double dx = scene.numerics.dx_m;
+  InitialParticles<3> init;
+  const std::size_t n2 = lattice.position_m.size();
+  init.x.reserve(n2 * kSlabLayers);
+  for (std::size_t i = 0; i < n2; ++i)
+    for (int k = 0; k < kSlabLayers; ++k) {
+      const Vec2& x = lattice.position_m[i];
+      const Vec2& v = lattice.velocity_m_s[i];
+      init.x.push_back(Vec<3>(x.x(), x.y(), (k + 0.5) * dx));
+      init.v.push_back(Vec<3>(v.x(), v.y(), 0.0));
+      init.volume.push_back(lattice.area_m2[i] * dx);
+      init.mat.push_back(lattice.material[i]);
+      init.body.push_back(lattice.body[i]);
+    }
+  Numerics num = scene.numerics;
+  num.symmetry.push_back(SymmetryPlane{2, 0.0, true});
+  num.symmetry.push_back(SymmetryPlane{2, kSlabLayers * dx, false});
+  DetonationSetup<3> det;
+  det.mode = scene.detonation.mode;
+  det.point = Vec<3>(scene.detonation.point_m.x(), scene.detonation.point_m.y(), 0.0);
+  det.burn_width_h = scene.detonation.burn_width_h;
+  return std::make_unique<Simulation<3>>(scene.materials, num, init, det);
 }
 
 // Machine floor: STREAM-like triad bandwidth [B/s] and a scalar multiply–add rate [flop/s].
@@ -180,6 +213,7 @@ void measureVtpEncodings(vtkPolyData* frame, const fs::path& dir, std::size_t pa
 
 // One bench configuration: build the scaled scene, time `options.steps` steps, write one frame,
 // and account for the memory of each stage.
+template <int Dim>
 Row measure(const Scene& scaled, long target, int threads, const std::string& precision,
             const std::string& kernel, bool skip, const BenchOptions& options) {
   omp_set_num_threads(threads);
@@ -192,9 +226,12 @@ Row measure(const Scene& scaled, long target, int threads, const std::string& pr
   malloc_trim(0);
   const double rss0 = procStatusBytes("VmRSS:");
   resetPeakRss();
-  std::unique_ptr<Simulation<2>> sim;
+  std::unique_ptr<Simulation<Dim>> sim;
   // The lattice lives only while the solver is built.
-  sim = std::make_unique<Simulation<2>>(makeSimulation(scene, buildParticles(scene)));
+  if constexpr (Dim == 3)
+    sim = makeSlab(scene);
+  else
+    sim = std::make_unique<Simulation<2>>(makeSimulation(scene, buildParticles(scene)));
   sim->step();  // first evaluation (set-up) outside the timing
   const double hwm_setup = procStatusBytes("VmHWM:") - rss0;
   resetPeakRss();
@@ -213,8 +250,9 @@ Row measure(const Scene& scaled, long target, int threads, const std::string& pr
   row.skip = skip;
   row.precision = precision;
   row.kernel = kernel;
-  row.geometry =
-      scene.numerics.geometry == GeometryKind::Axisymmetric ? "axisymmetric" : "plane_strain";
+  row.geometry = Dim == 3                                                ? "3d"
+                 : scene.numerics.geometry == GeometryKind::Axisymmetric ? "axisymmetric"
+                                                                         : "plane_strain";
   row.steps_per_s = options.steps / row.wall_s;
   row.particle_steps_per_s = double(row.particles) * options.steps / row.wall_s;
   row.pairs_per_s = double(pair_sum) / row.wall_s;
@@ -294,16 +332,19 @@ int runBench(const BenchOptions& options) {
 
   std::vector<Row> rows;
   for (long target : options.sizes) {
-    Scene scene = base;
-    const double R = trimRadiusFor(scene, target);
-    scaleTrim(scene, R);
     for (const std::string& geometry : options.geometries) {
+      // 3D: the plane section holds target / kSlabLayers particles, the slab the target.
+      const bool slab = geometry == "3d";
+      Scene scene = base;
+      scaleTrim(scene, trimRadiusFor(scene, slab ? target / kSlabLayers : target));
       const Scene g = geometry == "axisymmetric" ? asAxisymmetric(scene) : scene;
       for (int threads : options.threads)
         for (const std::string& precision : options.precisions)
           for (bool skip : {false, true})
             for (const std::string& kernel : options.kernels)
-              rows.push_back(measure(g, target, threads, precision, kernel, skip, options));
+              rows.push_back(
+                  slab ? measure<3>(g, target, threads, precision, kernel, skip, options)
+                       : measure<2>(g, target, threads, precision, kernel, skip, options));
     }
   }
 

@@ -16,7 +16,8 @@ struct BenchOptions {
   std::vector<std::string> precisions = {"float64"};  // pair-loop arithmetic, see pair_precision
   // pair-loop code (numerics.pair_kernel): each size runs with each, in the same process
   std::vector<std::string> kernels = {"scalar", "vector"};
-  // plane_strain and/or axisymmetric (the case mirrored to r–z on the same particles)
+  // plane_strain, axisymmetric (the case mirrored to r–z on the same particles) and/or 3d (the
+  // case extruded into a slab of 10 particle layers between mirror planes z = 0 and z = 10 dx)
   std::vector<std::string> geometries = {"plane_strain"};
   std::filesystem::path output = "output/bench";
 };

@@ -65,8 +65,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"scalar", "vector"}));
   bench
       ->add_option("--geometry", bench_opts.geometries,
-                   "plane_strain and/or axisymmetric (the case mirrored to r-z, same particles)")
-      ->check(CLI::IsMember({"plane_strain", "axisymmetric"}))
+                   "plane_strain, axisymmetric (the case mirrored to r-z, same particles) "
+                   "and/or 3d (the case extruded into a 10-layer slab between mirror planes)")
+      ->check(CLI::IsMember({"plane_strain", "axisymmetric", "3d"}))
       ->capture_default_str();
   bench->add_option("--output", bench_opts.output, "output folder")->capture_default_str();
   undex::app::ReportOptions report_opts;
