@@ -103,28 +103,26 @@ Scene asAxisymmetric(Scene scene) {
 // which keeps the quiescent share comparable with the plane-strain rows.
 constexpr int kSlabLayers = 10;
 std::unique_ptr<Simulation<3>> makeSlab(const Scene& scene) {
-  const ParticleLattice lattice = buildParticles(scene);
+  const InitialParticles<2> plane = initialParticles(buildParticles(scene));
   const double dx = scene.numerics.dx_m;
   InitialParticles<3> init;
-  const std::size_t n2 = lattice.position_m.size();
-  init.x.reserve(n2 * kSlabLayers);
-  for (std::size_t i = 0; i < n2; ++i)
+  init.x.reserve(plane.x.size() * kSlabLayers);
+  for (std::size_t i = 0; i < plane.x.size(); ++i)
     for (int k = 0; k < kSlabLayers; ++k) {
-      const Vec2& x = lattice.position_m[i];
-      const Vec2& v = lattice.velocity_m_s[i];
-      init.x.push_back(Vec<3>(x.x(), x.y(), (k + 0.5) * dx));
-      init.v.push_back(Vec<3>(v.x(), v.y(), 0.0));
-      init.volume.push_back(lattice.area_m2[i] * dx);
-      init.mat.push_back(lattice.material[i]);
-      init.body.push_back(lattice.body[i]);
+      init.x.push_back(Vec<3>(plane.x[i].x(), plane.x[i].y(), (k + 0.5) * dx));
+      init.v.push_back(Vec<3>(plane.v[i].x(), plane.v[i].y(), 0.0));
+      init.volume.push_back(plane.volume[i] * dx);
+      init.mat.push_back(plane.mat[i]);
+      init.body.push_back(plane.body[i]);
     }
   Numerics num = scene.numerics;
   num.symmetry.push_back(SymmetryPlane{2, 0.0, true});
   num.symmetry.push_back(SymmetryPlane{2, kSlabLayers * dx, false});
+  const DetonationSetup<2> plane_det = detonationSetup(scene.detonation);
   DetonationSetup<3> det;
-  det.mode = scene.detonation.mode;
-  det.point = Vec<3>(scene.detonation.point_m.x(), scene.detonation.point_m.y(), 0.0);
-  det.burn_width_h = scene.detonation.burn_width_h;
+  det.mode = plane_det.mode;
+  det.point = Vec<3>(plane_det.point.x(), plane_det.point.y(), 0.0);
+  det.burn_width_h = plane_det.burn_width_h;
   return std::make_unique<Simulation<3>>(scene.materials, num, init, det);
 }
 
@@ -331,13 +329,20 @@ int runBench(const BenchOptions& options) {
       bandwidth / 1e9, flops / 1e9, batch::pairBatchInstructionSet(), vector_flops / 1e9);
 
   std::vector<Row> rows;
+  // The case trimmed to `count` particles in its plane.
+  const auto trimmedTo = [&](long count) {
+    Scene scene = base;
+    scaleTrim(scene, trimRadiusFor(scene, count));
+    return scene;
+  };
   for (long target : options.sizes) {
+    const Scene plane = trimmedTo(target);
     for (const std::string& geometry : options.geometries) {
       // 3D: the plane section holds target / kSlabLayers particles, the slab the target.
       const bool slab = geometry == "3d";
-      Scene scene = base;
-      scaleTrim(scene, trimRadiusFor(scene, slab ? target / kSlabLayers : target));
-      const Scene g = geometry == "axisymmetric" ? asAxisymmetric(scene) : scene;
+      const Scene g = slab                         ? trimmedTo(target / kSlabLayers)
+                      : geometry == "axisymmetric" ? asAxisymmetric(plane)
+                                                   : plane;
       for (int threads : options.threads)
         for (const std::string& precision : options.precisions)
           for (bool skip : {false, true})

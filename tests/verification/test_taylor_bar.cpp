@@ -30,6 +30,26 @@ struct TaylorRun {
   double energy_drift = 0.0;
 };
 
+// The specimen of a finished run: each particle's (r, z) and cell size s, measured as
+// measureTaylorBar and diameterAtHeight define; `label` names the run in the printed line.
+TaylorRun measuredRun(const char* label, int across, const std::vector<Vec2>& rz,
+                      const std::vector<double>& s, double energy_drift) {
+  TaylorRun out;
+  out.across = across;
+  out.particles = rz.size();
+  out.shape = analysis::measureTaylorBar(rz, s, 0.0);
+  const double L0 = analysis::johnsonCook4340Taylor().length0_m;
+  out.width_at_fifth_m = analysis::diameterAtHeight(rz, s, out.shape.face_z_m, 0.2 * L0);
+  out.energy_drift = energy_drift;
+  std::printf(
+      "%s, %d across (%zu particles): L_f %.3f mm (L_f/L0 %.4f), D_f %.3f mm (largest diameter "
+      "%.3f mm), W_f %.3f mm, energy drift %.2e\n",
+      label, across, out.particles, out.shape.length_m * 1e3, out.shape.length_m / L0,
+      out.shape.face_diameter_m * 1e3, out.shape.max_diameter_m * 1e3, out.width_at_fifth_m * 1e3,
+      out.energy_drift);
+  return out;
+}
+
 // The case at `across` particles over the radius (3, 6, 9, 12 fit L0 and D0 exactly), run to
 // t = 50 µs: the bar has stopped (shortest at 20–30 µs, unchanged after 30 µs).
 TaylorRun runTaylor(int across) {
@@ -44,20 +64,7 @@ TaylorRun runTaylor(int across) {
   std::vector<double> s(P.n_real);
   for (std::size_t i = 0; i < P.n_real; ++i)
     s[i] = analysis::axisymmetricSpacing(P.m[i], P.rho[i], P.x[i].x());
-  TaylorRun out;
-  out.across = across;
-  out.particles = P.n_real;
-  out.shape = analysis::measureTaylorBar(x, s, 0.0);
-  const double L0 = analysis::johnsonCook4340Taylor().length0_m;
-  out.width_at_fifth_m = analysis::diameterAtHeight(x, s, out.shape.face_z_m, 0.2 * L0);
-  out.energy_drift = (sim.energy().total() - E0) / E0;
-  std::printf(
-      "Taylor bar, %d across (%zu particles): L_f %.3f mm (L_f/L0 %.4f), D_f %.3f mm (largest "
-      "diameter %.3f mm), W_f %.3f mm, energy drift %.2e\n",
-      across, out.particles, out.shape.length_m * 1e3, out.shape.length_m / L0,
-      out.shape.face_diameter_m * 1e3, out.shape.max_diameter_m * 1e3, out.width_at_fifth_m * 1e3,
-      out.energy_drift);
-  return out;
+  return measuredRun("Taylor bar", across, x, s, (sim.energy().total() - E0) / E0);
 }
 
 }  // namespace
@@ -164,18 +171,7 @@ TaylorRun runTaylor3d(int across) {
     rz[i] = Vec2(std::hypot(P.x[i].x(), P.x[i].y()), P.x[i].z());
     s[i] = std::cbrt(P.m[i] / P.rho[i]);
   }
-  TaylorRun out;
-  out.across = across;
-  out.particles = P.n_real;
-  out.shape = analysis::measureTaylorBar(rz, s, 0.0);
-  out.width_at_fifth_m = analysis::diameterAtHeight(rz, s, out.shape.face_z_m, 0.2 * L0);
-  out.energy_drift = (sim.energy().total() - E0) / E0;
-  std::printf(
-      "Taylor bar 3D quarter, %d across (%zu particles): L_f %.3f mm, D_f %.3f mm (largest "
-      "diameter %.3f mm), W_f %.3f mm, energy drift %.2e\n",
-      across, out.particles, out.shape.length_m * 1e3, out.shape.face_diameter_m * 1e3,
-      out.shape.max_diameter_m * 1e3, out.width_at_fifth_m * 1e3, out.energy_drift);
-  return out;
+  return measuredRun("Taylor bar 3D quarter", across, rz, s, (sim.energy().total() - E0) / E0);
 }
 
 }  // namespace
