@@ -34,8 +34,8 @@ DamageTracker::DamageTracker(const Scene& scene, const Particles<2>& P)
     Shell s;
     s.name = body.name;
     s.frame = sh.kind == Shape::Kind::Annulus
-                  ? ShellFrame::annulus(sh.center_m, sh.inner_radius_m, sh.radius_m, charge)
-                  : ShellFrame::plate(sh.min_m, sh.max_m, charge);
+                  ? ShellFrame::annulus(xy(sh.center_m), sh.inner_radius_m, sh.radius_m, charge)
+                  : ShellFrame::plate(xy(sh.min_m), xy(sh.max_m), charge);
     for (const SymmetryPlane& pl : scene.numerics.symmetry)
       if (std::abs(s.frame.contact_point_m[pl.axis] - pl.offset_m) < dx_) s.mirror_factor = 2.0;
     std::vector<double> p_of_id(max_id, 0.0);

@@ -85,13 +85,13 @@ LineCharge lineChargeOf(const Scene& scene) {
     const Material& m = scene.materials[static_cast<std::size_t>(b.material)];
     if (m.explosive && b.add[0].kind == Shape::Kind::Disk) {
       c.found = true;
-      c.center_m = b.add[0].center_m;
+      c.center_m = xy(b.add[0].center_m);
       c.radius_m = b.add[0].radius_m;
       c.density_kg_m3 = m.density0_kg_m3;
       return c;
     }
   }
-  c.center_m = scene.detonation.point_m;
+  c.center_m = xy(scene.detonation.point_m);
   c.radius_m = scene.charge_radius_m;
   return c;
 }

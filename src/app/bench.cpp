@@ -74,7 +74,7 @@ double trimRadiusFor(Scene scene, long target) {
 // half models keep x < 0, r–z keeps r = x ≥ 0), the plane x = 0 becoming the axis. The particle
 // set and its pairs are the mirror image, so the two geometries' costs compare like for like.
 Scene asAxisymmetric(Scene scene) {
-  auto flip = [](Vec2& p) { p.x() = -p.x(); };
+  auto flip = [](Vec3& p) { p.x() = -p.x(); };
   auto flipShape = [&](Shape& s) {
     flip(s.center_m);
     const double lo = -s.max_m.x(), hi = -s.min_m.x();

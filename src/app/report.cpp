@@ -420,7 +420,7 @@ class Report {
       const auto it = r->probes.find(p.name);
       if (it == r->probes.end()) continue;
       const analysis::PulseMetrics m = analysis::measurePulse(it->second.t, it->second.v);
-      const double dist = (p.position_m - charge.center_m).norm();
+      const double dist = (xy(p.position_m) - charge.center_m).norm();
       const analysis::EmpiricalPulse z = analysis::zamyshlyayev(w, dist);
       const analysis::EmpiricalPulse c = analysis::cole(w, dist);
       const analysis::LineChargeReference ref =
@@ -482,7 +482,7 @@ class Report {
         const auto it = r->probes.find(p.name);
         if (it == r->probes.end()) continue;
         const analysis::PulseMetrics m = analysis::measurePulse(it->second.t, it->second.v);
-        const double dist = (p.position_m - charge.center_m).norm();
+        const double dist = (xy(p.position_m) - charge.center_m).norm();
         const double r_mm = std::round(dist * 1e3) / 1e3;
         const verification::SphericalPulse ref =
             verification::tabulatedSphericalChargeReference(w, r_mm);
@@ -615,7 +615,7 @@ class Report {
         const analysis::PulseMetrics m = analysis::measurePulse(it->second.t, it->second.v);
         if (m.peak_passed && std::isfinite(m.t_arrival_s)) {
           const analysis::EmpiricalPulse z = analysis::zamyshlyayev(
-              charge.massPerLength(), (p.position_m - charge.center_m).norm());
+              charge.massPerLength(), (xy(p.position_m) - charge.center_m).norm());
           render::PlotSeries ref{"Zamyshlyayev, " + p.name, {m.t_arrival_s * 1e6}, {0.0}};
           for (int k = 0; k <= 200; ++k) {
             const double t = m.t_arrival_s + (it->second.t.back() - m.t_arrival_s) * k / 200.0;

@@ -85,6 +85,17 @@ std::string fmtPoint(const Vec2& p) {
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", p.x(), p.y());
   return buf;
 }
+// A case-file point as it was given: (x, y) in the plane scenes, (x, y, z) in 3D.
+std::string fmtPoint(const Vec3& p, int dims) {
+  if (dims == 2) return fmtPoint(xy(p));
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+  return buf;
+}
+// How many coordinates a point of this scene has.
+int pointDims(const Scene& scene) {
+  return scene.numerics.geometry == GeometryKind::ThreeD ? 3 : 2;
+}
 
 // One TOML table with its dotted path, the keys it may hold, and typed getters that throw
 // InputError with file, line and key.
@@ -239,6 +250,30 @@ class Reader {
                            (a ? "an array of " + std::to_string(a->size()) : typeName(n)));
     return Vec2(quantityOf(*a->get(0), dim, key + "[0]"), quantityOf(*a->get(1), dim, key + "[1]"));
   }
+  // A point: [x, y] in the plane scenes, [x, y, z] in 3D (dims); z = 0 in the plane.
+  Vec3 pointOf(const toml::node& n, Dimension dim, const std::string& key, int dims) const {
+    if (dims == 2) return xyz(vec2Of(n, dim, key));
+    auto a = n.as_array();
+    if (!a || a->size() != 3)
+      throw InputError(file_, ::undex::lineOf(n), key,
+                       "expected a point [x, y, z] (a 3D scene), each " +
+                           units::dimensionName(dim) + ", got " +
+                           (a ? "an array of " + std::to_string(a->size()) : typeName(n)));
+    return Vec3(quantityOf(*a->get(0), dim, key + "[0]"), quantityOf(*a->get(1), dim, key + "[1]"),
+                quantityOf(*a->get(2), dim, key + "[2]"));
+  }
+  std::optional<Vec3> optPoint(std::string_view key, Dimension dim, int dims) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    return pointOf(*n, dim, keyPath(key), dims);
+  }
+  Vec3 point(std::string_view key, Dimension dim, int dims) const {
+    auto v = optPoint(key, dim, dims);
+    if (!v)
+      missing(key, std::string(dims == 3 ? "a point [x, y, z]" : "a pair [x, y]") + ", each " +
+                       units::dimensionName(dim));
+    return *v;
+  }
   std::optional<Vec2> optVec2(std::string_view key, Dimension dim) const {
     const toml::node* n = node(key);
     if (!n) return std::nullopt;
@@ -306,25 +341,37 @@ std::string discardedSide(const Scene& scene, const Vec2& p) {
   return " m lies on the discarded side of a symmetry plane";
 }
 
-SymmetryPlane parseSymmetry(const Reader& r, const toml::node& n, const std::string& key) {
+// "x=<value>", "x<=<value>" (both keep x ≤ value: the half models keep x < 0) or "x>=<value>"
+// (keeps x ≥ value); y likewise; z in 3D scenes only (dims).
+SymmetryPlane parseSymmetry(const Reader& r, const toml::node& n, const std::string& key,
+                            int dims) {
+  const std::string axes = dims == 3 ? "x, y or z" : "x or y";
+  const std::string expected = "expected \"x=<value>\", \"x<=<value>\" or \"x>=<value>\" (" + axes +
+                               " for the axis), e.g. \"x=0\"";
   auto s = n.as_string();
-  if (!s)
-    throw InputError(r.file(), lineOf(n), key,
-                     "expected a string \"x=<value>\" or \"y=<value>\", got " + typeName(n));
+  if (!s) throw InputError(r.file(), lineOf(n), key, expected + ", got " + typeName(n));
   const std::string& text = s->get();
   std::size_t i = 0;
   while (i < text.size() && text[i] == ' ') ++i;
   SymmetryPlane pl;
-  const char c = i < text.size() ? text[i] : '\0';
-  std::size_t eq = text.find('=', i);
-  bool ok = (c == 'x' || c == 'y' || c == 'X' || c == 'Y') && eq != std::string::npos;
+  const char c = i < text.size() ? static_cast<char>(std::tolower(text[i])) : '\0';
+  const std::size_t eq = text.find('=', i);
+  bool ok = (c == 'x' || c == 'y' || c == 'z') && eq != std::string::npos;
+  std::size_t op = eq;
+  if (ok && eq > i + 1 && (text[eq - 1] == '<' || text[eq - 1] == '>')) {
+    op = eq - 1;
+    pl.keep_upper = text[eq - 1] == '>';
+  }
   if (ok)
-    for (std::size_t k = i + 1; k < eq; ++k) ok = ok && text[k] == ' ';
+    for (std::size_t k = i + 1; k < op; ++k) ok = ok && text[k] == ' ';
   if (!ok)
+    throw InputError(r.file(), lineOf(n), key, "cannot parse plane '" + text + "'; " + expected);
+  if (c == 'z' && dims != 3)
     throw InputError(r.file(), lineOf(n), key,
-                     "cannot parse symmetry plane '" + text +
-                         "'; expected \"x=<value>\" or \"y=<value>\", e.g. \"x=0\"");
-  pl.axis = (c == 'x' || c == 'X') ? 0 : 1;
+                     "a plane normal to z ('" + text +
+                         "') needs a 3D scene (numerics.geometry = \"3d\"); the plane scenes "
+                         "have x and y only");
+  pl.axis = c == 'x' ? 0 : c == 'y' ? 1 : 2;
   const std::string value = text.substr(eq + 1);
   // A bare number is SI; a number with a unit is a length.
   std::string trimmed = value;
@@ -337,7 +384,7 @@ SymmetryPlane parseSymmetry(const Reader& r, const toml::node& n, const std::str
           units::parseQuantity(trimmed, Dimension::Dimensionless, r.file(), lineOf(n), key);
     } catch (const InputError&) {
       throw InputError(r.file(), lineOf(n), key,
-                       "cannot parse symmetry plane '" + text +
+                       "cannot parse plane '" + text +
                            "': the offset must be a length, e.g. \"x=0\" or \"x=-0.5 m\"");
     }
   }
@@ -377,10 +424,11 @@ void parseNumerics(const Reader& top, Scene& scene) {
             "domain",
             "domain_margin"});
   Numerics& nm = scene.numerics;
-  nm.geometry =
-      r.choice("geometry", {"plane_strain", "axisymmetric"}, "plane_strain") == "axisymmetric"
-          ? GeometryKind::Axisymmetric
-          : GeometryKind::PlaneStrain;
+  const std::string geometry =
+      r.choice("geometry", {"plane_strain", "axisymmetric", "3d"}, "plane_strain");
+  nm.geometry = geometry == "axisymmetric" ? GeometryKind::Axisymmetric
+                : geometry == "3d"         ? GeometryKind::ThreeD
+                                           : GeometryKind::PlaneStrain;
   nm.dx_m = r.positive("dx", Dimension::Length);
   nm.dx_case_line = r.lineOf("dx");
   nm.h_over_dx = r.quantity("h_over_dx", Dimension::Dimensionless, nm.h_over_dx);
@@ -408,9 +456,9 @@ void parseNumerics(const Reader& top, Scene& scene) {
     // The conjugate solid force (sph/solid_stress.hpp) is written for the plane and the scalar
     // pair loop so far: r–z needs its hoop work in the conjugate form, the batched loop the
     // skipped strong pairs.
-    if (nm.geometry != GeometryKind::PlaneStrain)
+    if (nm.geometry == GeometryKind::Axisymmetric)
       r.fail("solid_gradient", "'" + solid +
-                                   "' is plane strain only so far; with geometry = "
+                                   "' is for plane strain and 3D so far; with geometry = "
                                    "\"axisymmetric\" use \"kernel\"");
     if (nm.pair_kernel != PairKernel::Scalar)
       r.fail("solid_gradient", "'" + solid +
@@ -455,11 +503,13 @@ void parseNumerics(const Reader& top, Scene& scene) {
     Domain& dom = scene.domain;
     dom.given = true;
     dom.case_line = r.lineOf("domain");
-    dom.min_m = dr.vec2("min", Dimension::Length);
-    dom.max_m = dr.vec2("max", Dimension::Length);
-    if (!(dom.max_m.x() > dom.min_m.x() && dom.max_m.y() > dom.min_m.y()))
-      dr.fail("max", "must exceed min in both x and y (min " + fmtPoint(dom.min_m) + ", max " +
-                         fmtPoint(dom.max_m) + ")");
+    const int dims = pointDims(scene);
+    dom.min_m = dr.point("min", Dimension::Length, dims);
+    dom.max_m = dr.point("max", Dimension::Length, dims);
+    if (!(dom.max_m.head(dims).array() > dom.min_m.head(dims).array()).all())
+      dr.fail("max", std::string("must exceed min in ") +
+                         (dims == 3 ? "x, y and z" : "both x and y") + " (min " +
+                         fmtPoint(dom.min_m, dims) + ", max " + fmtPoint(dom.max_m, dims) + ")");
   }
   if (r.has("domain_margin")) {
     if (scene.domain.given)
@@ -469,14 +519,32 @@ void parseNumerics(const Reader& top, Scene& scene) {
   }
   nm.symmetry.clear();
   if (const toml::array* a = r.optArray("symmetry")) {
+    const int dims = pointDims(scene);
     for (std::size_t i = 0; i < a->size(); ++i) {
       const std::string key = r.keyPath("symmetry") + "[" + std::to_string(i) + "]";
-      SymmetryPlane pl = parseSymmetry(r, *a->get(i), key);
-      for (const SymmetryPlane& q : nm.symmetry)
-        if (q.axis == pl.axis)
+      SymmetryPlane pl = parseSymmetry(r, *a->get(i), key, dims);
+      const char* axis_name = pl.axis == 0 ? "x" : pl.axis == 1 ? "y" : "z";
+      for (const SymmetryPlane& q : nm.symmetry) {
+        if (q.axis != pl.axis) continue;
+        // Two planes on one axis: a slab between them (3D: a plane-strain or thin section), the
+        // lower keeping the upper side and the upper the lower.
+        if (dims != 3)
           throw InputError(r.file(), lineOf(*a->get(i)), key,
-                           std::string("a second symmetry plane normal to ") +
-                               (pl.axis == 0 ? "x" : "y") + "; give at most one per axis");
+                           std::string("a second symmetry plane normal to ") + axis_name +
+                               "; give at most one per axis (two, a slab, in 3D)");
+        const SymmetryPlane& lo = q.keep_upper ? q : pl;
+        const SymmetryPlane& hi = q.keep_upper ? pl : q;
+        if (q.keep_upper == pl.keep_upper || !(hi.offset_m > lo.offset_m))
+          throw InputError(
+              r.file(), lineOf(*a->get(i)), key,
+              std::string("two planes normal to ") + axis_name + " must bound a slab: \"" +
+                  axis_name + ">=a\" and \"" + axis_name +
+                  "<=b\" with a < b (the first keeps the side above a, the second below b)");
+      }
+      if (std::count_if(nm.symmetry.begin(), nm.symmetry.end(),
+                        [&](const SymmetryPlane& q) { return q.axis == pl.axis; }) >= 2)
+        throw InputError(r.file(), lineOf(*a->get(i)), key,
+                         std::string("a third symmetry plane normal to ") + axis_name);
       if (nm.geometry == GeometryKind::Axisymmetric && pl.axis == 0)
         throw InputError(
             r.file(), lineOf(*a->get(i)), key,
@@ -720,52 +788,122 @@ void parseMaterials(const Reader& top, Scene& scene) {
 // [[bodies]]
 
 const std::vector<std::string> kShapeKeys = {"shape",        "center",    "radius", "outer_radius",
-                                             "inner_radius", "thickness", "min",    "max"};
+                                             "inner_radius", "thickness", "min",    "max",
+                                             "axis",         "span"};
 
-Shape parseShape(const Reader& r) {
-  const std::string kind = r.choice("shape", {"disk", "annulus", "rectangle"});
-  const std::vector<std::string> applies =
-      kind == "disk" ? std::vector<std::string>{"center", "radius"}
-      : kind == "annulus"
-          ? std::vector<std::string>{"center", "outer_radius", "inner_radius", "thickness"}
-          : std::vector<std::string>{"min", "max"};
+// The radii of a round shape: `radius` (solid) or `outer_radius` with `inner_radius` or
+// `thickness` (an annulus; in 3D a spherical shell or a pipe).
+void parseRadii(const Reader& r, Shape& s, bool hollow) {
+  if (!hollow) {
+    s.radius_m = r.positive("radius", Dimension::Length);
+    return;
+  }
+  s.radius_m = r.positive("outer_radius", Dimension::Length);
+  const std::string_view k = r.oneOf("inner_radius", "thickness");
+  if (!r.has(k)) r.missing("inner_radius", "a length; or give thickness");
+  if (k == "thickness") {
+    const double t = r.positive("thickness", Dimension::Length);
+    r.require("thickness", t < s.radius_m, "smaller than outer_radius", t);
+    s.inner_radius_m = s.radius_m - t;
+  } else {
+    s.inner_radius_m = r.quantity("inner_radius", Dimension::Length);
+    r.require("inner_radius", s.inner_radius_m >= 0.0, "non-negative", s.inner_radius_m);
+    if (!(s.inner_radius_m < s.radius_m))
+      r.fail("inner_radius", "must be smaller than outer_radius (inner " +
+                                 fmtNum(s.inner_radius_m) + " m, outer " + fmtNum(s.radius_m) +
+                                 " m)");
+  }
+}
+
+// A shape of a scene whose points have `dims` coordinates: disk, annulus, rectangle in the plane
+// scenes; sphere, box, cylinder (solid, or hollow: a spherical shell, a pipe) in 3D.
+Shape parseShape(const Reader& r, int dims) {
+  const std::vector<std::string> plane = {"disk", "annulus", "rectangle"};
+  const std::vector<std::string> solid = {"sphere", "box", "cylinder"};
+  std::vector<std::string> all = plane;
+  all.insert(all.end(), solid.begin(), solid.end());
+  const std::string kind = r.choice("shape", all);
+  const bool is_solid = std::find(solid.begin(), solid.end(), kind) != solid.end();
+  if (dims == 3 && !is_solid)
+    r.fail("shape", "'" + kind +
+                        "' is a plane shape; a 3D scene (numerics.geometry = \"3d\") is built "
+                        "from " +
+                        join(solid) +
+                        (kind == "rectangle" ? std::string(" (a rectangle's 3D kin is a box)")
+                                             : std::string(" (a disk or annulus extruded along z "
+                                                           "is a cylinder with axis = \"z\")")));
+  if (dims == 2 && is_solid)
+    r.fail("shape", "'" + kind + "' is a 3D shape; this scene is " +
+                        "plane strain or axisymmetric (shapes " + join(plane) +
+                        "); for 3D set numerics.geometry = \"3d\"");
+  // Hollow spheres and cylinders: outer_radius with inner_radius or thickness.
+  const bool hollow = kind == "annulus" || (is_solid && kind != "box" && !r.has("radius"));
+  std::vector<std::string> applies;
+  if (kind == "disk")
+    applies = {"center", "radius"};
+  else if (kind == "annulus")
+    applies = {"center", "outer_radius", "inner_radius", "thickness"};
+  else if (kind == "rectangle" || kind == "box")
+    applies = {"min", "max"};
+  else if (kind == "sphere")
+    applies = {"center", "radius", "outer_radius", "inner_radius", "thickness"};
+  else
+    applies = {"center", "radius", "outer_radius", "inner_radius", "thickness", "axis", "span"};
   for (const std::string& k : kShapeKeys) {
     if (k == "shape" || !r.has(k)) continue;
     if (std::find(applies.begin(), applies.end(), k) == applies.end())
       r.fail(k, "does not apply to shape '" + kind + "' (its keys: " + join(applies) + ")");
   }
+  if (is_solid && kind != "box" && r.has("radius") &&
+      (r.has("outer_radius") || r.has("inner_radius") || r.has("thickness")))
+    r.fail("radius",
+           "give radius (solid) or outer_radius with inner_radius or thickness "
+           "(hollow), not both");
   Shape s;
-  if (kind == "disk") {
-    s.kind = Shape::Kind::Disk;
-    s.center_m = r.optVec2("center", Dimension::Length).value_or(Vec2::Zero());
-    s.radius_m = r.positive("radius", Dimension::Length);
-  } else if (kind == "annulus") {
-    s.kind = Shape::Kind::Annulus;
-    s.center_m = r.optVec2("center", Dimension::Length).value_or(Vec2::Zero());
-    s.radius_m = r.positive("outer_radius", Dimension::Length);
-    const std::string_view k = r.oneOf("inner_radius", "thickness");
-    if (!r.has(k)) r.missing("inner_radius", "a length; or give thickness");
-    if (k == "thickness") {
-      const double t = r.positive("thickness", Dimension::Length);
-      r.require("thickness", t < s.radius_m, "smaller than outer_radius", t);
-      s.inner_radius_m = s.radius_m - t;
-    } else {
-      s.inner_radius_m = r.quantity("inner_radius", Dimension::Length);
-      r.require("inner_radius", s.inner_radius_m >= 0.0, "non-negative", s.inner_radius_m);
-      if (!(s.inner_radius_m < s.radius_m))
-        r.fail("inner_radius", "must be smaller than outer_radius (inner " +
-                                   fmtNum(s.inner_radius_m) + " m, outer " + fmtNum(s.radius_m) +
-                                   " m)");
-    }
-  } else {
-    s.kind = Shape::Kind::Rectangle;
-    s.min_m = r.vec2("min", Dimension::Length);
-    s.max_m = r.vec2("max", Dimension::Length);
-    if (!(s.max_m.x() > s.min_m.x() && s.max_m.y() > s.min_m.y()))
-      r.fail("max", "must exceed min in both x and y (min " + fmtPoint(s.min_m) + ", max " +
-                        fmtPoint(s.max_m) + ")");
+  if (kind == "rectangle" || kind == "box") {
+    s.kind = kind == "box" ? Shape::Kind::Box : Shape::Kind::Rectangle;
+    s.min_m = r.point("min", Dimension::Length, dims);
+    s.max_m = r.point("max", Dimension::Length, dims);
+    if (!(s.max_m.head(dims).array() > s.min_m.head(dims).array()).all())
+      r.fail("max", std::string("must exceed min in ") +
+                        (dims == 3 ? "x, y and z" : "both x and y") + " (min " +
+                        fmtPoint(s.min_m, dims) + ", max " + fmtPoint(s.max_m, dims) + ")");
+    return s;
+  }
+  s.kind = kind == "disk"      ? Shape::Kind::Disk
+           : kind == "annulus" ? Shape::Kind::Annulus
+           : kind == "sphere"  ? Shape::Kind::Sphere
+                               : Shape::Kind::Cylinder;
+  s.center_m = r.optPoint("center", Dimension::Length, dims).value_or(Vec3::Zero());
+  parseRadii(r, s, hollow);
+  if (s.kind == Shape::Kind::Cylinder) {
+    const std::string axis = r.choice("axis", {"x", "y", "z"}, "z");
+    s.axis = axis == "x" ? 0 : axis == "y" ? 1 : 2;
+    const toml::node* n = r.node("span");
+    if (!n) r.missing("span", "[low, high]: the cylinder's extent along its axis, lengths");
+    const Vec2 span = r.vec2Of(*n, Dimension::Length, r.keyPath("span"));
+    if (!(span.y() > span.x())) r.fail("span", "expected [low, high] with high > low");
+    s.axis_min_m = span.x(), s.axis_max_m = span.y();
   }
   return s;
+}
+
+std::string shapeName(Shape::Kind k) {
+  switch (k) {
+    case Shape::Kind::Disk:
+      return "disk";
+    case Shape::Kind::Annulus:
+      return "annulus";
+    case Shape::Kind::Rectangle:
+      return "rectangle";
+    case Shape::Kind::Sphere:
+      return "sphere";
+    case Shape::Kind::Box:
+      return "box";
+    case Shape::Kind::Cylinder:
+      return "cylinder";
+  }
+  return "shape";
 }
 
 // `fill = {fraction = f, reading = "..."}`: the interlayer fill of an annulus body, applied to it
@@ -783,9 +921,8 @@ void parseFill(const Reader& r, const Scene& scene, Body& b) {
   const Reader fr(r.file(), *t, r.keyPath("fill"), {"fraction", "reading"});
   if (b.add[0].kind != Shape::Kind::Annulus)
     r.fail("fill", "needs shape = \"annulus\" (the gap it fills); this body is a " +
-                       std::string(b.add[0].kind == Shape::Kind::Disk ? "disk" : "rectangle") +
-                       " (use fill_below_y for a level on any shape)");
-  if (scene.numerics.geometry == GeometryKind::Axisymmetric)
+                       shapeName(b.add[0].kind) + " (use fill_below_y for a level on any shape)");
+  if (scene.numerics.geometry != GeometryKind::PlaneStrain)
     r.fail("fill",
            "is for plane strain: in an axisymmetric scene a fraction of the section's area is "
            "not a fraction of the shell's volume (use fill_below_y for a level)");
@@ -836,12 +973,15 @@ void parseBodies(const Reader& top, Scene& scene) {
       r.fail("material", "unknown material '" + mat + "'" + didYouMean(mat, material_names) +
                              " (defined: " + join(material_names) + ")");
     b.material = static_cast<int>(it - material_names.begin());
-    b.add.push_back(parseShape(r));
+    b.add.push_back(parseShape(r, pointDims(scene)));
     b.lattice = r.choice("lattice", {"square", "polar"}, "square") == "polar"
                     ? Body::Lattice::Polar
                     : Body::Lattice::Square;
-    if (b.lattice == Body::Lattice::Polar && b.add[0].kind == Shape::Kind::Rectangle)
-      r.fail("lattice", "a polar lattice needs shape 'disk' or 'annulus'");
+    if (b.lattice == Body::Lattice::Polar &&
+        !(b.add[0].kind == Shape::Kind::Disk || b.add[0].kind == Shape::Kind::Annulus))
+      r.fail("lattice",
+             "a polar lattice needs shape 'disk' or 'annulus' (3D bodies take the "
+             "square lattice)");
     // Inline-table shape lists: holes (`subtract`) and the trim region (`within`).
     for (auto [key, list] : {std::pair{"subtract", &b.subtract}, std::pair{"within", &b.within}}) {
       const toml::array* arr = r.optArray(key);
@@ -854,7 +994,7 @@ void parseBodies(const Reader& top, Scene& scene) {
               top.file(), lineOf(*arr->get(k)), sk,
               "expected an inline table {shape = ..., ...}, got " + typeName(*arr->get(k)));
         Reader sr(top.file(), *st, sk, kShapeKeys);
-        list->push_back(parseShape(sr));
+        list->push_back(parseShape(sr, pointDims(scene)));
       }
     }
     if (const toml::array* sb = r.optArray("subtract_bodies")) {
@@ -881,7 +1021,8 @@ void parseBodies(const Reader& top, Scene& scene) {
     }
     b.fill_below_y_m = r.optQuantity("fill_below_y", Dimension::Length);
     if (r.has("fill")) parseFill(r, scene, b);
-    b.initial_velocity_m_s = r.optVec2("velocity", Dimension::Velocity).value_or(Vec2::Zero());
+    b.initial_velocity_m_s =
+        r.optPoint("velocity", Dimension::Velocity, pointDims(scene)).value_or(Vec3::Zero());
     body_names.push_back(b.name);
     scene.bodies.push_back(std::move(b));
   }
@@ -903,10 +1044,11 @@ void parseDetonation(const Reader& top, Scene& scene) {
   r.require("burn_width", d.burn_width_h > 0.0 && d.burn_width_h <= 100.0, "within (0, 100]",
             d.burn_width_h);
   if (d.mode == Detonation::Mode::None) {
-    d.point_m = r.optVec2("point", Dimension::Length).value_or(Vec2::Zero());
+    d.point_m = r.optPoint("point", Dimension::Length, pointDims(scene)).value_or(Vec3::Zero());
     return;
   }
-  d.point_m = r.vec2("point", Dimension::Length);
+  const int dims = pointDims(scene);
+  d.point_m = r.point("point", Dimension::Length, dims);
   std::vector<std::string> explosive;
   bool inside = false;
   for (const Body& b : scene.bodies) {
@@ -919,12 +1061,13 @@ void parseDetonation(const Reader& top, Scene& scene) {
                        "' needs an explosive body (material with preset 'tnt'); use mode = "
                        "\"none\" or add a charge");
   if (!inside)
-    r.fail("point", "detonation point " + fmtPoint(d.point_m) +
+    r.fail("point", "detonation point " + fmtPoint(d.point_m, dims) +
                         " m lies outside every explosive body (" + join(explosive) + ")");
   if (!keptBySymmetry(scene, d.point_m))
-    r.fail("point", "detonation point " + fmtPoint(d.point_m) + discardedSide(scene, d.point_m));
+    r.fail("point",
+           "detonation point " + fmtPoint(d.point_m, dims) + discardedSide(scene, xy(d.point_m)));
   if (scene.numerics.geometry == GeometryKind::Axisymmetric && d.point_m.x() != 0.0)
-    r.fail("point", "detonation point " + fmtPoint(d.point_m) +
+    r.fail("point", "detonation point " + fmtPoint(d.point_m, dims) +
                         " m is off the axis: in an axisymmetric scene x is the radius and a point "
                         "at r > 0 is a ring; put the point on the axis (x = 0)");
 }
@@ -946,16 +1089,17 @@ void parseProbes(const Reader& top, Scene& scene) {
     if (p.name.empty()) r.fail("name", "must not be empty");
     for (const Probe& q : scene.probes)
       if (q.name == p.name) r.fail("name", "a second probe named '" + p.name + "'");
-    p.position_m = r.vec2("position", Dimension::Length);
+    const int dims = pointDims(scene);
+    p.position_m = r.point("position", Dimension::Length, dims);
     p.quantity = r.choice("quantity", {"pressure", "displacement"}, "pressure");
     if (!keptBySymmetry(scene, p.position_m))
-      r.fail("position", "probe '" + p.name + "' at " + fmtPoint(p.position_m) +
-                             discardedSide(scene, p.position_m));
+      r.fail("position", "probe '" + p.name + "' at " + fmtPoint(p.position_m, dims) +
+                             discardedSide(scene, xy(p.position_m)));
     if (p.quantity == "pressure") {
       bool inside = false;
       for (const Body& b : scene.bodies) inside = inside || b.contains(p.position_m);
       if (!inside)
-        r.fail("position", "pressure probe '" + p.name + "' at " + fmtPoint(p.position_m) +
+        r.fail("position", "pressure probe '" + p.name + "' at " + fmtPoint(p.position_m, dims) +
                                " m lies outside all material");
     }
     scene.probes.push_back(std::move(p));
@@ -979,7 +1123,7 @@ bool nearShell(const Scene& scene, const std::vector<int>& shells, const Vec2& p
     if (b.add[0].contains(p)) return true;
     for (int k = 0; k < 8; ++k) {
       const double a = k * 0.25 * 3.14159265358979323846;
-      if (b.add[0].contains(p + dx * Vec2(std::cos(a), std::sin(a)))) return true;
+      if (b.add[0].contains(Vec2(p + dx * Vec2(std::cos(a), std::sin(a))))) return true;
     }
   }
   return false;
@@ -1038,6 +1182,15 @@ void parseAnalysis(const Reader& top, Scene& scene) {
   auto contains = [](const std::vector<int>& v, int i) {
     return std::find(v.begin(), v.end(), i) != v.end();
   };
+  // 3D: no damage metrics yet (README, 3D); an [analysis] table would promise them.
+  if (scene.numerics.geometry == GeometryKind::ThreeD) {
+    if (t)
+      throw InputError(top.file(), lineOf(*t), "analysis",
+                       "the damage metrics (K, N, H) are for plane strain and axisymmetric scenes "
+                       "so far; a 3D scene records probes and energy only (leave [analysis] out; "
+                       "displacement probes give deflections at points)");
+    return;
+  }
   // Given shells first: a body listed there is no default plate.
   const toml::array* given_shells = r ? r->optArray("shells") : nullptr;
   if (given_shells)
@@ -1095,8 +1248,8 @@ void parseAnalysis(const Reader& top, Scene& scene) {
   } else {
     // Default: the displacement probes that lie on a shell (points A, B of paper Fig. 1).
     for (const Probe& p : scene.probes)
-      if (p.quantity == "displacement" && nearShell(scene, a.shell_bodies, p.position_m))
-        a.deflection_points.push_back({p.name, p.position_m});
+      if (p.quantity == "displacement" && nearShell(scene, a.shell_bodies, xy(p.position_m)))
+        a.deflection_points.push_back({p.name, xy(p.position_m)});
   }
   if (!r) return;
   if (auto v = r->optPositive("plastic_strain_threshold", Dimension::Dimensionless)) {
@@ -1146,12 +1299,19 @@ void parseRange(const Reader& r, std::string_view key, Dimension dim, double out
   out[1] = v.y();
 }
 
-void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
-  Outputs& o = scene.outputs;
-  const double end = info.end_time_s;
-  // Defaults: a region of 10 charge radii about the detonation point (or the origin).
-  const Vec2 c =
-      scene.detonation.mode != Detonation::Mode::None ? scene.detonation.point_m : Vec2::Zero();
+// The frames' two coordinates of a 3D point (Outputs::CutPlane): the plane's in-plane axes.
+Vec2 inCutPlane(const Outputs::CutPlane& cut, const Vec3& p) {
+  return cut.axis == 2   ? Vec2(p.x(), p.y())
+         : cut.axis == 1 ? Vec2(p.x(), p.z())
+                         : Vec2(p.y(), p.z());
+}
+
+// Default frame regions: 10 charge radii about the detonation point (or the origin), in the
+// frames' coordinates.
+void defaultRegions(const Scene& scene, Outputs& o) {
+  const Vec3 d =
+      scene.detonation.mode != Detonation::Mode::None ? scene.detonation.point_m : Vec3::Zero();
+  const Vec2 c = scene.numerics.geometry == GeometryKind::ThreeD ? inCutPlane(o.cut, d) : xy(d);
   const double reach = 10.0 * scene.charge_radius_m;
   o.pressure_region.kind = RenderRegion::Kind::Circle;
   o.pressure_region.center_m = c;
@@ -1159,11 +1319,17 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
   o.strain_region.kind = RenderRegion::Kind::Rectangle;
   o.strain_region.min_m = c - Vec2::Constant(reach);
   o.strain_region.max_m = c + Vec2::Constant(reach);
+}
+
+void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
+  Outputs& o = scene.outputs;
+  const double end = info.end_time_s;
+  defaultRegions(scene, o);
   o.interval_s = std::min(1e-5, end);
   const toml::table* t = top.optTable("output");
   if (!t) return;
   Reader r(top.file(), *t, "output",
-           {"interval", "probe_interval", "vtp", "frames", "mirror", "revolve_sectors",
+           {"interval", "probe_interval", "vtp", "frames", "mirror", "revolve_sectors", "cut",
             "pressure_region", "pressure_range", "strain_region", "strain_range", "image_size",
             "montage_times"});
   if (auto v = r.optPositive("interval", Dimension::Time)) {
@@ -1194,6 +1360,15 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
            "(leave revolve_sectors out or set it to 0)");
   if (o.revolve_sectors > 0 && !o.vtp)
     r.fail("revolve_sectors", "a revolved series is a .vtp series, but output.vtp = false");
+  if (r.has("cut")) {
+    if (scene.numerics.geometry != GeometryKind::ThreeD)
+      r.fail("cut",
+             "a cut plane is for 3D scenes (numerics.geometry = \"3d\"); the plane "
+             "scenes' frames show the whole model plane");
+    const SymmetryPlane pl = parseSymmetry(r, *r.node("cut"), r.keyPath("cut"), 3);
+    o.cut = {pl.axis, pl.offset_m};
+    defaultRegions(scene, o);
+  }
   if (r.has("pressure_region")) o.pressure_region = parseRegion(r, "pressure_region");
   if (r.has("strain_region")) o.strain_region = parseRegion(r, "strain_region");
   parseRange(r, "pressure_range", Dimension::Pressure, o.pressure_range_pa);
@@ -1249,20 +1424,22 @@ void checkBodiesInDomain(const Scene& scene) {
   if (!d.given) return;
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const Body& b = scene.bodies[i];
-    Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
     for (const Shape& s : b.add) {
-      Vec2 slo, shi;
+      Vec3 slo, shi;
       s.bounds(slo, shi);
       lo = lo.cwiseMin(slo), hi = hi.cwiseMax(shi);
     }
     if (b.fill_below_y_m) hi.y() = std::min(hi.y(), *b.fill_below_y_m);
     for (const SymmetryPlane& pl : scene.numerics.symmetry) pl.clip(lo[pl.axis], hi[pl.axis]);
-    if (lo.x() < d.min_m.x() || lo.y() < d.min_m.y() || hi.x() > d.max_m.x() ||
-        hi.y() > d.max_m.y())
+    const int dims = pointDims(scene);
+    if ((lo.head(dims).array() < d.min_m.head(dims).array()).any() ||
+        (hi.head(dims).array() > d.max_m.head(dims).array()).any())
       throw InputError(scene.source_file, b.case_line, "bodies[" + std::to_string(i) + "]",
-                       "body '" + b.name + "' (bounds " + fmtPoint(lo) + " to " + fmtPoint(hi) +
-                           " m) extends outside numerics.domain " + fmtPoint(d.min_m) + " to " +
-                           fmtPoint(d.max_m) + " m (line " + std::to_string(d.case_line) + ")");
+                       "body '" + b.name + "' (bounds " + fmtPoint(lo, dims) + " to " +
+                           fmtPoint(hi, dims) + " m) extends outside numerics.domain " +
+                           fmtPoint(d.min_m, dims) + " to " + fmtPoint(d.max_m, dims) +
+                           " m (line " + std::to_string(d.case_line) + ")");
   }
 }
 
@@ -1329,7 +1506,7 @@ Scene parseCase(const std::string& text, const std::string& source_name) {
   } else {
     for (const Body& b : scene.bodies)
       if (scene.materials[static_cast<std::size_t>(b.material)].explosive &&
-          b.add[0].kind == Shape::Kind::Disk) {
+          (b.add[0].kind == Shape::Kind::Disk || b.add[0].kind == Shape::Kind::Sphere)) {
         scene.charge_radius_m = b.add[0].radius_m;
         break;
       }

@@ -12,16 +12,31 @@
 
 namespace undex {
 
+// A shape of the case file. Points are 3D throughout (z = 0 in the plane scenes): the plane
+// shapes (disk, annulus, rectangle) test x and y only, the solid ones (sphere, box, cylinder) all
+// three.
 struct Shape {
-  enum class Kind { Disk, Annulus, Rectangle };
+  enum class Kind { Disk, Annulus, Rectangle, Sphere, Box, Cylinder };
   Kind kind = Kind::Disk;
-  Vec2 center_m = Vec2::Zero();                     // disk, annulus
-  double radius_m = 0.0;                            // disk; annulus outer radius
-  double inner_radius_m = 0.0;                      // annulus
-  Vec2 min_m = Vec2::Zero(), max_m = Vec2::Zero();  // rectangle
-  bool contains(const Vec2& p) const;
-  // Axis-aligned bounds, for domain checks.
-  void bounds(Vec2& lo, Vec2& hi) const;
+  Vec3 center_m = Vec3::Zero();  // disk, annulus, sphere; cylinder: a point on its axis
+  double radius_m = 0.0;         // disk, sphere, cylinder; annulus outer radius
+  // Annulus; sphere and cylinder: > 0 makes a spherical shell or a pipe (r_in ≤ r < r_out).
+  double inner_radius_m = 0.0;
+  Vec3 min_m = Vec3::Zero(), max_m = Vec3::Zero();  // rectangle (x, y), box
+  int axis = 2;                               // cylinder: the axis it runs along (0 x ... 2 z)
+  double axis_min_m = 0.0, axis_max_m = 0.0;  // cylinder: its extent along that axis
+  bool isSolid() const {
+    return kind == Kind::Sphere || kind == Kind::Box || kind == Kind::Cylinder;
+  }
+  bool contains(const Vec3& p) const;
+  bool contains(const Vec2& p) const { return contains(Vec3(p.x(), p.y(), 0.0)); }
+  // Axis-aligned bounds, for domain checks (z = 0 for the plane shapes).
+  void bounds(Vec3& lo, Vec3& hi) const;
+  void bounds(Vec2& lo, Vec2& hi) const {
+    Vec3 l, h;
+    bounds(l, h);
+    lo = l.head<2>(), hi = h.head<2>();
+  }
 };
 
 struct Body {
@@ -48,19 +63,20 @@ struct Body {
     double annulus_inner_m = 0.0, annulus_outer_m = 0.0;  // the annulus before a layer reading
   };
   std::optional<Fill> fill;
-  Vec2 initial_velocity_m_s = Vec2::Zero();
+  Vec3 initial_velocity_m_s = Vec3::Zero();
   // Square: the scene-wide lattice of spacing dx. Polar: concentric rings about the centre of each
   // disk/annulus in `add` (smooth shells; src/geometry/lattice).
   enum class Lattice { Square, Polar };
   Lattice lattice = Lattice::Square;
   int case_line = 0;  // where it was defined, for messages
-  bool contains(const Vec2& p) const;
+  bool contains(const Vec3& p) const;
+  bool contains(const Vec2& p) const { return contains(Vec3(p.x(), p.y(), 0.0)); }
 };
 
 struct Detonation {
   enum class Mode { None, Programmed, Instantaneous };
   Mode mode = Mode::None;
-  Vec2 point_m = Vec2::Zero();
+  Vec3 point_m = Vec3::Zero();  // z = 0 in the plane scenes
   // Programmed burn (Wilkins 1969; AUTODYN/LS-DYNA "programmed burn"): a particle lights at
   // t_L = |x − x_d| / D and its burn fraction rises linearly over `burn_width_h` smoothing lengths.
   double burn_width_h = 1.5;
@@ -68,7 +84,7 @@ struct Detonation {
 
 struct Probe {
   std::string name;
-  Vec2 position_m = Vec2::Zero();
+  Vec3 position_m = Vec3::Zero();  // z = 0 in the plane scenes
   // "pressure" samples the field at a fixed point (SPH interpolation); "displacement" tracks the
   // material particle nearest the point at t = 0 (deflection at points A and B).
   std::string quantity = "pressure";
@@ -94,7 +110,7 @@ enum class PairKernel { Scalar, Vector };
 enum class SolidGradient { Kernel, Linear, Quadratic };
 
 struct SymmetryPlane {
-  int axis = 0;  // 0: plane x = offset (normal along x); 1: plane y = offset
+  int axis = 0;  // 0: plane x = offset (normal along x); 1: plane y = offset; 2 (3D): z = offset
   double offset_m = 0.0;
   // The kept side: coordinate ≤ offset (the case file's planes: the half model keeps x < 0), or
   // ≥ offset (the r–z axis: r ≥ 0).
@@ -109,9 +125,9 @@ struct SymmetryPlane {
   }
 };
 
-// What the model plane stands for (sph/geometry.hpp): a plane-strain section of unit depth (the
-// paper's), or the r–z half-plane of an axisymmetric scene (x = r ≥ 0, y = z).
-enum class GeometryKind { PlaneStrain, Axisymmetric };
+// What the model stands for (sph/geometry.hpp): a plane-strain section of unit depth (the
+// paper's), the r–z half-plane of an axisymmetric scene (x = r ≥ 0, y = z), or a 3D volume.
+enum class GeometryKind { PlaneStrain, Axisymmetric, ThreeD };
 
 struct Numerics {
   GeometryKind geometry = GeometryKind::PlaneStrain;
@@ -175,6 +191,14 @@ struct Outputs {
   bool vtp = true;
   bool frames = true;
   bool mirror_full_model = false;
+  // 3D: the frames show the particles whose centres lie within one spacing dx of this plane,
+  // seen along its normal (z = c: x to the right, y up; y = c: x right, z up; x = c: y right, z
+  // up); the regions below are in those two coordinates.
+  struct CutPlane {
+    int axis = 2;  // 0: x = offset, 1: y = offset, 2: z = offset
+    double offset_m = 0.0;
+  };
+  CutPlane cut;
   RenderRegion pressure_region;
   double pressure_range_pa[2] = {0.0, 2.0e9};
   RenderRegion strain_region;
@@ -187,8 +211,8 @@ struct Outputs {
 // the usual first sign of an unstable run). Either the box given in the case file (every body must
 // lie inside it) or the bounding box of the initial particles grown by `margin_m` on every side.
 struct Domain {
-  bool given = false;  // [numerics] domain = {min, max}
-  Vec2 min_m = Vec2::Zero(), max_m = Vec2::Zero();
+  bool given = false;                               // [numerics] domain = {min, max}
+  Vec3 min_m = Vec3::Zero(), max_m = Vec3::Zero();  // z = 0 in the plane scenes
   double margin_m = -1.0;  // < 0: the larger side of the initial bounding box
   int case_line = 0;
 };

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/human_units.hpp"
+#include "geometry/lattice3d.hpp"
 
 namespace undex {
 
@@ -94,7 +95,7 @@ double polarSpacing(const Shape& s, double dx) {
   return std::min(dx, across / 3.0);
 }
 
-bool keptBySymmetry(const Scene& scene, const Vec2& p) {
+bool keptBySymmetry(const Scene& scene, const Vec3& p) {
   for (const SymmetryPlane& pl : scene.numerics.symmetry)
     if (!pl.keeps(p[pl.axis])) return false;
   return true;
@@ -104,6 +105,7 @@ ParticleEstimate estimateParticleCount(const Scene& scene) {
   const double dx = scene.numerics.dx_m;
   ParticleEstimate est;
   if (!(dx > 0.0)) return est;
+  if (scene.numerics.geometry == GeometryKind::ThreeD) return estimateParticleCount3d(scene);
   double total = 0.0;
   for (const Body& b : scene.bodies) {
     Box box = bodyBox(b);
@@ -160,6 +162,19 @@ void checkBodyResolution(const Scene& scene) {
           t = std::min(s.max_m.x() - s.min_m.x(), s.max_m.y() - s.min_m.y());
           what = "rectangle's smaller side";
           break;
+        case Shape::Kind::Sphere:
+          t = s.inner_radius_m > 0.0 ? s.radius_m - s.inner_radius_m : 2.0 * s.radius_m;
+          what = s.inner_radius_m > 0.0 ? "spherical shell's thickness" : "sphere diameter";
+          break;
+        case Shape::Kind::Box:
+          t = (s.max_m - s.min_m).minCoeff(), what = "box's smallest side";
+          break;
+        case Shape::Kind::Cylinder:
+          t = s.inner_radius_m > 0.0 ? s.radius_m - s.inner_radius_m : 2.0 * s.radius_m;
+          what = s.inner_radius_m > 0.0 ? "pipe wall thickness" : "cylinder diameter";
+          if (s.axis_max_m - s.axis_min_m < t)
+            t = s.axis_max_m - s.axis_min_m, what = "cylinder's length (span)";
+          break;
       }
       const double across = t / dx;
       if (across < 3.0) {
@@ -192,7 +207,7 @@ ParticleLattice buildParticles(const Scene& scene, std::size_t max_particles) {
     out.area_m2.push_back(area);
     out.material.push_back(body.material);
     out.body.push_back(static_cast<int>(b));
-    out.velocity_m_s.push_back(body.initial_velocity_m_s);
+    out.velocity_m_s.push_back(xy(body.initial_velocity_m_s));
   };
   const ParticleEstimate est = estimateParticleCount(scene);
   if (static_cast<double>(est.particles) > 1.2 * static_cast<double>(max_particles) + 1000.0)
@@ -250,7 +265,7 @@ ParticleLattice buildParticles(const Scene& scene, std::size_t max_particles) {
         const double dth = 2.0 * std::numbers::pi / n;
         for (int q = 0; q < n; ++q) {
           const double th = (q + 0.5) * dth;
-          const Vec2 p = s.center_m + r * Vec2(std::sin(th), std::cos(th));
+          const Vec2 p = xy(s.center_m) + r * Vec2(std::sin(th), std::cos(th));
           if (!keptBySymmetry(scene, p) || !body.contains(p)) continue;
           bool earlier = false;  // already covered by an earlier add shape of this body
           for (std::size_t e = 0; e < k && !earlier; ++e) earlier = body.add[e].contains(p);

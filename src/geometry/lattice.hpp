@@ -34,6 +34,9 @@ struct ParticleEstimate {
   double bytes = 0.0;       // at kBytesPerParticle
 };
 inline constexpr double kBytesPerParticle = 600.0;
+// 3D: the solver holds 3×3 tensors and about 37 neighbours a particle (undex bench --geometry 3d
+// measured 1183-1228 B at 1 M particles).
+inline constexpr double kBytesPerParticle3d = 1250.0;
 ParticleEstimate estimateParticleCount(const Scene& scene);
 
 // Above this many (estimated) particles a run or check is refused unless --force.
@@ -49,7 +52,10 @@ void checkParticleBudget(const Scene& scene, bool force, long long limit = kPart
 double polarSpacing(const Shape& shape, double dx);
 
 // True when `p` lies on the kept side of every symmetry plane of the scene.
-bool keptBySymmetry(const Scene& scene, const Vec2& p);
+bool keptBySymmetry(const Scene& scene, const Vec3& p);
+inline bool keptBySymmetry(const Scene& scene, const Vec2& p) {
+  return keptBySymmetry(scene, xyz(p));
+}
 
 // Checks that every square-lattice body is at least 3 particles across (disk diameter, annulus
 // thickness, rectangle's smaller side, over dx); polar bodies always are (polarSpacing). Throws

@@ -3,6 +3,7 @@
 #pragma once
 #include "case/scene.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/lattice3d.hpp"
 #include "sph/simulation.hpp"
 
 namespace undex {
@@ -10,5 +11,10 @@ namespace undex {
 InitialParticles<2> initialParticles(const ParticleLattice& lattice);
 DetonationSetup<2> detonationSetup(const Detonation& detonation);
 Simulation<2> makeSimulation(const Scene& scene, const ParticleLattice& lattice);
+
+// The same for a 3D scene (numerics.geometry = "3d").
+InitialParticles<3> initialParticles(const ParticleLattice3& lattice);
+DetonationSetup<3> detonationSetup3d(const Detonation& detonation);
+Simulation<3> makeSimulation(const Scene& scene, const ParticleLattice3& lattice);
 
 }  // namespace undex

@@ -194,8 +194,8 @@ ProblemResult freeFieldLineCharge(const std::string& case_path, double dx_m, con
   std::vector<Point> points;
   for (const Probe& p : scene.probes)
     if (p.quantity == "pressure") {
-      const double r = (p.position_m - charge.center_m).norm();
-      points.push_back({p.position_m, analysis::lineChargeReference(r).p_peak_programmed_pa});
+      const double r = (xy(p.position_m) - charge.center_m).norm();
+      points.push_back({xy(p.position_m), analysis::lineChargeReference(r).p_peak_programmed_pa});
     }
   ProblemResult res;
   Simulation<2> sim = makeSimulation(scene, buildParticles(scene));
@@ -228,17 +228,17 @@ SphericalFreeFieldResult freeFieldSphericalCharge(const std::string& case_path, 
       if (!scene.materials[static_cast<std::size_t>(b.material)].explosive) {
         Shape s;
         s.kind = Shape::Kind::Disk;
-        s.center_m = charge.center_m;
+        s.center_m = xyz(charge.center_m);
         s.radius_m = water_radius_m;
         b.within.push_back(s);
       }
   for (const Probe& p : scene.probes) {
     if (p.quantity != "pressure") continue;
-    const double r = (p.position_m - charge.center_m).norm();
+    const double r = (xy(p.position_m) - charge.center_m).norm();
     if (r > max_probe_radius_m) continue;
     SphericalFreeFieldProbe q;
     q.name = p.name;
-    q.position_m = p.position_m;
+    q.position_m = xy(p.position_m);
     q.r_m = r;
     const SphericalPulse ref = reference(std::round(r * 1e3) / 1e3);
     q.ref_p_peak_pa = ref.p_peak_pa;

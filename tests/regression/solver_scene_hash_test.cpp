@@ -67,7 +67,7 @@ TEST(SolverScene, FramesMatchStoredHashesAndShowTheBlast) {
   const ParticleLattice lat = buildParticles(scene);
   InitialParticles<2> init{
       lat.position_m, lat.velocity_m_s, lat.area_m2, lat.material, lat.body, {}, {}};
-  DetonationSetup<2> det{scene.detonation.mode, scene.detonation.point_m, 1.5};
+  DetonationSetup<2> det{scene.detonation.mode, xy(scene.detonation.point_m), 1.5};
   Simulation<2> sim(scene.materials, scene.numerics, init, det);
   sim.advanceTo(scene.numerics.end_time_s);
   auto poly = render::toPolyData(sim.view(scene.name, {"charge", "water"}), false);

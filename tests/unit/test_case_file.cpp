@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "geometry/fill_level.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/lattice3d.hpp"
 
 #ifndef UNDEX_SOURCE_DIR
 #error "define UNDEX_SOURCE_DIR (the repository root) for the test"
@@ -234,9 +235,9 @@ std::vector<BadCase> badCases() {
       {"kernel unknown", edit("dx = \"5 mm\"", "dx = \"5 mm\"\nkernel = \"gauss\""), 5,
        "numerics.kernel", "unknown value 'gauss'"},
       {"symmetry axis", edit("symmetry = [\"x=0\"]", "symmetry = [\"z=0\"]"), 5,
-       "numerics.symmetry[0]", "cannot parse symmetry plane 'z=0'"},
+       "numerics.symmetry[0]", "a plane normal to z ('z=0') needs a 3D scene"},
       {"symmetry value", edit("symmetry = [\"x=0\"]", "symmetry = [\"x=abc\"]"), 5,
-       "numerics.symmetry[0]", "cannot parse symmetry plane 'x=abc'"},
+       "numerics.symmetry[0]", "cannot parse plane 'x=abc'"},
       {"symmetry twice", edit("symmetry = [\"x=0\"]", "symmetry = [\"x=0\", \"x=1\"]"), 5,
        "numerics.symmetry[1]", "a second symmetry plane"},
       {"unknown preset", edit("preset = \"tnt\"", "preset = \"tnx\""), 7, "materials.tnt.preset",
@@ -342,7 +343,7 @@ std::vector<BadCase> badCases() {
        6, "numerics.solid_gradient", "needs pair_kernel = \"scalar\""},
       {"solid gradient in r-z",
        edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"\nsolid_gradient = \"linear\""), 6,
-       "numerics.solid_gradient", "plane strain only so far"},
+       "numerics.solid_gradient", "is for plane strain and 3D so far"},
       // Axisymmetric (r–z) scenes: x is the radius.
       {"bad geometry", edit("dx = \"5 mm\"", "dx = \"5 mm\"\ngeometry = \"spherical\""), 5,
        "numerics.geometry", "axisymmetric"},
@@ -409,6 +410,134 @@ TEST(CaseFile, BadCasesNameFileLineAndKey) {
   const auto cases = badCases();
   EXPECT_GE(cases.size(), 30u);
   expectNamesFileLineAndKey(cases);
+}
+
+// A small valid 3D case (octant of a charge in water); the 3D bad cases change one line of it.
+const std::string k3d =
+    "[case]\n"                                   // 1
+    "end_time = \"20 us\"\n"                     // 2
+    "[numerics]\n"                               // 3
+    "geometry = \"3d\"\n"                        // 4
+    "dx = \"10 mm\"\n"                           // 5
+    "symmetry = [\"x=0\", \"y=0\", \"z>=0\"]\n"  // 6
+    "[materials.tnt]\n"                          // 7
+    "preset = \"tnt\"\n"                         // 8
+    "[materials.water]\n"                        // 9
+    "preset = \"water\"\n"                       // 10
+    "[[bodies]]\n"                               // 11
+    "name = \"charge\"\n"                        // 12
+    "material = \"tnt\"\n"                       // 13
+    "shape = \"sphere\"\n"                       // 14
+    "radius = \"0.05 m\"\n"                      // 15
+    "[[bodies]]\n"                               // 16
+    "name = \"water\"\n"                         // 17
+    "material = \"water\"\n"                     // 18
+    "shape = \"box\"\n"                          // 19
+    "min = [-0.2, -0.2, 0]\n"                    // 20
+    "max = [0.2, 0.2, 0.2]\n"                    // 21
+    "subtract_bodies = [\"charge\"]\n"           // 22
+    "[detonation]\n"                             // 23
+    "point = [0, 0, 0]\n"                        // 24
+    "[[probes]]\n"                               // 25
+    "name = \"p\"\n"                             // 26
+    "position = [-0.1, -0.1, 0.05]\n"            // 27
+    "[output]\n"                                 // 28
+    "interval = \"10 us\"\n";                    // 29
+
+std::string edit3d(const std::string& from, const std::string& to) {
+  const std::string needle = from + "\n";
+  const std::size_t at = k3d.find(needle);
+  if (at == std::string::npos || k3d.find(needle, at + 1) != std::string::npos)
+    throw std::logic_error("edit3d(): '" + from + "' is not a unique line of k3d");
+  std::string s = k3d;
+  s.replace(at, needle.size(), to + "\n");
+  return s;
+}
+
+TEST(CaseFile, ThreeDimensionalSceneParses) {
+  const Scene sc = parseCase(k3d, "octant.toml");
+  EXPECT_EQ(sc.numerics.geometry, GeometryKind::ThreeD);
+  ASSERT_EQ(sc.numerics.symmetry.size(), 3u);
+  EXPECT_EQ(sc.numerics.symmetry[2].axis, 2);
+  EXPECT_TRUE(sc.numerics.symmetry[2].keep_upper);   // "z>=0"
+  EXPECT_FALSE(sc.numerics.symmetry[0].keep_upper);  // "x=0" keeps x <= 0
+  EXPECT_EQ(sc.bodies[0].add[0].kind, Shape::Kind::Sphere);
+  EXPECT_EQ(sc.bodies[1].add[0].max_m, Vec3(0.2, 0.2, 0.2));
+  EXPECT_EQ(sc.probes[0].position_m, Vec3(-0.1, -0.1, 0.05));
+  EXPECT_DOUBLE_EQ(sc.charge_radius_m, 0.05);  // the explosive sphere's
+  EXPECT_TRUE(sc.analysis.shell_bodies.empty());
+  // A pipe along x and a slab between two planes on one axis.
+  std::string text = edit3d("shape = \"box\"\nmin = [-0.2, -0.2, 0]\nmax = [0.2, 0.2, 0.2]",
+                            "shape = \"cylinder\"\naxis = \"x\"\nouter_radius = \"0.3 m\"\n"
+                            "thickness = \"0.25 m\"\nspan = [\"-0.2 m\", \"0.2 m\"]");
+  const std::string planes = "symmetry = [\"x=0\", \"y=0\", \"z>=0\"]";
+  text.replace(text.find(planes), planes.size(), "symmetry = [\"z>=0\", \"z<=0.1\"]");
+  const Scene pipe = parseCase(text, "pipe.toml");
+  const Shape& s = pipe.bodies[1].add[0];
+  EXPECT_EQ(s.kind, Shape::Kind::Cylinder);
+  EXPECT_EQ(s.axis, 0);
+  EXPECT_DOUBLE_EQ(s.inner_radius_m, 0.05);
+  EXPECT_DOUBLE_EQ(s.axis_min_m, -0.2);
+  EXPECT_TRUE(s.contains(Vec3(0.1, 0.0, 0.2)));    // r = 0.2 in the wall
+  EXPECT_FALSE(s.contains(Vec3(0.1, 0.0, 0.01)));  // r = 0.01: the bore
+  EXPECT_FALSE(s.contains(Vec3(0.25, 0.0, 0.2)));  // beyond the span
+  ASSERT_EQ(pipe.numerics.symmetry.size(), 2u);
+  // Cut plane and default regions in the cut's coordinates (x, z for a plane y = c).
+  const Scene cut =
+      parseCase(edit3d("interval = \"10 us\"", "interval = \"10 us\"\ncut = \"y=0\""), "cut.toml");
+  EXPECT_EQ(cut.outputs.cut.axis, 1);
+}
+
+TEST(CaseFile, ThreeDimensionalBadCasesNameFileLineAndKey) {
+  const std::vector<BadCase> cases = {
+      {"plane shape in 3D", edit3d("shape = \"sphere\"", "shape = \"disk\""), 14, "bodies[0].shape",
+       "'disk' is a plane shape"},
+      {"3D shape in the plane",
+       edit3d("geometry = \"3d\"\ndx = \"10 mm\"\nsymmetry = [\"x=0\", \"y=0\", \"z>=0\"]",
+              "dx = \"10 mm\""),
+       12, "bodies[0].shape", "'sphere' is a 3D shape"},
+      {"2-component point in 3D", edit3d("point = [0, 0, 0]", "point = [0, 0]"), 24,
+       "detonation.point", "expected a point [x, y, z]"},
+      {"box min not below max", edit3d("max = [0.2, 0.2, 0.2]", "max = [0.2, 0.2, 0]"), 21,
+       "bodies[1].max", "must exceed min in x, y and z"},
+      {"cylinder without span",
+       edit3d("shape = \"sphere\"\nradius = \"0.05 m\"",
+              "shape = \"cylinder\"\nradius = \"0.05 m\""),
+       11, "bodies[0].span", "the cylinder's extent along its axis"},
+      {"radius and outer_radius",
+       edit3d("radius = \"0.05 m\"", "radius = \"0.05 m\"\nouter_radius = \"0.06 m\""), 15,
+       "bodies[0].radius", "not both"},
+      {"slab planes on the same side",
+       edit3d("symmetry = [\"x=0\", \"y=0\", \"z>=0\"]", "symmetry = [\"z>=0\", \"z>=0.1\"]"), 6,
+       "numerics.symmetry[1]", "must bound a slab"},
+      {"slab not a whole number of dx",
+       edit3d("symmetry = [\"x=0\", \"y=0\", \"z>=0\"]", "symmetry = [\"z>=0\", \"z<=0.105\"]"), -1,
+       "", ""},
+      {"probe on the discarded side",
+       edit3d("position = [-0.1, -0.1, 0.05]", "position = [-0.1, -0.1, -0.05]"), 27,
+       "probes[0].position", "discarded side of a symmetry plane"},
+      {"analysis in 3D", k3d + "[analysis]\nshells = []\n", 30, "analysis",
+       "a 3D scene records probes and energy only"},
+      {"cut in the plane", edit("interval = \"10 us\"", "interval = \"10 us\"\ncut = \"x=0\""), 28,
+       "output.cut", "a cut plane is for 3D scenes"},
+      {"polar lattice in 3D",
+       edit3d("radius = \"0.05 m\"", "radius = \"0.05 m\"\nlattice = \"polar\""), 16,
+       "bodies[0].lattice", "3D bodies take the square lattice"},
+  };
+  std::vector<BadCase> parse_errors;
+  for (const BadCase& c : cases)
+    if (c.line >= 0) parse_errors.push_back(c);
+  expectNamesFileLineAndKey(parse_errors);
+  // A slab between planes 10.5 dx apart parses, but its lattice cannot put both planes between
+  // layers: refused when the particles are built, naming the plane.
+  const Scene slab = parseCase(cases[7].text, "slab.toml");
+  try {
+    buildParticles3d(slab);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "numerics.symmetry[1]");
+    EXPECT_NE(std::string(e.what()).find("10.5 dx thick"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CaseFile, BadCaseFilesInFolder) {
@@ -604,14 +733,14 @@ TEST(CaseFile, PaperScenesAsSpecified) {
   EXPECT_EQ(sh.bodies[0].lattice, Body::Lattice::Polar);
   EXPECT_NEAR(sh.bodies[0].add[0].inner_radius_m, 3.5, 1e-12);
   EXPECT_EQ(sh.detonation.mode, Detonation::Mode::Programmed);
-  EXPECT_EQ(sh.detonation.point_m, Vec2(0.0, -3.628));
+  EXPECT_EQ(sh.detonation.point_m, Vec3(0.0, -3.628, 0.0));
   ASSERT_EQ(sh.probes.size(), 4u);
   EXPECT_EQ(sh.probes[1].name, "B");
-  EXPECT_EQ(sh.probes[1].position_m, Vec2(-0.3285, -3.504));
+  EXPECT_EQ(sh.probes[1].position_m, Vec3(-0.3285, -3.504, 0.0));
   EXPECT_EQ(sh.probes[1].case_line, 70);
   // The water is trimmed to 3 m around the charge (what the waves reach by 1.6 ms).
   ASSERT_EQ(sh.bodies[2].within.size(), 1u);
-  EXPECT_EQ(sh.bodies[2].within[0].center_m, Vec2(0.0, -3.628));
+  EXPECT_EQ(sh.bodies[2].within[0].center_m, Vec3(0.0, -3.628, 0.0));
   EXPECT_DOUBLE_EQ(sh.bodies[2].within[0].radius_m, 3.0);
   EXPECT_EQ(sh.probes[0].quantity, "displacement");
   // Charge touches the shell: its top is at the shell's outer radius.

@@ -1,6 +1,7 @@
 // Shapes, lattices, fill levels and the particle counts of the paper's scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -10,6 +11,7 @@
 #include "core/error.hpp"
 #include "geometry/fill_level.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/lattice3d.hpp"
 
 #ifndef UNDEX_SOURCE_DIR
 #error "define UNDEX_SOURCE_DIR (the repository root) for the test"
@@ -23,7 +25,7 @@ constexpr double kPi = std::numbers::pi;
 Shape disk(Vec2 c, double r) {
   Shape s;
   s.kind = Shape::Kind::Disk;
-  s.center_m = c;
+  s.center_m = xyz(c);
   s.radius_m = r;
   return s;
 }
@@ -36,8 +38,8 @@ Shape annulus(Vec2 c, double r_in, double r_out) {
 Shape rectangle(Vec2 lo, Vec2 hi) {
   Shape s;
   s.kind = Shape::Kind::Rectangle;
-  s.min_m = lo;
-  s.max_m = hi;
+  s.min_m = xyz(lo);
+  s.max_m = xyz(hi);
   return s;
 }
 
@@ -184,7 +186,7 @@ TEST(Lattice, InitialVelocityMaterialAndBodyIndices) {
       sceneOf({bodyOf("a", disk(Vec2(-1, 0), 0.1)), bodyOf("b", disk(Vec2(1, 0), 0.1))}, 0.01);
   sc.materials.push_back(Material{});
   sc.bodies[1].material = 1;
-  sc.bodies[1].initial_velocity_m_s = Vec2(0, 100);
+  sc.bodies[1].initial_velocity_m_s = Vec3(0, 100, 0);
   const ParticleLattice p = buildParticles(sc);
   ASSERT_EQ(p.material.size(), p.size());
   ASSERT_EQ(p.velocity_m_s.size(), p.size());
@@ -468,6 +470,114 @@ TEST(Lattice, PaperSceneParticleCounts) {
     double area = 0.0;
     for (double a : p.area_m2) area += a;
     EXPECT_NEAR(area, static_cast<double>(p.size()) * 25e-6, 0.01 * area);
+  }
+}
+
+// --- 3D scenes (geometry/lattice3d) ---------------------------------------------------------
+
+namespace {
+Scene scene3d(std::vector<Body> bodies, double dx, std::vector<SymmetryPlane> planes = {}) {
+  Scene sc = sceneOf(std::move(bodies), dx);
+  sc.numerics.geometry = GeometryKind::ThreeD;
+  sc.numerics.symmetry = std::move(planes);
+  return sc;
+}
+Shape sphere(Vec3 c, double r, double r_in = 0.0) {
+  Shape s;
+  s.kind = Shape::Kind::Sphere;
+  s.center_m = c, s.radius_m = r, s.inner_radius_m = r_in;
+  return s;
+}
+Shape box(Vec3 lo, Vec3 hi) {
+  Shape s;
+  s.kind = Shape::Kind::Box;
+  s.min_m = lo, s.max_m = hi;
+  return s;
+}
+double volumeOf(const ParticleLattice3& lat) {
+  double v = 0.0;
+  for (double x : lat.volume_m3) v += x;
+  return v;
+}
+}  // namespace
+
+TEST(Lattice3d, BoxHoldsItsVolumeExactlyAndSpheresConverge) {
+  const double dx = 0.01;
+  // A box whose faces lie on the lattice's cell faces: (0.1 / dx)³ particles exactly.
+  const ParticleLattice3 b =
+      buildParticles3d(scene3d({bodyOf("b", box(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.05)))}, dx));
+  EXPECT_EQ(b.size(), 10u * 20u * 5u);
+  EXPECT_NEAR(volumeOf(b), 0.1 * 0.2 * 0.05, 1e-15);
+  // A sphere of 10 dx radius: the lattice points inside it are its volume within 1.5 % (the
+  // lattice-point count of a ball deviates from its volume by a fraction of the surface layer
+  // 4πR² dx, i.e. of 3 dx/R = 30 %; 4224 points, +0.84 %, at this R); the estimate (sampled on
+  // a coarser grid) within 5 % of the count.
+  const double R = 0.1;
+  const Scene s = scene3d({bodyOf("s", sphere(Vec3::Zero(), R))}, dx);
+  const ParticleLattice3 full = buildParticles3d(s);
+  const double exact = 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  EXPECT_NEAR(volumeOf(full) / exact, 1.0, 0.015);
+  EXPECT_NEAR(estimateParticleCount3d(s).total / double(full.size()), 1.0, 0.05);
+  // The octant model (three mirror planes through the centre; half offsets about each) holds
+  // exactly an eighth of the full sphere's points, all on the kept side.
+  const ParticleLattice3 oct = buildParticles3d(scene3d(
+      {bodyOf("s", sphere(Vec3::Zero(), R))}, dx,
+      {SymmetryPlane{0, 0.0, false}, SymmetryPlane{1, 0.0, false}, SymmetryPlane{2, 0.0, true}}));
+  EXPECT_EQ(8 * oct.size(), full.size());
+  for (const Vec3& p : oct.position_m) {
+    EXPECT_LT(p.x(), 0.0);
+    EXPECT_LT(p.y(), 0.0);
+    EXPECT_GT(p.z(), 0.0);
+  }
+  // A spherical shell: the hollow sphere's points are the outer ball's minus the inner ball's.
+  const ParticleLattice3 inner =
+      buildParticles3d(scene3d({bodyOf("s", sphere(Vec3::Zero(), 0.05))}, dx));
+  const ParticleLattice3 shell =
+      buildParticles3d(scene3d({bodyOf("s", sphere(Vec3::Zero(), R, 0.05))}, dx));
+  EXPECT_EQ(shell.size(), full.size() - inner.size());
+}
+
+TEST(Lattice3d, SlabBetweenTwoPlanesHasWholeLayersAtHalfOffsets) {
+  const double dx = 0.01;
+  const Scene s = scene3d({bodyOf("b", box(Vec3(-0.05, -0.05, -1), Vec3(0.05, 0.05, 1)))}, dx,
+                          {SymmetryPlane{2, 0.0, true}, SymmetryPlane{2, 0.04, false}});
+  const ParticleLattice3 lat = buildParticles3d(s);
+  EXPECT_EQ(lat.size(), 10u * 10u * 4u);  // 4 layers between z = 0 and z = 0.04
+  std::vector<double> zs;
+  for (const Vec3& p : lat.position_m) zs.push_back(p.z());
+  std::sort(zs.begin(), zs.end());
+  EXPECT_NEAR(zs.front(), 0.005, 1e-15);
+  EXPECT_NEAR(zs.back(), 0.035, 1e-15);
+}
+
+TEST(Lattice3d, OverlapAndEmptyBodiesAreInputErrors) {
+  const double dx = 0.01;
+  Scene s = scene3d({bodyOf("a", sphere(Vec3::Zero(), 0.05), 3),
+                     bodyOf("b", box(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1)), 7)},
+                    dx);
+  try {
+    buildParticles3d(s);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 7);
+    EXPECT_EQ(e.key(), "bodies[1]");
+    EXPECT_NE(std::string(e.what()).find("overlap near ("), std::string::npos) << e.what();
+  }
+  // Entirely on the discarded side of z >= 0.
+  Scene gone = scene3d({bodyOf("a", box(Vec3(0, 0, -0.1), Vec3(0.1, 0.1, -0.05)), 4)}, dx,
+                       {SymmetryPlane{2, 0.0, true}});
+  EXPECT_THROW(buildParticles3d(gone), InputError);
+  // Under-resolved: a pipe wall 2 dx thick.
+  Shape pipe;
+  pipe.kind = Shape::Kind::Cylinder;
+  pipe.radius_m = 0.1, pipe.inner_radius_m = 0.08, pipe.axis = 2, pipe.axis_min_m = 0.0,
+  pipe.axis_max_m = 0.1;
+  try {
+    buildParticles3d(scene3d({bodyOf("p", pipe, 9)}, dx));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 9);
+    EXPECT_NE(std::string(e.what()).find("pipe wall thickness"), std::string::npos) << e.what();
   }
 }
 
