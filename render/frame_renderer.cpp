@@ -1,5 +1,8 @@
 #include "render/frame_renderer.hpp"
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -404,6 +407,39 @@ struct FrameView {
   double m_per_px, focal_x_m, focal_y_m, camera_distance_m;
 };
 
+// SolidView::automatic: see frame_renderer.hpp.
+SolidView automaticCamera(const std::vector<Eigen::Vector3d>& initial, const SolidView& view) {
+  SolidView c = view;
+  if (initial.empty()) return c;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero(), lo = initial[0], hi = initial[0];
+  for (const auto& p : initial) centroid += p, lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  centroid /= static_cast<double>(initial.size());
+  Eigen::Vector3d d =
+      Eigen::Vector3d(view.toward_m[0], view.toward_m[1], view.toward_m[2]) - centroid;
+  if (!(d.norm() > 1e-9 * std::max(1.0, (hi - lo).norm()))) d = Eigen::Vector3d(1, 1, 1);
+  d.normalize();
+  // Up: the coordinate axis most nearly perpendicular to the line of sight (the first of ties).
+  int up_axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (std::abs(d[a]) < std::abs(d[up_axis]) - 1e-12) up_axis = a;
+  Eigen::Vector3d up = Eigen::Vector3d::Unit(up_axis);
+  up = (up - up.dot(d) * d).normalized();
+  const double tilt = 35.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d side = d.cross(up);
+  const Eigen::Vector3d eye =
+      (std::cos(tilt) * d + std::sin(tilt) * (0.6 * up + 0.8 * side).normalized()).normalized();
+  const double half_angle = 0.5 * view.view_angle_deg * std::numbers::pi / 180.0;
+  const double distance = 0.55 * std::max((hi - lo).norm(), 1e-6) / std::tan(half_angle);
+  const Eigen::Vector3d pos = centroid + distance * eye;
+  const Eigen::Vector3d cam_up = (up - up.dot(eye) * eye).normalized();
+  for (int a = 0; a < 3; ++a) {
+    c.focus_m[a] = centroid[a];
+    c.position_m[a] = pos[a];
+    c.up[a] = cam_up[a];
+  }
+  return c;
+}
+
 // Parallel camera that fits the region's box into the picture left of the colour bar and below
 // the heading, keeping the aspect ratio (1 m is as long in x as in y).
 FrameView frameView(const FrameOptions& o) {
@@ -420,9 +456,11 @@ FrameView frameView(const FrameOptions& o) {
 }
 
 // Sets up the renderer, draws and returns the picture.
+// With `solid`: shaded spheres, no edge mask or outline, and the solid view's perspective camera.
 vtkSmartPointer<vtkImageData> renderScene(const FrameOptions& o, vtkPolyData* subset,
                                           vtkScalarsToColors* lut, const ColourBar& legend,
-                                          double time_s, double max_half_width_m) {
+                                          double time_s, double max_half_width_m,
+                                          const SolidView* solid = nullptr) {
   if (o.width_px <= 0 || o.height_px <= 0) {
     throw std::invalid_argument("FrameRenderer: image size must be positive");
   }
@@ -444,17 +482,28 @@ vtkSmartPointer<vtkImageData> renderScene(const FrameOptions& o, vtkPolyData* su
     // Flat square: keep fragments with |offset| <= 1 in both directions. The default Gaussian
     // would blend and leave gaps; squares tile the lattice. The triangle must contain the
     // square's corners (radius sqrt(2)).
-    mapper->SetSplatShaderCode(
-        "//VTK::Color::Impl\n"
-        "if (abs(offsetVCVSOutput.x) > 1.0 || abs(offsetVCVSOutput.y) > 1.0) { discard; }\n");
-    mapper->SetTriangleScale(1.5f);
+    if (solid != nullptr) {
+      // A sphere imposter: a disk darkened towards its rim like a sphere lit from the viewer.
+      mapper->SetSplatShaderCode(
+          "//VTK::Color::Impl\n"
+          "float r2 = dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy);\n"
+          "if (r2 > 1.0) { discard; }\n"
+          "float shade = 0.35 + 0.65 * sqrt(1.0 - r2);\n"
+          "ambientColor *= shade;\n"
+          "diffuseColor *= shade;\n");
+    } else {
+      mapper->SetSplatShaderCode(
+          "//VTK::Color::Impl\n"
+          "if (abs(offsetVCVSOutput.x) > 1.0 || abs(offsetVCVSOutput.y) > 1.0) { discard; }\n");
+      mapper->SetTriangleScale(1.5f);
+    }
     vtkNew<vtkActor> particles;
     particles->SetMapper(mapper);
     particles->GetProperty()->LightingOff();
     renderer->AddActor(particles);
   }
-  renderer->AddActor(edgeMaskActor(o.region, 3.0 * max_half_width_m));
-  if (o.outline_region) {
+  if (solid == nullptr) renderer->AddActor(edgeMaskActor(o.region, 3.0 * max_half_width_m));
+  if (o.outline_region && solid == nullptr) {
     renderer->AddActor(outlineActor(o.region, std::max(1.0, o.height_px / 500.0)));
   }
   if (legend.bar != nullptr) renderer->AddActor2D(legend.bar);
@@ -480,6 +529,16 @@ vtkSmartPointer<vtkImageData> renderScene(const FrameOptions& o, vtkPolyData* su
     renderer->AddActor2D(time);
   }
 
+  if (solid != nullptr) {
+    vtkCamera* camera = renderer->GetActiveCamera();
+    camera->ParallelProjectionOff();
+    camera->SetFocalPoint(solid->focus_m.data());
+    camera->SetPosition(solid->position_m.data());
+    camera->SetViewUp(solid->up.data());
+    camera->SetViewAngle(solid->view_angle_deg);
+    renderer->ResetCameraClippingRange();
+    return OffscreenContext::capture(window);
+  }
   const FrameView view = frameView(o);
   const double distance = view.camera_distance_m;
   vtkCamera* camera = renderer->GetActiveCamera();
@@ -570,6 +629,71 @@ vtkSmartPointer<vtkImageData> FrameRenderer::renderMaterials(vtkPolyData* partic
                      std::max(max_half_width, options_.splat_half_width_dx * dx));
 }
 
+vtkSmartPointer<vtkImageData> FrameRenderer::renderSolid(vtkPolyData* particles,
+                                                         const FieldStyle& style,
+                                                         const SolidView& view) const {
+  vtkDataArray* field = particles->GetPointData()->GetArray(style.field.c_str());
+  if (field == nullptr)
+    throw std::runtime_error("FrameRenderer: no point field \"" + style.field + "\"");
+  const int nc = field->GetNumberOfComponents();
+  if (style.component >= nc)
+    throw std::runtime_error(fmt::format("FrameRenderer: field {} has {} components, asked for {}",
+                                         style.field, nc, style.component));
+  const auto keep = materialFilter(particles, style.only_materials);
+  const double half_width = options_.splat_half_width_dx * spacingFor(options_, particles);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkDoubleArray> values;
+  values->SetName("frame_value");
+  vtkNew<vtkDoubleArray> half_widths;
+  half_widths->SetName(kSplatArray);
+  const std::size_t copies = std::size_t{1} << view.mirrors.size();
+  vtkDataArray* displacement = particles->GetPointData()->GetArray("displacement_m");
+  if (displacement != nullptr && displacement->GetNumberOfComponents() != 3) displacement = nullptr;
+  std::vector<Eigen::Vector3d> initial;  // x0 of every drawn point, for the automatic camera
+  for (vtkIdType i = 0; i < particles->GetNumberOfPoints(); ++i) {
+    if (!keep(i)) continue;
+    double value = 0.0;
+    if (nc == 1) {
+      value = field->GetComponent(i, 0);
+    } else if (style.component >= 0) {
+      value = field->GetComponent(i, style.component);
+    } else {
+      for (int c = 0; c < nc; ++c) value += field->GetComponent(i, c) * field->GetComponent(i, c);
+      value = std::sqrt(value);
+    }
+    double p[3], d[3] = {0.0, 0.0, 0.0};
+    particles->GetPoint(i, p);
+    if (displacement != nullptr) displacement->GetTuple(i, d);
+    for (std::size_t mask = 0; mask < copies; ++mask) {
+      double q[3] = {p[0], p[1], p[2]}, q0[3] = {p[0] - d[0], p[1] - d[1], p[2] - d[2]};
+      for (std::size_t k = 0; k < view.mirrors.size(); ++k)
+        if (mask & (std::size_t{1} << k)) {
+          const auto [axis, offset] = view.mirrors[k];
+          q[axis] = 2.0 * offset - q[axis];
+          q0[axis] = 2.0 * offset - q0[axis];
+        }
+      points->InsertNextPoint(q);
+      initial.emplace_back(q0[0], q0[1], q0[2]);
+      values->InsertNextValue(value);
+      half_widths->InsertNextValue(half_width);
+    }
+  }
+  auto subset = vtkSmartPointer<vtkPolyData>::New();
+  subset->SetPoints(points);
+  vtkNew<vtkCellArray> verts;
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) verts->InsertNextCell(1, &i);
+  subset->SetVerts(verts);
+  subset->GetPointData()->SetScalars(values);
+  subset->GetPointData()->AddArray(half_widths);
+  auto lut = rainbowLookupTable(style.min, style.max, style.bands);
+  auto display_lut = rainbowLookupTable(style.min * style.display_scale,
+                                        style.max * style.display_scale, style.bands);
+  auto bar = colourBar(options_, display_lut, colourBarTitle(style));
+  const SolidView camera = view.automatic ? automaticCamera(initial, view) : view;
+  return renderScene(options_, subset, lut, bar, timeOf(particles), half_width, &camera);
+}
+
 std::array<double, 2> FrameRenderer::pixelOf(double x_m, double y_m) const {
   const FrameView v = frameView(options_);
   return {0.5 * options_.width_px + (x_m - v.focal_x_m) / v.m_per_px,
@@ -584,6 +708,11 @@ void FrameRenderer::writeField(vtkPolyData* particles, const FieldStyle& style,
 void FrameRenderer::writeMaterials(vtkPolyData* particles,
                                    const std::filesystem::path& png_path) const {
   writePng(renderMaterials(particles), png_path);
+}
+
+void FrameRenderer::writeSolid(vtkPolyData* particles, const FieldStyle& style,
+                               const SolidView& view, const std::filesystem::path& png_path) const {
+  writePng(renderSolid(particles, style, view), png_path);
 }
 
 }  // namespace undex::render

@@ -3,6 +3,7 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <vtkSmartPointer.h>
@@ -72,6 +73,23 @@ struct FrameOptions {
 // the hull as white gaps instead of smearing values into them, work for the categorical material
 // map (interpolating material ids is meaningless), and cost one draw of N points rather than
 // a kernel sum per pixel.
+// A perspective view of a 3D model (FrameRenderer::renderSolid): the camera, and the mirror planes
+// whose images complete the model (a quarter model about x = 0 and z = 0 is drawn whole).
+struct SolidView {
+  // Automatic: the camera looks at the centroid of the drawn particles' initial positions
+  // (x − displacement_m, mirror images included, so it does not move between frames), from the
+  // side of `toward_m` (the charge), tilted 35° off that line so that a dish shows its depth,
+  // at a distance that fits their initial bounding box into the 30° view angle.
+  bool automatic = true;
+  std::array<double, 3> toward_m = {0.0, -1.0, 0.0};
+  // Otherwise these:
+  std::array<double, 3> focus_m = {0.0, 0.0, 0.0};  // the camera looks at this point
+  std::array<double, 3> position_m = {1.0, 1.0, 1.0};
+  std::array<double, 3> up = {0.0, 1.0, 0.0};
+  double view_angle_deg = 30.0;
+  std::vector<std::pair<int, double>> mirrors;  // (axis 0..2, offset [m]): every combination
+};
+
 class FrameRenderer {
  public:
   explicit FrameRenderer(FrameOptions options = {});
@@ -84,10 +102,19 @@ class FrameRenderer {
   // failed particles (int field "failed" = 1, if present) in kFailedColour, with a legend.
   vtkSmartPointer<vtkImageData> renderMaterials(vtkPolyData* particles) const;
 
+  // Perspective view of a 3D particle set (points (x, y, z)): the particles of
+  // style.only_materials (all if empty) and their mirror images as shaded spheres of radius
+  // splat_half_width_dx · dx, coloured by the style's field, with its colour bar; region and
+  // outline are not used.
+  vtkSmartPointer<vtkImageData> renderSolid(vtkPolyData* particles, const FieldStyle& style,
+                                            const SolidView& view) const;
+
   // The same, written as PNG (atomically).
   void writeField(vtkPolyData* particles, const FieldStyle& style,
                   const std::filesystem::path& png_path) const;
   void writeMaterials(vtkPolyData* particles, const std::filesystem::path& png_path) const;
+  void writeSolid(vtkPolyData* particles, const FieldStyle& style, const SolidView& view,
+                  const std::filesystem::path& png_path) const;
 
   // Where the point (x, y) [m] lands in the picture: pixel coordinates from the bottom left
   // (VTK image order), e.g. to check colours or place annotations.

@@ -1,5 +1,6 @@
 #include "render/poly_data.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -267,6 +268,83 @@ vtkSmartPointer<vtkPolyData> revolveAboutAxis(vtkPolyData* half, int sectors, do
   full->GetFieldData()->DeepCopy(half->GetFieldData());
   setInt(full->GetFieldData(), field_data::kRevolvedSectors, sectors);
   return full;
+}
+
+vtkSmartPointer<vtkPolyData> cutPlaneSlice(vtkPolyData* volume, int axis, double offset,
+                                           double half_width) {
+  if (axis < 0 || axis > 2) throw std::invalid_argument("cutPlaneSlice: axis must be 0, 1 or 2");
+  // (u, v, n): the in-plane axes, then the normal.
+  const int perm[3] = {axis == 0 ? 1 : 0, axis == 2 ? 1 : 2, axis};
+  vtkPointData* in = volume->GetPointData();
+  vtkDataArray* rho = in->GetArray("density_kg_m3");
+  vtkDataArray* mass_in = in->GetArray(point_arrays::kMass3d);
+  std::vector<vtkIdType> kept;
+  for (vtkIdType i = 0; i < volume->GetNumberOfPoints(); ++i) {
+    double p[3];
+    volume->GetPoint(i, p);
+    // An expanded particle (detonation products) reaches the plane from further away: its cube
+    // of side V^(1/3).
+    double reach = half_width;
+    if (rho != nullptr && mass_in != nullptr) {
+      const double v = mass_in->GetComponent(i, 0) / rho->GetComponent(i, 0);
+      if (v > 0.0 && std::isfinite(v)) reach = std::max(reach, std::cbrt(v));
+    }
+    if (std::abs(p[axis] - offset) < reach) kept.push_back(i);
+  }
+  const auto n = static_cast<vtkIdType>(kept.size());
+  vtkNew<vtkDoubleArray> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetNumberOfTuples(n);
+  for (vtkIdType o = 0; o < n; ++o) {
+    double p[3];
+    volume->GetPoint(kept[static_cast<std::size_t>(o)], p);
+    xyz->SetTuple3(o, p[perm[0]], p[perm[1]], 0.0);
+  }
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  auto cut = vtkSmartPointer<vtkPolyData>::New();
+  cut->SetPoints(points);
+  cut->SetVerts(vertexCells(n));
+  // The view's tensor order xx yy zz xy yz xz as (row, column) pairs.
+  const int ti[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}};
+  auto tensorIndex = [&](int a, int b) {
+    for (int k = 0; k < 6; ++k)
+      if ((ti[k][0] == a && ti[k][1] == b) || (ti[k][0] == b && ti[k][1] == a)) return k;
+    return 0;
+  };
+  for (int a = 0; a < in->GetNumberOfArrays(); ++a) {
+    vtkDataArray* source = in->GetArray(a);
+    if (source == nullptr) continue;
+    const int nc = source->GetNumberOfComponents();
+    vtkSmartPointer<vtkDataArray> target;
+    target.TakeReference(source->NewInstance());
+    const bool mass = rho != nullptr && source == mass_in;
+    target->SetName(mass ? point_arrays::kMass : source->GetName());
+    target->SetNumberOfComponents(nc);
+    target->SetNumberOfTuples(n);
+    for (vtkIdType o = 0; o < n; ++o) {
+      const vtkIdType i = kept[static_cast<std::size_t>(o)];
+      if (nc == 3 || nc == 6) {
+        double t[6], r[6];
+        source->GetTuple(i, t);
+        if (nc == 3)
+          for (int k = 0; k < 3; ++k) r[k] = t[perm[k]];
+        else
+          for (int k = 0; k < 6; ++k) r[k] = t[tensorIndex(perm[ti[k][0]], perm[ti[k][1]])];
+        target->SetTuple(o, r);
+      } else if (mass && nc == 1) {
+        // ρ V^(2/3): the renderer's m/ρ is then V^(2/3), the cut's area of a particle of volume V.
+        const double m = source->GetComponent(i, 0), r = rho->GetComponent(i, 0);
+        target->SetComponent(o, 0,
+                             m > 0.0 && r > 0.0 ? r * std::cbrt(m / r) * std::cbrt(m / r) : m);
+      } else {
+        target->SetTuple(o, i, source);
+      }
+    }
+    cut->GetPointData()->AddArray(target);
+  }
+  cut->GetFieldData()->DeepCopy(volume->GetFieldData());
+  return cut;
 }
 
 double timeOf(vtkPolyData* particles, double fallback) {

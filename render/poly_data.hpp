@@ -29,6 +29,8 @@ namespace point_arrays {
 // Particle mass [kg per metre of depth in plane strain]: with density_kg_m3 it gives each
 // particle's area m/ρ, which sizes its splat.
 inline constexpr const char* kMass = "mass_kg_m";
+// A 3D particle's mass [kg] (cutPlaneSlice turns it into kMass of the cut).
+inline constexpr const char* kMass3d = "mass_kg";
 }  // namespace point_arrays
 
 // Points (double precision, z = 0 in 2D) with one vertex cell each; every view field becomes a
@@ -64,6 +66,17 @@ vtkSmartPointer<vtkPolyData> mirrorAboutYAxis(vtkPolyData* half);
 // Field data are copied, with "revolved_sectors" = sectors added. Throws std::invalid_argument
 // for sectors < 1 or a mirrored input.
 vtkSmartPointer<vtkPolyData> revolveAboutAxis(vtkPolyData* half, int sectors, double axis_radius);
+
+// The particles of a 3D `volume` (points (x, y, z)) whose centres lie within `half_width` (or, for
+// a particle expanded beyond it, half the side V^(1/3) of its volume V = m/ρ) of the plane normal
+// to `axis` (0, 1, 2) at `offset`, seen along the normal: each point becomes
+// (u, v, 0) with (u, v) = (x, y) for a plane z = c, (x, z) for y = c, (y, z) for x = c, so the
+// plane renderer draws them as it draws a plane scene. 3-component arrays become (a_u, a_v, a_n),
+// 6-component tensors the same permutation (uu vv nn uv vn un); the mass array (kMass3d) becomes
+// kMass = ρ V^(2/3) (V = m/ρ the particle's volume), so that the renderer's m/ρ is the particle's
+// area in the cut as it expands; scalars and int arrays are copied, field data too.
+vtkSmartPointer<vtkPolyData> cutPlaneSlice(vtkPolyData* volume, int axis, double offset,
+                                           double half_width);
 
 // Field-data accessors; fall back to `fallback` / empty when the array is absent.
 double timeOf(vtkPolyData* particles, double fallback = 0.0);

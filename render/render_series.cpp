@@ -116,6 +116,16 @@ std::vector<std::filesystem::path> renderFrame(vtkPolyData* input, std::size_t i
   base.title = settings.title;
   base.splat_half_width_dx = settings.splat_half_width_dx;
   vtkSmartPointer<vtkPolyData> particles = input;
+  fs::path solid_png;
+  if (settings.solid_view) {  // from the whole 3D set, before the cut
+    FrameOptions options = base;
+    options.height_px = static_cast<int>(std::lround(0.75 * base.width_px));
+    solid_png = frames_dir / fmt::format("solid_{:05d}.png", index);
+    FrameRenderer(options).writeSolid(input, settings.solid_style, *settings.solid_view, solid_png);
+  }
+  if (settings.cut_axis >= 0)
+    particles = cutPlaneSlice(particles, settings.cut_axis, settings.cut_offset_m,
+                              settings.cut_half_width_m);
   if (settings.mirror_full_model && !isMirrored(particles)) particles = mirrorAboutYAxis(particles);
   std::vector<fs::path> written;
   for (const auto& f : settings.field_frames) {
@@ -134,6 +144,7 @@ std::vector<std::filesystem::path> renderFrame(vtkPolyData* input, std::size_t i
     FrameRenderer(options).writeMaterials(particles, png);
     written.push_back(png);
   }
+  if (!solid_png.empty()) written.push_back(solid_png);
   return written;
 }
 
@@ -151,6 +162,7 @@ RenderSeriesResult renderSeries(const fs::path& case_output_dir, const RenderSet
   std::vector<std::string> kinds;
   for (const auto& f : settings.field_frames) kinds.push_back(f.file_stem);
   if (settings.material_map) kinds.push_back("material");
+  if (settings.solid_view) kinds.push_back("solid");
   std::vector<std::vector<fs::path>> paths(kinds.size());
   std::vector<double> times;
 
@@ -164,6 +176,7 @@ RenderSeriesResult renderSeries(const fs::path& case_output_dir, const RenderSet
         written.push_back(frames_dir / fmt::format("{}_{:05d}.png", f.file_stem, i));
       if (settings.material_map)
         written.push_back(frames_dir / fmt::format("material_{:05d}.png", i));
+      if (settings.solid_view) written.push_back(frames_dir / fmt::format("solid_{:05d}.png", i));
     } else {
       vtkSmartPointer<vtkPolyData> particles = readVtp(files[i].path);
       times.push_back(std::isnan(files[i].time_s) ? timeOf(particles) : files[i].time_s);

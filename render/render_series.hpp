@@ -1,6 +1,7 @@
 // Re-render a finished (or running) case from its .vtp series: frames and montages.
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,14 @@ struct RenderSettings {
   bool fit_height_to_region = true;
   // Half models (files with field data mirrored = 0) are mirrored about x = 0 before drawing.
   bool mirror_full_model = true;
+  // 3D series: the frames show the cut of the particles within cut_half_width_m of the plane
+  // normal to cut_axis at cut_offset_m (cutPlaneSlice); cut_axis < 0: a plane series, drawn whole.
+  int cut_axis = -1;
+  double cut_offset_m = 0.0, cut_half_width_m = 0.0;
+  // 3D series: besides the cut's frames, a perspective view of the structure
+  // (FrameRenderer::renderSolid), frames/solid_NNNNN.png and montage_solid.png; no view: none.
+  std::optional<SolidView> solid_view;
+  FieldStyle solid_style;
   std::vector<FieldFrameSettings> field_frames = defaultFieldFrames();
   bool material_map = true;
   Region material_region = Region::rectangle(-1.0, 1.0, -3.9, -3.1);

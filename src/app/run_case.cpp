@@ -65,14 +65,42 @@ render::RenderSettings renderSettingsFor(const Scene& scene) {
   rs.field_frames[1].style.min = scene.outputs.strain_range[0];
   rs.field_frames[1].style.max = scene.outputs.strain_range[1];
   rs.material_region = toRegion(scene.outputs.strain_region);
+  if (scene.numerics.geometry == GeometryKind::ThreeD) {
+    // The particles whose centres lie within one spacing of the plane: on a mirror plane the
+    // layer next to it, between two layers both.
+    rs.cut_axis = scene.outputs.cut.axis;
+    rs.cut_offset_m = scene.outputs.cut.offset_m;
+    rs.cut_half_width_m = scene.numerics.dx_m;
+    // A half model about x = 0 is drawn whole when x is one of the cut's axes (the first).
+    bool half_x = false;
+    for (const SymmetryPlane& pl : scene.numerics.symmetry)
+      half_x = half_x || (pl.axis == 0 && pl.offset_m == 0.0 && !pl.keep_upper);
+    rs.mirror_full_model = half_x && rs.cut_axis != 0;
+    // The structure in 3D, coloured by plastic strain: the particles of the materials with
+    // strength, completed by the mirror planes' images, seen from the charge's side.
+    std::vector<std::string> solids;
+    for (const Material& m : scene.materials)
+      if (m.hasStrength()) solids.push_back(m.name);
+    if (!solids.empty()) {
+      render::SolidView view;
+      const Vec3& d = scene.detonation.point_m;
+      view.toward_m = {d.x(), d.y(), d.z()};
+      for (const SymmetryPlane& pl : scene.numerics.symmetry)
+        view.mirrors.emplace_back(pl.axis, pl.offset_m);
+      rs.solid_view = view;
+      rs.solid_style = rs.field_frames[1].style;
+      rs.solid_style.only_materials = solids;
+    }
+  }
   return rs;
 }
 
 // Probe histories: pressure (SPH interpolation at a fixed point) or displacement of the
 // particle nearest the probe at t = 0, sampled every output.probe_interval (default: every step).
+template <int Dim>
 struct ProbeTrack {
   std::string name, quantity;
-  Vec2 point;
+  Vec<Dim> point;
   int particle_id = -1;
   // Where the tracked particle was last found in the particle arrays. The solver re-sorts them
   // by cell every numerics.sort_interval steps; between sorts this index stays valid, so a
@@ -84,7 +112,8 @@ struct ProbeTrack {
 
 // The tracked particle's displacement |x − x0|; NaN if it is gone (it cannot be: particles are
 // kept).
-double trackedDisplacement(ProbeTrack& t, const Particles<2>& P) {
+template <int Dim>
+double trackedDisplacement(ProbeTrack<Dim>& t, const Particles<Dim>& P) {
   if (t.index >= P.n_real || P.id[t.index] != t.particle_id) {
     t.index = P.n_real;
     for (std::size_t i = 0; i < P.n_real; ++i)
@@ -121,23 +150,37 @@ Scene loadScene(const std::string& case_path, const RunOptions& options) {
   return scene;
 }
 
+namespace {
+template <class Lattice>
+int checkBuilt(const Scene& scene, const Lattice& lat);
+}  // namespace
+
 int checkCase(const Scene& scene, const RunOptions& options) {
   const ParticleEstimate est = estimateParticleCount(scene);
   fmt::print("case '{}' ({}): dx = {:.4g} m, end time {:.4g} s\n", scene.name, scene.source_file,
              scene.numerics.dx_m, scene.numerics.end_time_s);
   fmt::print("estimated particles: {} (~{} at {:.0f} B/particle)\n", humanCount(est.total),
-             humanBytes(est.bytes), kBytesPerParticle);
+             humanBytes(est.bytes), est.total > 0.0 ? est.bytes / est.total : kBytesPerParticle);
   if (est.particles > kParticleLimit && !options.force) {
     fmt::print("refusing to build more than {} particles without --force\n", kParticleLimit);
     return 2;
   }
-  const ParticleLattice lat = buildParticles(scene);
+  if (scene.numerics.geometry == GeometryKind::ThreeD)
+    return checkBuilt(scene, buildParticles3d(scene));
+  return checkBuilt(scene, buildParticles(scene));
+}
+
+namespace {
+// What `undex check` says once the particles are built: per body, the first step and the run time
+// it extrapolates to.
+template <class Lattice>
+int checkBuilt(const Scene& scene, const Lattice& lat) {
   std::vector<long> per_body(scene.bodies.size(), 0);
   for (int b : lat.body) ++per_body[b];
   for (std::size_t b = 0; b < scene.bodies.size(); ++b)
     fmt::print("  body '{}' ({}): {} particles\n", scene.bodies[b].name,
                scene.materials[scene.bodies[b].material].name, per_body[b]);
-  Simulation<2> sim = makeSimulation(scene, lat);
+  auto sim = makeSimulation(scene, lat);
   const auto t0 = std::chrono::steady_clock::now();
   sim.step();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -148,8 +191,10 @@ int checkCase(const Scene& scene, const RunOptions& options) {
       "one step took {:.3f} s here: estimated run time {} (dt grows or shrinks as waves "
       "develop)\n",
       wall, fmtDuration(wall * steps));
+  fmt::print("solver memory after one step: {}\n", humanBytes(double(sim.memoryBytes())));
   return 0;
 }
+}  // namespace
 
 namespace {
 
@@ -187,8 +232,9 @@ class StopSignals {
 // --- driver state -----------------------------------------------------------------------------
 // Everything besides the solver that a resumed run needs to write the same files as an
 // uninterrupted one.
+template <int Dim>
 struct DriverState {
-  std::vector<ProbeTrack> probes;
+  std::vector<ProbeTrack<Dim>> probes;
   std::string energy_csv;
   long next_output = 1;  // index of the next output time (interval multiples)
   long next_probe = 1;   // with output.probe_interval: index of the next probe sample time
@@ -197,16 +243,18 @@ struct DriverState {
   double next_checkpoint_sim = 0.0;  // simulated time of the next every_sim checkpoint
 };
 
-std::vector<ProbeTrack> makeProbes(const Scene& scene, const Simulation<2>& sim) {
-  std::vector<ProbeTrack> probes;
+template <int Dim>
+std::vector<ProbeTrack<Dim>> makeProbes(const Scene& scene, const Simulation<Dim>& sim) {
+  std::vector<ProbeTrack<Dim>> probes;
   for (const Probe& p : scene.probes) {
-    ProbeTrack t{p.name, p.quantity, p.position_m, -1, 0, {}, {}};
+    const Vec<Dim> point = p.position_m.head<Dim>();  // z = 0 in the plane scenes
+    ProbeTrack<Dim> t{p.name, p.quantity, point, -1, 0, {}, {}};
     if (p.quantity == "displacement") {
       // From x0, which a checkpoint keeps: a resumed run finds the same particle.
       const auto& P = sim.particles();
       double best = INFINITY;
       for (std::size_t i = 0; i < P.n_real; ++i) {
-        const double d = (P.x0[i] - p.position_m).norm();
+        const double d = (P.x0[i] - point).norm();
         if (d < best) best = d, t.particle_id = P.id[i];
       }
     }
@@ -215,7 +263,8 @@ std::vector<ProbeTrack> makeProbes(const Scene& scene, const Simulation<2>& sim)
   return probes;
 }
 
-void storeDriver(const DriverState& d, const analysis::DamageTracker& damage, io::Checkpoint& c) {
+void storeDriver(const DriverState<2>& d, const analysis::DamageTracker& damage,
+                 io::Checkpoint& c) {
   for (const auto& [name, values] : damage.state()) c.series["damage." + name] = values;
   c.integers["next_output"] = d.next_output;
   c.integers["next_probe"] = d.next_probe;
@@ -232,7 +281,7 @@ void storeDriver(const DriverState& d, const analysis::DamageTracker& damage, io
 }
 
 void loadDriver(const io::Checkpoint& c, const fs::path& path, double time, double probe_interval,
-                DriverState& d, analysis::DamageTracker& damage) {
+                DriverState<2>& d, analysis::DamageTracker& damage) {
   auto need = [&](const auto& map, const std::string& key) -> const auto& {
     const auto it = map.find(key);
     if (it == map.end())
@@ -268,7 +317,8 @@ void loadDriver(const io::Checkpoint& c, const fs::path& path, double time, doub
   }
 }
 
-void writeSeriesCsv(const fs::path& out, const DriverState& d) {
+template <int Dim>
+void writeSeriesCsv(const fs::path& out, const DriverState<Dim>& d) {
   io::writeTextAtomically(out / "energy.csv", d.energy_csv);
   if (d.probes.empty()) return;
   std::string csv = "probe,quantity,time_s,value_SI\n";
@@ -297,7 +347,7 @@ struct Progress {
 
 // Writes checkpoint.h5 and the CSV series (all atomically). Failures become OutputError.
 void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulation<2>& sim,
-                    const DriverState& d, const analysis::DamageTracker& damage,
+                    const DriverState<2>& d, const analysis::DamageTracker& damage,
                     Progress& progress) {
   io::Checkpoint c;
   c.case_file = scene.source_file;
@@ -319,8 +369,12 @@ void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulat
 }
 
 // The time loop and the outputs, for a fresh run (`resume` null) or from a checkpoint.
-int execute(const Scene& scene, const RunOptions& options, const fs::path& out, Simulation<2>& sim,
-            const DomainBox& domain, const io::Checkpoint* resume) {
+// Plane strain and r–z (Dim 2) have damage metrics and checkpoints; 3D (Dim 3) records the
+// series, frames of the cut plane, probes and energy (README, 3D).
+template <int Dim>
+int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
+            Simulation<Dim>& sim, const DomainBox<Dim>& domain, const io::Checkpoint* resume) {
+  constexpr bool kPlane = Dim == 2;
   render::VtpSeriesWriter series(
       out, {.mirror_full_model = scene.outputs.mirror_full_model, .resume = resume != nullptr});
   // r–z with output.revolve_sectors: a second series of the scene revolved into 3D,
@@ -331,14 +385,18 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
         out / "revolved",
         render::VtpSeriesWriter::Options{.mirror_full_model = false, .resume = resume != nullptr});
   const auto names = bodyNames(scene);
-  DriverState st;
+  DriverState<Dim> st;
   st.probes = makeProbes(scene, sim);
-  analysis::DamageTracker damage(scene, sim.particles());  // K, N, H: README "Damage metrics"
+  // K, N, H (README "Damage metrics"): plane strain and r–z.
+  std::optional<analysis::DamageTracker> damage;
+  if constexpr (kPlane) damage.emplace(scene, sim.particles());
   Progress progress{out};
   const CheckpointSettings& ck = scene.checkpoint;
+  const char* energy_unit = scene.numerics.geometry == GeometryKind::PlaneStrain ? "J/m" : "J";
   if (resume) {
-    loadDriver(*resume, out / "checkpoint.h5", sim.time(), scene.outputs.probe_interval_s, st,
-               damage);
+    if constexpr (kPlane)
+      loadDriver(*resume, out / "checkpoint.h5", sim.time(), scene.outputs.probe_interval_s, st,
+                 *damage);
     // Outputs written after the checkpoint (before the interruption) are written again.
     series.dropEntriesAfter(sim.time());
     if (revolved) revolved->dropEntriesAfter(sim.time());
@@ -346,15 +404,15 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
     progress.checkpoint_time = sim.time();
     progress.checkpoint_step = sim.stepCount();
   } else {
-    // Plane strain: J per metre of depth; r–z: J (the rings' energy).
-    st.energy_csv = scene.numerics.geometry == GeometryKind::Axisymmetric
-                        ? "time_s,step,kinetic_J,internal_J,total_J\n"
-                        : "time_s,step,kinetic_J_per_m,internal_J_per_m,total_J_per_m\n";
+    // Plane strain: J per metre of depth; r–z (the rings' energy) and 3D: J.
+    st.energy_csv = scene.numerics.geometry == GeometryKind::PlaneStrain
+                        ? "time_s,step,kinetic_J_per_m,internal_J_per_m,total_J_per_m\n"
+                        : "time_s,step,kinetic_J,internal_J,total_J\n";
     st.energy = EnergyGuard(sim.energy(),
                             energyScaleFloor(sim.particles(), sim.materials(), sim.reduction()));
     st.next_checkpoint_sim = ck.every_sim_s > 0.0 ? ck.every_sim_s : INFINITY;
   }
-  std::vector<ProbeTrack>& probes = st.probes;
+  std::vector<ProbeTrack<Dim>>& probes = st.probes;
   std::string& energy_csv = st.energy_csv;
 
   const bool frames = options.frames && scene.outputs.frames;
@@ -373,7 +431,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
       if (frames) render::renderFrame(poly, frame_index, out / "frames", render_settings);
       ++frame_index;
     }
-    damage.observe(sim.time(), sim.particles());
+    if constexpr (kPlane) damage->observe(sim.time(), sim.particles());
     const EnergyBudget e = sim.energy();
     energy_csv += fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
                               e.kinetic_J, e.internal_J, e.total());
@@ -385,9 +443,8 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
           "total energy drifted by {:.3g} of its scale {:.4g} {} (README, energy guard) at step "
           "{}, t = {:.6g} s (limit {:.3g}, numerics.energy_drift_limit): the run is unstable; "
           "reduce numerics.cfl or dx",
-          drift, st.energy.scale(),
-          scene.numerics.geometry == GeometryKind::Axisymmetric ? "J" : "J/m", sim.stepCount(),
-          sim.time(), scene.numerics.energy_drift_limit));
+          drift, st.energy.scale(), energy_unit, sim.stepCount(), sim.time(),
+          scene.numerics.energy_drift_limit));
   };
   // Output failures (disk full, unwritable folder) stop the run as OutputError.
   auto observeOrFail = [&]() {
@@ -401,7 +458,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
   };
   // Probes: one samplePressure or one tracked particle each; after every step by default.
   auto sampleProbes = [&]() {
-    for (ProbeTrack& t : probes) {
+    for (ProbeTrack<Dim>& t : probes) {
       t.t_s.push_back(sim.time());
       t.value.push_back(t.quantity == "pressure" ? sim.samplePressure(t.point)
                                                  : trackedDisplacement(t, sim.particles()));
@@ -412,10 +469,14 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
     return probe_interval <= 0.0 || sim.time() >= st.next_probe * probe_interval * (1 - 1e-9) ||
            sim.time() >= scene.numerics.end_time_s;
   };
+  // 3D runs write no checkpoint yet (the checkpoint holds plane particles): a stopped 3D run
+  // keeps its outputs and cannot be resumed.
   auto checkpoint = [&]() {
     st.frame_index = static_cast<long>(frame_index);
-    sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
-    saveCheckpoint(scene, options, sim, st, damage, progress);
+    if constexpr (kPlane) {
+      sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
+      saveCheckpoint(scene, options, sim, st, *damage, progress);
+    }
   };
 
   const double t_end = scene.numerics.end_time_s, interval = scene.outputs.interval_s;
@@ -432,7 +493,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
     }
     while (sim.time() < t_end * (1 - 1e-12) && sim.stepCount() < scene.numerics.max_steps) {
       sim.step();
-      damage.afterStep(sim.particles());  // peak pressures for the σ_A/σ_B partition
+      if constexpr (kPlane) damage->afterStep(sim.particles());  // peaks for the σ_A/σ_B split
       checkInsideDomain(sim, domain);
       if (probesDue()) {
         sampleProbes();
@@ -446,6 +507,15 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
       const auto now = std::chrono::steady_clock::now();
       if (g_signal != 0) {
         const int signo = g_signal;
+        if constexpr (!kPlane) {
+          writeSeriesCsv(out, st);
+          fmt::print(stderr,
+                     "undex: stopped by {} at t = {:.6g} s (step {}); a 3D run writes no "
+                     "checkpoint yet, so it cannot be resumed: the outputs up to here are in {}\n",
+                     signo == SIGINT ? "SIGINT" : "SIGTERM", sim.time(), sim.stepCount(),
+                     out.string());
+          return 128 + signo;
+        }
         checkpoint();
         fmt::print(stderr,
                    "undex: stopped by {} at t = {:.6g} s (step {}); checkpoint written to {}\n"
@@ -455,9 +525,9 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
         return 128 + signo;
       }
       const bool wall_due =
-          ck.every_wall_s > 0.0 &&
+          kPlane && ck.every_wall_s > 0.0 &&
           std::chrono::duration<double>(now - last_checkpoint).count() >= ck.every_wall_s;
-      const bool sim_due = sim.time() >= st.next_checkpoint_sim * (1 - 1e-9);
+      const bool sim_due = kPlane && sim.time() >= st.next_checkpoint_sim * (1 - 1e-9);
       if (sim_due)
         st.next_checkpoint_sim =
             (std::floor(sim.time() / ck.every_sim_s + 1e-9) + 1) * ck.every_sim_s;
@@ -511,7 +581,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
       st.energy.drift(E1));
   try {
     writeSeriesCsv(out, st);
-    writeDamageOutputs(out, scene, damage, frames);
+    if constexpr (kPlane) writeDamageOutputs(out, scene, *damage, frames);
   } catch (const std::exception& e) {
     fmt::print(stderr, "undex: cannot write the CSV series: {}\nundex: {}\n", e.what(),
                progress.lastGood());
@@ -530,7 +600,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
            .y_unit = pressure ? "MPa" : "-"});
       int n = 0;
       for (const auto& t : probes) {
-        if (t.quantity != q) continue;
+        if (t.quantity != q) continue;  // (3D: no empirical reference yet)
         render::PlotSeries s{t.name, {}, {}};
         for (std::size_t k = 0; k < t.t_s.size(); ++k) {
           if (!std::isfinite(t.value[k])) continue;
@@ -539,8 +609,9 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
         }
         if (s.x.size() < 2) continue;
         plot.addSeries(s);
-        if (pressure && !damage.active())  // free field: the paper's empirical curve (Fig. 3)
-          addEmpiricalReference(plot, scene, t.point, t.t_s, t.value, n);
+        if constexpr (kPlane)
+          if (pressure && !damage->active())  // free field: the paper's empirical curve (Fig. 3)
+            addEmpiricalReference(plot, scene, t.point, t.t_s, t.value, n);
         ++n;
       }
       if (n > 0) plot.write(out / (q + "_probes.png"));
@@ -555,11 +626,25 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out, 
 
 }  // namespace
 
+namespace {
+template <class Lattice>
+int startRun(const Scene& scene, const RunOptions& options, const fs::path& out,
+             const Lattice& lat);
+}  // namespace
+
 int runCase(const Scene& scene, const RunOptions& options) {
   const fs::path out = io::checkNewRunFolder(options.output_root, scene.name, options.overwrite);
   checkParticleBudget(scene, options.force);
   if (scene.numerics.threads > 0) omp_set_num_threads(scene.numerics.threads);
-  const ParticleLattice lat = buildParticles(scene);
+  if (scene.numerics.geometry == GeometryKind::ThreeD)
+    return startRun(scene, options, out, buildParticles3d(scene));
+  return startRun(scene, options, out, buildParticles(scene));
+}
+
+namespace {
+template <class Lattice>
+int startRun(const Scene& scene, const RunOptions& options, const fs::path& out,
+             const Lattice& lat) {
   io::replaceRunFolder(out, options.overwrite);
   render::writeTextAtomically(out / "case.toml", scene.source_text);
   writeRunInfo(out, scene, options.resolution_factor, lat.size());
@@ -567,9 +652,12 @@ int runCase(const Scene& scene, const RunOptions& options) {
       "undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, {} threads, output {}\n",
       scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, omp_get_max_threads(),
       out.string());
-  Simulation<2> sim = makeSimulation(scene, lat);
+  auto sim = makeSimulation(scene, lat);
+  if (scene.numerics.geometry == GeometryKind::ThreeD && scene.checkpoint.every_wall_s > 0.0)
+    fmt::print("undex: note: a 3D run writes no checkpoint yet (README, 3D)\n");
   return execute(scene, options, out, sim, domainBox(scene.domain, lat.position_m), nullptr);
 }
+}  // namespace
 
 int renderRun(const fs::path& run_dir) {
   // The run's own case file gives the frames' regions, ranges, size and title: the defaults

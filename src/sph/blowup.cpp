@@ -11,51 +11,63 @@
 
 namespace undex {
 
-DomainBox domainBox(const Domain& domain, const std::vector<Vec2>& initial) {
-  if (domain.given) return {domain.min_m, domain.max_m};
-  DomainBox b{Vec2::Constant(std::numeric_limits<double>::infinity()),
-              Vec2::Constant(-std::numeric_limits<double>::infinity())};
-  for (const Vec2& p : initial) b.lo = b.lo.cwiseMin(p), b.hi = b.hi.cwiseMax(p);
-  const Vec2 ext = b.hi - b.lo;
-  const double margin = domain.margin_m >= 0.0 ? domain.margin_m : std::max(ext.x(), ext.y());
-  b.lo -= Vec2::Constant(margin);
-  b.hi += Vec2::Constant(margin);
+// "(x, y)" or "(x, y, z)" with `spec` for each component.
+template <int Dim>
+std::string components(const Vec<Dim>& v) {
+  std::string out = "(";
+  for (int a = 0; a < Dim; ++a) out += fmt::format("{}{:.6g}", a ? ", " : "", v[a]);
+  return out + ")";
+}
+
+template <int Dim>
+DomainBox<Dim> domainBox(const Domain& domain, const std::vector<Vec<Dim>>& initial) {
+  if (domain.given) return {domain.min_m.template head<Dim>(), domain.max_m.template head<Dim>()};
+  DomainBox<Dim> b{Vec<Dim>::Constant(std::numeric_limits<double>::infinity()),
+                   Vec<Dim>::Constant(-std::numeric_limits<double>::infinity())};
+  for (const Vec<Dim>& p : initial) b.lo = b.lo.cwiseMin(p), b.hi = b.hi.cwiseMax(p);
+  const double margin = domain.margin_m >= 0.0 ? domain.margin_m : (b.hi - b.lo).maxCoeff();
+  b.lo -= Vec<Dim>::Constant(margin);
+  b.hi += Vec<Dim>::Constant(margin);
   return b;
 }
 
 namespace {
 
-std::string describe(const Simulation<2>& sim, std::size_t i) {
-  const Particles<2>& P = sim.particles();
+template <int Dim>
+std::string describe(const Simulation<Dim>& sim, std::size_t i) {
+  const Particles<Dim>& P = sim.particles();
   return fmt::format(
-      "particle {} (material '{}', body {}) at x = ({:.6g}, {:.6g}) m, v = ({:.6g}, {:.6g}) m/s, "
-      "rho = {:.6g} kg/m3, p = {:.6g} Pa",
-      P.id[i], sim.materials()[P.mat[i]].name, P.body[i], P.x[i].x(), P.x[i].y(), P.v[i].x(),
-      P.v[i].y(), P.rho[i], P.p[i]);
+      "particle {} (material '{}', body {}) at x = {} m, v = {} m/s, rho = {:.6g} kg/m3, p = "
+      "{:.6g} Pa",
+      P.id[i], sim.materials()[P.mat[i]].name, P.body[i], components<Dim>(P.x[i]),
+      components<Dim>(P.v[i]), P.rho[i], P.p[i]);
 }
 
-bool badState(const Particles<2>& P, std::size_t i) {
+template <int Dim>
+bool badState(const Particles<Dim>& P, std::size_t i) {
   return !(std::isfinite(P.rho[i]) && P.rho[i] > 0.0 && std::isfinite(P.e[i]) &&
            P.x[i].allFinite() && P.v[i].allFinite());
 }
 
 }  // namespace
 
-void checkInsideDomain(const Simulation<2>& sim, const DomainBox& box) {
-  const Particles<2>& P = sim.particles();
+template <int Dim>
+void checkInsideDomain(const Simulation<Dim>& sim, const DomainBox<Dim>& box) {
+  const Particles<Dim>& P = sim.particles();
   for (std::size_t i = 0; i < P.n_real; ++i) {
     if (box.contains(P.x[i])) continue;
     throw SolverError(fmt::format(
         "particle left the domain at step {}, t = {:.6g} s: {} is outside the domain box "
-        "({:.6g}, {:.6g}) to ({:.6g}, {:.6g}) m (numerics.domain / domain_margin); runaway "
-        "particles usually mean an unstable run (reduce cfl or dx) or a missing body",
-        sim.stepCount(), sim.time(), describe(sim, i), box.lo.x(), box.lo.y(), box.hi.x(),
-        box.hi.y()));
+        "{} to {} m (numerics.domain / domain_margin); runaway particles usually mean an "
+        "unstable run (reduce cfl or dx) or a missing body",
+        sim.stepCount(), sim.time(), describe(sim, i), components<Dim>(box.lo),
+        components<Dim>(box.hi)));
   }
 }
 
-std::size_t offendingParticle(const Simulation<2>& sim, const DomainBox& box) {
-  const Particles<2>& P = sim.particles();
+template <int Dim>
+std::size_t offendingParticle(const Simulation<Dim>& sim, const DomainBox<Dim>& box) {
+  const Particles<Dim>& P = sim.particles();
   for (std::size_t i = 0; i < P.n_real; ++i)
     if (badState(P, i)) return i;
   for (std::size_t i = 0; i < P.n_real; ++i)
@@ -69,23 +81,35 @@ std::size_t offendingParticle(const Simulation<2>& sim, const DomainBox& box) {
   return worst;
 }
 
-std::string neighbourhoodCsv(const Simulation<2>& sim, std::size_t i, double radius) {
-  const Particles<2>& P = sim.particles();
+template <int Dim>
+std::string neighbourhoodCsv(const Simulation<Dim>& sim, std::size_t i, double radius) {
+  const Particles<Dim>& P = sim.particles();
   std::ostringstream os;
-  os << "id,material,body,x_m,y_m,vx_m_s,vy_m_s,rho_kg_m3,e_J_kg,p_Pa,h_m,distance_m,damage,"
-        "failed\n";
+  const char* axes = "xyz";
+  os << "id,material,body";
+  for (int a = 0; a < Dim; ++a) os << "," << axes[a] << "_m";
+  for (int a = 0; a < Dim; ++a) os << ",v" << axes[a] << "_m_s";
+  os << ",rho_kg_m3,e_J_kg,p_Pa,h_m,distance_m,damage,failed\n";
   auto row = [&](std::size_t j) {
-    os << fmt::format(
-        "{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
-        "{:.17g},{:.17g},{}\n",
-        P.id[j], sim.materials()[P.mat[j]].name, P.body[j], P.x[j].x(), P.x[j].y(), P.v[j].x(),
-        P.v[j].y(), P.rho[j], P.e[j], P.p[j], P.h[j], (P.x[j] - P.x[i]).norm(), P.damage[j],
-        P.failed[j]);
+    os << fmt::format("{},{},{}", P.id[j], sim.materials()[P.mat[j]].name, P.body[j]);
+    for (int a = 0; a < Dim; ++a) os << fmt::format(",{:.17g}", P.x[j][a]);
+    for (int a = 0; a < Dim; ++a) os << fmt::format(",{:.17g}", P.v[j][a]);
+    os << fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", P.rho[j], P.e[j],
+                      P.p[j], P.h[j], (P.x[j] - P.x[i]).norm(), P.damage[j], P.failed[j]);
   };
   row(i);
   for (std::size_t j = 0; j < P.n_real; ++j)
     if (j != i && (P.x[j] - P.x[i]).norm() < radius) row(j);
   return os.str();
 }
+
+#define UNDEX_BLOWUP(D)                                                                 \
+  template DomainBox<D> domainBox<D>(const Domain&, const std::vector<Vec<D>>&);        \
+  template void checkInsideDomain<D>(const Simulation<D>&, const DomainBox<D>&);        \
+  template std::size_t offendingParticle<D>(const Simulation<D>&, const DomainBox<D>&); \
+  template std::string neighbourhoodCsv<D>(const Simulation<D>&, std::size_t, double);
+UNDEX_BLOWUP(2)
+UNDEX_BLOWUP(3)
+#undef UNDEX_BLOWUP
 
 }  // namespace undex

@@ -25,6 +25,7 @@
 
 #include "case/case_file.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/lattice3d.hpp"
 #include "render/poly_data.hpp"
 #include "render/pvd.hpp"
 #include "run_undex.hpp"
@@ -156,7 +157,7 @@ TEST(ProbeSampling, SeriesIsSamplePressureAfterEveryStep) {
   omp_set_num_threads(1);
   const undex::Scene scene = undex::parseCase(text, "tiny.toml");
   undex::Simulation<2> sim = undex::makeSimulation(scene, undex::buildParticles(scene));
-  const undex::Vec2 probe = scene.probes[0].position_m;
+  const undex::Vec2 probe = undex::xy(scene.probes[0].position_m);
   std::vector<std::string> mine = {fmt::format("{:.9e}", sim.samplePressure(probe))};
   double max_here = -INFINITY, step_s = 0.0, sample_s = 0.0;
   using Clock = std::chrono::steady_clock;
@@ -294,6 +295,64 @@ TEST(PlateMetrics, ContactChargeDishesThenHolesThePlate) {
   ASSERT_EQ(run({"analyse", post.string()}, dir / "analyse_log.txt"), 0)
       << readFile(dir / "analyse_log.txt");
   EXPECT_EQ(readFile(post / "damage.csv"), readFile(out / "damage.csv"));
+}
+
+// The 3D driver end to end: an octant of a 5 cm TNT sphere in a water box at dx = 10 mm (about
+// 4 000 particles, seconds on one thread) to 20 us. The series holds every particle in 3D, the
+// frames are drawn from the cut through z = 0 (the layer next to the mirror plane), the probes
+// and energy are written in J; no checkpoint or damage metrics in 3D yet.
+TEST(ThreeDimensionalRun, OctantChargeInWaterWritesSeriesCutFramesAndProbes) {
+  const fs::path dir = freshDir("octant3d");
+  const std::string text =
+      "[case]\nend_time = \"20 us\"\n"
+      "[numerics]\ngeometry = \"3d\"\ndx = \"10 mm\"\n"
+      "symmetry = [\"x=0\", \"y=0\", \"z>=0\"]\n"
+      "[materials.tnt]\npreset = \"tnt\"\n[materials.water]\npreset = \"water\"\n"
+      "[[bodies]]\nname = \"charge\"\nmaterial = \"tnt\"\nshape = \"sphere\"\n"
+      "radius = \"0.05 m\"\n"
+      "[[bodies]]\nname = \"water\"\nmaterial = \"water\"\nshape = \"box\"\n"
+      "min = [-0.15, -0.15, 0]\nmax = [0, 0, 0.15]\nsubtract_bodies = [\"charge\"]\n"
+      "[detonation]\npoint = [0, 0, 0]\n"
+      "[[probes]]\nname = \"p\"\nposition = [-0.08, -0.005, 0.005]\n"
+      "[[probes]]\nname = \"d\"\nposition = [-0.06, -0.005, 0.005]\nquantity = "
+      "\"displacement\"\n"
+      "[output]\ninterval = \"10 us\"\ncut = \"z=0\"\nimage_size = 200\n"
+      "pressure_region = { center = [-0.075, -0.075], radius = \"0.1 m\" }\n"
+      "strain_region = { min = [-0.15, -0.15], max = [0, 0] }\n";
+  const fs::path out = runCase(dir, "octant.toml", text, "octant");
+  const auto series = undex::render::readPvd(out / "particles.pvd");
+  ASSERT_EQ(series.size(), 3u);  // 0, 10, 20 us
+  const undex::Scene scene = undex::parseCase(text, "octant.toml");
+  const auto lat = undex::buildParticles3d(scene);
+  const auto last = readVtp(out / series.back().file);
+  ASSERT_EQ(last->GetNumberOfPoints(), static_cast<vtkIdType>(lat.size()));
+  double z_min = INFINITY, z_max = -INFINITY;
+  for (vtkIdType i = 0; i < last->GetNumberOfPoints(); ++i)
+    z_min = std::min(z_min, last->GetPoint(i)[2]), z_max = std::max(z_max, last->GetPoint(i)[2]);
+  EXPECT_GT(z_min, 0.0);  // the kept side of z >= 0
+  EXPECT_GT(z_max, 0.1);
+  ASSERT_NE(last->GetPointData()->GetArray("stress_Pa"), nullptr);
+  EXPECT_EQ(last->GetPointData()->GetArray("stress_Pa")->GetNumberOfComponents(), 6);
+  // The cut: the first layer (z = dx/2 at t = 0) and any expanded products reaching the plane;
+  // points in (x, y, 0).
+  const auto cut = undex::render::cutPlaneSlice(last, 2, 0.0, 0.01);
+  vtkIdType layer = 0;
+  for (const undex::Vec3& p : lat.position_m) layer += p.z() < 0.01;
+  EXPECT_GE(cut->GetNumberOfPoints(), layer * 9 / 10);
+  EXPECT_LT(cut->GetNumberOfPoints(), 2 * layer);
+  for (vtkIdType i = 0; i < cut->GetNumberOfPoints(); ++i) ASSERT_EQ(cut->GetPoint(i)[2], 0.0);
+  for (const char* f : {"pressure_00002.png", "plastic_strain_00002.png", "material_00002.png",
+                        "montage_pressure.png"})
+    EXPECT_TRUE(fs::exists(out / "frames" / f)) << f;
+  const auto probes = readProbes(out / "probes.csv");
+  ASSERT_EQ(probes.count("p"), 1u);
+  ASSERT_EQ(probes.count("d"), 1u);
+  EXPECT_GT(peak(probes.at("p")), 1e8);      // the shock has passed 3 cm from the charge by 20 us
+  EXPECT_GT(probes.at("d").back().v, 1e-4);  // and moved the water 1 cm from it outward
+  EXPECT_EQ(readFile(out / "energy.csv").rfind("time_s,step,kinetic_J,internal_J,total_J\n", 0),
+            0u);
+  EXPECT_FALSE(fs::exists(out / "checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(out / "damage.csv"));
 }
 
 }  // namespace
