@@ -978,10 +978,11 @@ void parseBodies(const Reader& top, Scene& scene) {
                     ? Body::Lattice::Polar
                     : Body::Lattice::Square;
     if (b.lattice == Body::Lattice::Polar &&
-        !(b.add[0].kind == Shape::Kind::Disk || b.add[0].kind == Shape::Kind::Annulus))
+        !(b.add[0].kind == Shape::Kind::Disk || b.add[0].kind == Shape::Kind::Annulus ||
+          b.add[0].kind == Shape::Kind::Cylinder))
       r.fail("lattice",
-             "a polar lattice needs shape 'disk' or 'annulus' (3D bodies take the "
-             "square lattice)");
+             "a polar lattice needs shape 'disk' or 'annulus' (3D: 'cylinder', its rings in "
+             "layers along the axis)");
     // Inline-table shape lists: holes (`subtract`) and the trim region (`within`).
     for (auto [key, list] : {std::pair{"subtract", &b.subtract}, std::pair{"within", &b.within}}) {
       const toml::array* arr = r.optArray(key);

@@ -71,13 +71,10 @@ std::string point(const Vec2& p) {
                        scene.bodies[a].name + "\"])");
 }
 
-// Ring layout of a polar shape.
-struct Rings {
-  double r_in, dr;
-  int count;
-};
+}  // namespace
+
 Rings ringsOf(const Shape& s, double spacing) {
-  const double r_in = s.kind == Shape::Kind::Annulus ? s.inner_radius_m : 0.0;
+  const double r_in = s.kind == Shape::Kind::Disk ? 0.0 : s.inner_radius_m;
   const double t = s.radius_m - r_in;
   const int n = std::max(1, static_cast<int>(std::lround(t / spacing)));
   return {r_in, t / n, n};
@@ -87,11 +84,10 @@ int particlesOnRing(double r, double dx) {
   return static_cast<int>(std::max(4L, 4 * n4));
 }
 
-}  // namespace
-
 double polarSpacing(const Shape& s, double dx) {
-  const double across =
-      s.kind == Shape::Kind::Annulus ? s.radius_m - s.inner_radius_m : 2.0 * s.radius_m;
+  const double across = s.kind == Shape::Kind::Disk || s.inner_radius_m <= 0.0
+                            ? 2.0 * s.radius_m
+                            : s.radius_m - s.inner_radius_m;
   return std::min(dx, across / 3.0);
 }
 

@@ -51,6 +51,18 @@ void checkParticleBudget(const Scene& scene, bool force, long long limit = kPart
 // is then finer than the water around it; mass and h follow each particle's own area).
 double polarSpacing(const Shape& shape, double dx);
 
+// The rings of a polar shape (disk, annulus; a cylinder's cross-section) at `spacing`: radial
+// spacing dr = t / round(t / spacing) over the thickness t (the radius of a solid one), ring k at
+// r = r_in + (k + ½) dr; and the particles on a ring of radius r, round(2πr / spacing) rounded to
+// a multiple of 4 (at least 4), at angles (j + ½) 2π/n, so that none lies on an axis through the
+// centre.
+struct Rings {
+  double r_in, dr;
+  int count;
+};
+Rings ringsOf(const Shape& shape, double spacing);
+int particlesOnRing(double r, double spacing);
+
 // True when `p` lies on the kept side of every symmetry plane of the scene.
 bool keptBySymmetry(const Scene& scene, const Vec3& p);
 inline bool keptBySymmetry(const Scene& scene, const Vec2& p) {

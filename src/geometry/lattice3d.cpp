@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "core/error.hpp"
@@ -119,11 +120,25 @@ ParticleLattice3 buildParticles3d(const Scene& scene, std::size_t max_particles)
                          std::to_string(max_particles) + "); coarsen dx or shrink the domain");
   ParticleLattice3 out;
   out.position_m.reserve(static_cast<std::size_t>(est.particles * 1.05) + 16);
+  auto push = [&](std::size_t b, const Vec3& p, double volume) {
+    if (out.size() >= max_particles)
+      throw InputError(scene.source_file, scene.numerics.dx_case_line, "numerics.dx",
+                       "more than " + std::to_string(max_particles) +
+                           " particles at this dx; coarsen dx or shrink the domain");
+    const Body& body = scene.bodies[b];
+    out.position_m.push_back(p);
+    out.volume_m3.push_back(volume);
+    out.material.push_back(body.material);
+    out.body.push_back(static_cast<int>(b));
+    out.velocity_m_s.push_back(body.initial_velocity_m_s);
+  };
+  const Vec3 o = latticeOrigin(scene);
   Box3 all;
-  for (const Box3& b : boxes) all.lo = all.lo.cwiseMin(b.lo), all.hi = all.hi.cwiseMax(b.hi);
+  for (std::size_t b = 0; b < nb; ++b)
+    if (scene.bodies[b].lattice == Body::Lattice::Square)
+      all.lo = all.lo.cwiseMin(boxes[b].lo), all.hi = all.hi.cwiseMax(boxes[b].hi);
   clipToKept(scene, all);
   if (!all.empty()) {
-    const Vec3 o = latticeOrigin(scene);
     long i0[3], i1[3];
     for (int a = 0; a < 3; ++a) {
       i0[a] = std::lround(std::floor((all.lo[a] - o[a]) / dx - 0.5));
@@ -148,18 +163,56 @@ ParticleLattice3 buildParticles3d(const Scene& scene, std::size_t max_particles)
             }
             owner = static_cast<long>(b);
           }
-          if (owner < 0) continue;
-          if (out.size() >= max_particles)
-            throw InputError(scene.source_file, scene.numerics.dx_case_line, "numerics.dx",
-                             "more than " + std::to_string(max_particles) +
-                                 " particles at this dx; coarsen dx or shrink the domain");
-          const Body& body = scene.bodies[static_cast<std::size_t>(owner)];
-          out.position_m.push_back(p);
-          out.volume_m3.push_back(volume);
-          out.material.push_back(body.material);
-          out.body.push_back(static_cast<int>(owner));
-          out.velocity_m_s.push_back(body.initial_velocity_m_s);
+          if (owner < 0 || scene.bodies[owner].lattice != Body::Lattice::Square) continue;
+          push(static_cast<std::size_t>(owner), p, volume);
         }
+  }
+  // Polar cylinders: the rings of geometry/lattice.hpp in the cross-section, in layers along the
+  // axis at half offsets from the lattice origin (a mirror plane across the axis falls between
+  // two layers), each particle of volume r·dr·dθ·s: a pipe's wall is then smooth, not stepped.
+  for (std::size_t b = 0; b < nb; ++b) {
+    const Body& body = scene.bodies[b];
+    if (body.lattice != Body::Lattice::Polar) continue;
+    for (std::size_t k = 0; k < body.add.size(); ++k) {
+      const Shape& s = body.add[k];
+      if (s.kind != Shape::Kind::Cylinder)
+        throw InputError(
+            scene.source_file, body.case_line, bodyKey(b) + ".lattice",
+            "a polar lattice in 3D needs cylinder shapes, body '" + body.name + "' has another");
+      const double spacing = polarSpacing(s, dx);
+      const Rings rings = ringsOf(s, spacing);
+      // In-plane axes of the cross-section: (u, v) = (x, y) for a cylinder along z, (z, x) along
+      // y, (y, z) along x; angles from +v as in the plane lattice.
+      const int a = s.axis, u = (a + 1) % 3, v = (a + 2) % 3;
+      const long l0 = std::lround(std::floor((s.axis_min_m - o[a]) / spacing - 0.5));
+      const long l1 = std::lround(std::ceil((s.axis_max_m - o[a]) / spacing - 0.5));
+      for (long l = l0; l <= l1; ++l) {
+        const double along = o[a] + (l + 0.5) * spacing;
+        for (int ring = 0; ring < rings.count; ++ring) {
+          const double r = rings.r_in + (ring + 0.5) * rings.dr;
+          const int n = particlesOnRing(r, spacing);
+          const double dth = 2.0 * std::numbers::pi / n;
+          for (int q = 0; q < n; ++q) {
+            const double th = (q + 0.5) * dth;
+            Vec3 p;
+            p[a] = along;
+            p[u] = s.center_m[u] + r * std::sin(th);
+            p[v] = s.center_m[v] + r * std::cos(th);
+            if (!keptBySymmetry(scene, p) || !body.contains(p)) continue;
+            bool earlier = false;
+            for (std::size_t e = 0; e < k && !earlier; ++e) earlier = body.add[e].contains(p);
+            if (earlier) continue;
+            for (std::size_t c = 0; c < nb; ++c)
+              if (c != b && boxes[c].inside(p) && scene.bodies[c].contains(p))
+                throw InputError(scene.source_file, body.case_line, bodyKey(b),
+                                 "bodies '" + scene.bodies[c].name + "' and '" + body.name +
+                                     "' overlap near " + point(p) +
+                                     "; remove one from the other (subtract_bodies)");
+            push(b, p, r * rings.dr * dth * spacing);
+          }
+        }
+      }
+    }
   }
   std::vector<long> per_body(nb, 0);
   for (int b : out.body) ++per_body[static_cast<std::size_t>(b)];

@@ -522,7 +522,7 @@ TEST(CaseFile, ThreeDimensionalBadCasesNameFileLineAndKey) {
        "output.cut", "a cut plane is for 3D scenes"},
       {"polar lattice in 3D",
        edit3d("radius = \"0.05 m\"", "radius = \"0.05 m\"\nlattice = \"polar\""), 16,
-       "bodies[0].lattice", "3D bodies take the square lattice"},
+       "bodies[0].lattice", "3D: 'cylinder', its rings in layers along the axis"},
   };
   std::vector<BadCase> parse_errors;
   for (const BadCase& c : cases)

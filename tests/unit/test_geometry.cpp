@@ -581,5 +581,35 @@ TEST(Lattice3d, OverlapAndEmptyBodiesAreInputErrors) {
   }
 }
 
+TEST(Lattice3d, PolarPipeHoldsItsVolumeExactlyInLayersBetweenThePlanes) {
+  // A pipe along z (r 0.10 … 0.13 m, z 0 … 0.1 m) as a half model (x <= 0) cut by z >= 0: the
+  // rings' areas sum to the annulus exactly and the layers of spacing dx fill the span, so the
+  // volume is exact to round-off; no particle lies on the mirror plane x = 0.
+  const double dx = 0.01;
+  Shape pipe;
+  pipe.kind = Shape::Kind::Cylinder;
+  pipe.radius_m = 0.13, pipe.inner_radius_m = 0.10, pipe.axis = 2;
+  pipe.axis_min_m = -0.1, pipe.axis_max_m = 0.1;
+  Body b = bodyOf("pipe", pipe);
+  b.lattice = Body::Lattice::Polar;
+  const ParticleLattice3 lat = buildParticles3d(
+      scene3d({b}, dx, {SymmetryPlane{0, 0.0, false}, SymmetryPlane{2, 0.0, true}}));
+  const double exact = 0.5 * std::numbers::pi * (0.13 * 0.13 - 0.10 * 0.10) * 0.1;
+  EXPECT_NEAR(volumeOf(lat) / exact, 1.0, 1e-12);
+  for (const Vec3& p : lat.position_m) {
+    EXPECT_LT(p.x(), 0.0);
+    EXPECT_GT(p.z(), 0.0);
+    EXPECT_LT(p.z(), 0.1);
+    const double r = std::hypot(p.x(), p.y());
+    EXPECT_GT(r, 0.10);
+    EXPECT_LT(r, 0.13);
+  }
+  // Three rings across the 30 mm wall, ten layers.
+  std::vector<double> radii;
+  for (const Vec3& p : lat.position_m) radii.push_back(std::round(std::hypot(p.x(), p.y()) * 1e9));
+  std::sort(radii.begin(), radii.end());
+  EXPECT_EQ(std::unique(radii.begin(), radii.end()) - radii.begin(), 3);
+}
+
 }  // namespace
 }  // namespace undex
