@@ -263,9 +263,12 @@ std::vector<ProbeTrack<Dim>> makeProbes(const Scene& scene, const Simulation<Dim
   return probes;
 }
 
-void storeDriver(const DriverState<2>& d, const analysis::DamageTracker& damage,
+// `damage`: null in 3D (no damage metrics yet).
+template <int Dim>
+void storeDriver(const DriverState<Dim>& d, const analysis::DamageTracker* damage,
                  io::Checkpoint& c) {
-  for (const auto& [name, values] : damage.state()) c.series["damage." + name] = values;
+  if (damage)
+    for (const auto& [name, values] : damage->state()) c.series["damage." + name] = values;
   c.integers["next_output"] = d.next_output;
   c.integers["next_probe"] = d.next_probe;
   c.integers["frame_index"] = d.frame_index;
@@ -280,8 +283,9 @@ void storeDriver(const DriverState<2>& d, const analysis::DamageTracker& damage,
   }
 }
 
+template <int Dim>
 void loadDriver(const io::Checkpoint& c, const fs::path& path, double time, double probe_interval,
-                DriverState<2>& d, analysis::DamageTracker& damage) {
+                DriverState<Dim>& d, analysis::DamageTracker* damage) {
   auto need = [&](const auto& map, const std::string& key) -> const auto& {
     const auto it = map.find(key);
     if (it == map.end())
@@ -307,11 +311,12 @@ void loadDriver(const io::Checkpoint& c, const fs::path& path, double time, doub
     d.probes[k].t_s = need(c.series, "probe" + std::to_string(k) + ".t_s");
     d.probes[k].value = need(c.series, "probe" + std::to_string(k) + ".value");
   }
+  if (!damage) return;
   std::map<std::string, std::vector<double>> damage_state;
   for (const auto& [name, values] : c.series)
     if (name.rfind("damage.", 0) == 0) damage_state[name.substr(7)] = values;
   try {
-    damage.restore(damage_state);
+    damage->restore(damage_state);
   } catch (const std::invalid_argument& e) {
     throw InputError(path.string(), 0, "driver/series/damage", e.what());
   }
@@ -346,8 +351,9 @@ struct Progress {
 };
 
 // Writes checkpoint.h5 and the CSV series (all atomically). Failures become OutputError.
-void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulation<2>& sim,
-                    const DriverState<2>& d, const analysis::DamageTracker& damage,
+template <int Dim>
+void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulation<Dim>& sim,
+                    const DriverState<Dim>& d, const analysis::DamageTracker* damage,
                     Progress& progress) {
   io::Checkpoint c;
   c.case_file = scene.source_file;
@@ -369,8 +375,8 @@ void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulat
 }
 
 // The time loop and the outputs, for a fresh run (`resume` null) or from a checkpoint.
-// Plane strain and r–z (Dim 2) have damage metrics and checkpoints; 3D (Dim 3) records the
-// series, frames of the cut plane, probes and energy (README, 3D).
+// Plane strain and r–z (Dim 2) have damage metrics; 3D (Dim 3) records the series, frames of the
+// cut plane and of the structure, probes and energy (README, 3D). Both checkpoint and resume.
 template <int Dim>
 int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
             Simulation<Dim>& sim, const DomainBox<Dim>& domain, const io::Checkpoint* resume) {
@@ -394,9 +400,8 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
   const CheckpointSettings& ck = scene.checkpoint;
   const char* energy_unit = scene.numerics.geometry == GeometryKind::PlaneStrain ? "J/m" : "J";
   if (resume) {
-    if constexpr (kPlane)
-      loadDriver(*resume, out / "checkpoint.h5", sim.time(), scene.outputs.probe_interval_s, st,
-                 *damage);
+    loadDriver(*resume, out / "checkpoint.h5", sim.time(), scene.outputs.probe_interval_s, st,
+               damage ? &*damage : nullptr);
     // Outputs written after the checkpoint (before the interruption) are written again.
     series.dropEntriesAfter(sim.time());
     if (revolved) revolved->dropEntriesAfter(sim.time());
@@ -469,14 +474,10 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
     return probe_interval <= 0.0 || sim.time() >= st.next_probe * probe_interval * (1 - 1e-9) ||
            sim.time() >= scene.numerics.end_time_s;
   };
-  // 3D runs write no checkpoint yet (the checkpoint holds plane particles): a stopped 3D run
-  // keeps its outputs and cannot be resumed.
   auto checkpoint = [&]() {
     st.frame_index = static_cast<long>(frame_index);
-    if constexpr (kPlane) {
-      sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
-      saveCheckpoint(scene, options, sim, st, *damage, progress);
-    }
+    sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
+    saveCheckpoint(scene, options, sim, st, damage ? &*damage : nullptr, progress);
   };
 
   const double t_end = scene.numerics.end_time_s, interval = scene.outputs.interval_s;
@@ -507,15 +508,6 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
       const auto now = std::chrono::steady_clock::now();
       if (g_signal != 0) {
         const int signo = g_signal;
-        if constexpr (!kPlane) {
-          writeSeriesCsv(out, st);
-          fmt::print(stderr,
-                     "undex: stopped by {} at t = {:.6g} s (step {}); a 3D run writes no "
-                     "checkpoint yet, so it cannot be resumed: the outputs up to here are in {}\n",
-                     signo == SIGINT ? "SIGINT" : "SIGTERM", sim.time(), sim.stepCount(),
-                     out.string());
-          return 128 + signo;
-        }
         checkpoint();
         fmt::print(stderr,
                    "undex: stopped by {} at t = {:.6g} s (step {}); checkpoint written to {}\n"
@@ -525,9 +517,9 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
         return 128 + signo;
       }
       const bool wall_due =
-          kPlane && ck.every_wall_s > 0.0 &&
+          ck.every_wall_s > 0.0 &&
           std::chrono::duration<double>(now - last_checkpoint).count() >= ck.every_wall_s;
-      const bool sim_due = kPlane && sim.time() >= st.next_checkpoint_sim * (1 - 1e-9);
+      const bool sim_due = sim.time() >= st.next_checkpoint_sim * (1 - 1e-9);
       if (sim_due)
         st.next_checkpoint_sim =
             (std::floor(sim.time() / ck.every_sim_s + 1e-9) + 1) * ck.every_sim_s;
@@ -653,8 +645,6 @@ int startRun(const Scene& scene, const RunOptions& options, const fs::path& out,
       scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, omp_get_max_threads(),
       out.string());
   auto sim = makeSimulation(scene, lat);
-  if (scene.numerics.geometry == GeometryKind::ThreeD && scene.checkpoint.every_wall_s > 0.0)
-    fmt::print("undex: note: a 3D run writes no checkpoint yet (README, 3D)\n");
   return execute(scene, options, out, sim, domainBox(scene.domain, lat.position_m), nullptr);
 }
 }  // namespace
@@ -672,6 +662,19 @@ int renderRun(const fs::path& run_dir) {
              (run_dir / "frames").string());
   return 0;
 }
+
+namespace {
+template <class Lattice>
+int resumeBuilt(const Scene& scene, const RunOptions& opts, const fs::path& out,
+                const io::Checkpoint& c, const fs::path& path, const Lattice& lat) {
+  auto sim = makeSimulation(scene, lat);
+  io::restoreState(c, path, sim);
+  fmt::print(
+      "undex: resuming case '{}' at t = {:.6g} s (step {}), {} particles, {} threads, in {}\n",
+      scene.name, sim.time(), sim.stepCount(), lat.size(), omp_get_max_threads(), out.string());
+  return execute(scene, opts, out, sim, domainBox(scene.domain, lat.position_m), &c);
+}
+}  // namespace
 
 int resumeCase(const std::string& case_path, const RunOptions& options) {
   const fs::path out = options.resume_dir;
@@ -693,13 +696,9 @@ int resumeCase(const std::string& case_path, const RunOptions& options) {
   omp_set_num_threads(options.threads > 0 ? options.threads : c.threads);
   RunOptions opts = options;
   opts.resolution_factor = c.resolution_factor;
-  const ParticleLattice lat = buildParticles(scene);
-  Simulation<2> sim = makeSimulation(scene, lat);
-  io::restoreState(c, path, sim);
-  fmt::print(
-      "undex: resuming case '{}' at t = {:.6g} s (step {}), {} particles, {} threads, in {}\n",
-      scene.name, sim.time(), sim.stepCount(), lat.size(), omp_get_max_threads(), out.string());
-  return execute(scene, opts, out, sim, domainBox(scene.domain, lat.position_m), &c);
+  if (scene.numerics.geometry == GeometryKind::ThreeD)
+    return resumeBuilt(scene, opts, out, c, path, buildParticles3d(scene));
+  return resumeBuilt(scene, opts, out, c, path, buildParticles(scene));
 }
 
 }  // namespace undex::app

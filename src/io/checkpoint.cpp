@@ -191,16 +191,23 @@ std::string fileImage(const fs::path& name, const Checkpoint& c) {
   }
   {
     Hid g = makeGroup(f, "particles");
-    const Particles<2>& P = c.particles;
-    writeInt(g, "n_real", static_cast<std::int64_t>(P.n_real));
-    P.forEachField([&](const auto& a, const FieldInfo& field) {
-      using T = typename std::decay_t<decltype(a)>::value_type;
-      const std::string name = field.name;
-      if (a.size() != P.n_real)
-        throw std::logic_error("checkpoint: particle array " + name + " is not n_real long");
-      writeDataset(g, name, ArrayTraits<T>::file(), ArrayTraits<T>::mem(), a.data(), a.size(),
-                   ArrayTraits<T>::cols);
-    });
+    // Absent in the checkpoints of the plane solver only (before 3D): dimension 2.
+    writeInt(g, "dimension", c.dimension);
+    auto write = [&](const auto& P) {
+      writeInt(g, "n_real", static_cast<std::int64_t>(P.n_real));
+      P.forEachField([&](const auto& a, const FieldInfo& field) {
+        using T = typename std::decay_t<decltype(a)>::value_type;
+        const std::string name = field.name;
+        if (a.size() != P.n_real)
+          throw std::logic_error("checkpoint: particle array " + name + " is not n_real long");
+        writeDataset(g, name, ArrayTraits<T>::file(), ArrayTraits<T>::mem(), a.data(), a.size(),
+                     ArrayTraits<T>::cols);
+      });
+    };
+    if (c.dimension == 3)
+      write(c.particles3d);
+    else
+      write(c.particles);
   }
   {
     Hid d = makeGroup(f, "driver");
@@ -386,20 +393,30 @@ Checkpoint readCheckpoint(const fs::path& path) {
     Hid g = r.group(f, "particles");
     const std::int64_t n = r.integer(g, "n_real", "particles/n_real");
     if (n <= 0) r.fail("particles/n_real", "must be positive");
-    Particles<2>& P = c.particles;
-    P.resize(static_cast<std::size_t>(n));
-    P.n_real = static_cast<std::size_t>(n);
-    P.forEachField([&](auto& a, const FieldInfo& field) {
-      using T = typename std::decay_t<decltype(a)>::value_type;
-      using Tr = ArrayTraits<T>;
-      const std::string name = field.name;
-      if constexpr (std::is_same_v<T, int>) {
-        a = r.array<int>(g, name, "particles/" + name, Tr::mem(), 1, n);
-      } else {
-        const auto flat = r.array<double>(g, name, "particles/" + name, Tr::mem(), Tr::cols, n);
-        std::memcpy(static_cast<void*>(a.data()), flat.data(), flat.size() * sizeof(double));
-      }
-    });
+    c.dimension = H5Lexists(g, "dimension", H5P_DEFAULT) > 0
+                      ? static_cast<int>(r.integer(g, "dimension", "particles/dimension"))
+                      : 2;
+    if (c.dimension != 2 && c.dimension != 3)
+      r.fail("particles/dimension", "must be 2 or 3, is " + std::to_string(c.dimension));
+    auto read = [&](auto& P) {
+      P.resize(static_cast<std::size_t>(n));
+      P.n_real = static_cast<std::size_t>(n);
+      P.forEachField([&](auto& a, const FieldInfo& field) {
+        using T = typename std::decay_t<decltype(a)>::value_type;
+        using Tr = ArrayTraits<T>;
+        const std::string name = field.name;
+        if constexpr (std::is_same_v<T, int>) {
+          a = r.array<int>(g, name, "particles/" + name, Tr::mem(), 1, n);
+        } else {
+          const auto flat = r.array<double>(g, name, "particles/" + name, Tr::mem(), Tr::cols, n);
+          std::memcpy(static_cast<void*>(a.data()), flat.data(), flat.size() * sizeof(double));
+        }
+      });
+    };
+    if (c.dimension == 3)
+      read(c.particles3d);
+    else
+      read(c.particles);
   }
   {
     Hid d = r.group(f, "driver");
@@ -419,29 +436,59 @@ Checkpoint readCheckpoint(const fs::path& path) {
   return c;
 }
 
-void captureState(const Simulation<2>& sim, Checkpoint& c) {
-  c.clock = sim.clock();
-  c.particles = sim.particles();
+namespace {
+template <int Dim>
+Particles<Dim>& particlesOf(Checkpoint& c) {
+  if constexpr (Dim == 3)
+    return c.particles3d;
+  else
+    return c.particles;
+}
+template <int Dim>
+const Particles<Dim>& particlesOf(const Checkpoint& c) {
+  return particlesOf<Dim>(const_cast<Checkpoint&>(c));
+}
+}  // namespace
+
+template <int Dim>
+void captureState(const Simulation<Dim>& sim, Checkpoint& c) {
+  static_assert(Dim == 2 || Dim == 3);
+  const auto k = sim.clock();
+  c.dimension = Dim;
+  c.clock = {k.time, k.dt, k.step, k.have_rates};
+  Particles<Dim>& P = particlesOf<Dim>(c);
+  P = sim.particles();
   // Outside a step the arrays hold the real particles only; keep exactly those.
-  c.particles.resize(c.particles.n_real);
+  P.resize(P.n_real);
 }
 
-void restoreState(const Checkpoint& c, const fs::path& checkpoint_path, Simulation<2>& sim) {
+template <int Dim>
+void restoreState(const Checkpoint& c, const fs::path& checkpoint_path, Simulation<Dim>& sim) {
+  static_assert(Dim == 2 || Dim == 3);
   const Reader r(checkpoint_path);
+  if (c.dimension != Dim)
+    r.fail("particles/dimension", "the checkpoint holds a " + std::to_string(c.dimension) +
+                                      "D run but the case is " + std::to_string(Dim) + "D");
+  const Particles<Dim>& P = particlesOf<Dim>(c);
   const std::size_t n = sim.particles().n_real;
-  if (c.particles.n_real != n)
-    r.fail("particles/n_real", "holds " + std::to_string(c.particles.n_real) +
+  if (P.n_real != n)
+    r.fail("particles/n_real", "holds " + std::to_string(P.n_real) +
                                    " particles but the case builds " + std::to_string(n) +
                                    " (another resolution or case?)");
   const int nmat = static_cast<int>(sim.materials().size());
   for (std::size_t i = 0; i < n; ++i)
-    if (c.particles.mat[i] < 0 || c.particles.mat[i] >= nmat)
-      r.fail("particles/mat", "material index " + std::to_string(c.particles.mat[i]) +
+    if (P.mat[i] < 0 || P.mat[i] >= nmat)
+      r.fail("particles/mat", "material index " + std::to_string(P.mat[i]) +
                                   " out of range (the case has " + std::to_string(nmat) +
                                   " materials)");
-  sim.mutableParticles() = c.particles;
-  sim.restoreClock(c.clock);
+  sim.mutableParticles() = P;
+  sim.restoreClock({c.clock.time, c.clock.dt, c.clock.step, c.clock.have_rates});
 }
+
+template void captureState<2>(const Simulation<2>&, Checkpoint&);
+template void captureState<3>(const Simulation<3>&, Checkpoint&);
+template void restoreState<2>(const Checkpoint&, const fs::path&, Simulation<2>&);
+template void restoreState<3>(const Checkpoint&, const fs::path&, Simulation<3>&);
 
 void requireSameCase(const Checkpoint& c, const fs::path& checkpoint_path,
                      const std::string& case_file, const std::string& case_text) {

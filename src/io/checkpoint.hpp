@@ -7,7 +7,8 @@
 //   /case_text           the case file's bytes (uint8)
 //   /run/                threads, resolution_factor (command-line settings that change results)
 //   /clock/              time [s], dt [s], step, have_rates
-//   /particles/          n_real, and one dataset per Particles field (Particles::forEachField names):
+//   /particles/          n_real, and one dataset per Particles field (Particles::forEachField
+//   names):
 //                        [n] for scalars, [n, Dim] for vectors, [n, Dim·Dim] for tensors
 //                        (column-major, Eigen's order)
 //   /driver/integers/    app counters (next output index, frame index, ...)
@@ -42,9 +43,11 @@ struct Checkpoint {
   // Settings from the command line that change the results.
   double resolution_factor = 1.0;
   int threads = 1;  // OpenMP threads the run used: bit-identity needs the same count
-  // Solver state.
+  // Solver state: the particles of a plane or r–z run (dimension 2) or of a 3D run (3).
+  int dimension = 2;
   Simulation<2>::ClockState clock;
   Particles<2> particles;
+  Particles<3> particles3d;
   // Driver state, named by the app (names: letters, digits, '_', '.', '-').
   std::map<std::string, std::int64_t> integers;
   std::map<std::string, double> reals;
@@ -64,13 +67,15 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c);
 // checkpoint format or undex version, or lacks or mis-sizes a dataset.
 Checkpoint readCheckpoint(const std::filesystem::path& path);
 
-// Copies the solver state (clock and every particle array) into `c`.
-void captureState(const Simulation<2>& sim, Checkpoint& c);
-// Puts the solver state of `c` into `sim`, built from the same case (same materials and particle
-// count). Throws InputError naming `checkpoint_path` if the particle count or material indices do
-// not fit.
+// Copies the solver state (clock and every particle array) into `c`, with c.dimension = Dim.
+template <int Dim>
+void captureState(const Simulation<Dim>& sim, Checkpoint& c);
+// Puts the solver state of `c` into `sim`, built from the same case (same dimension, materials and
+// particle count). Throws InputError naming `checkpoint_path` if the dimension, particle count or
+// material indices do not fit.
+template <int Dim>
 void restoreState(const Checkpoint& c, const std::filesystem::path& checkpoint_path,
-                  Simulation<2>& sim);
+                  Simulation<Dim>& sim);
 
 // Throws InputError unless `case_text` (the case file given to --resume) is the text the checkpoint
 // was written from.

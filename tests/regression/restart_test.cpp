@@ -91,8 +91,14 @@ void expectSameCheckpoint(const fs::path& a, const fs::path& b) {
       out.emplace_back(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
     };
   };
-  ca.particles.forEachArray(bytes(da));
-  cb.particles.forEachArray(bytes(db));
+  EXPECT_EQ(ca.dimension, cb.dimension);
+  if (ca.dimension == 3) {
+    ca.particles3d.forEachArray(bytes(da));
+    cb.particles3d.forEachArray(bytes(db));
+  } else {
+    ca.particles.forEachArray(bytes(da));
+    cb.particles.forEachArray(bytes(db));
+  }
   ASSERT_EQ(da.size(), db.size());
   for (std::size_t k = 0; k < da.size(); ++k)
     EXPECT_TRUE(da[k] == db[k]) << "array " << undex::Particles<2>::fieldNames()[k];
@@ -130,6 +136,46 @@ TEST(Restart, SigintWritesCheckpointAndResumeIsBitIdentical) {
   EXPECT_NE(readFile(root / "log3.txt").find("resuming case 'restart_tiny'"), std::string::npos);
   expectSameSeries(ref, out, /*vtp=*/true);
   expectSameCheckpoint(ref / "checkpoint.h5", out / "checkpoint.h5");
+}
+
+// The same in 3D (tests/regression/cases/restart_tiny_3d.toml: an octant, no damage metrics,
+// frames of a cut and of the plate): the checkpoint holds the 3D particles and the resumed run
+// writes the uninterrupted run's files, bit for bit.
+TEST(Restart, ThreeDimensionalSigintAndResumeIsBitIdentical) {
+  const fs::path c3 = fs::path(UNDEX_RESTART_CASES) / "restart_tiny_3d.toml";
+  const fs::path ref_root = freshDir("reference_3d");
+  ASSERT_EQ(run({"run", c3.string(), "--output", ref_root.string(), "--threads", "1"},
+                ref_root / "log.txt"),
+            0)
+      << readFile(ref_root / "log.txt");
+  const fs::path ref = ref_root / "restart_tiny_3d";
+  const fs::path root = freshDir("sigint_3d");
+  const fs::path out = root / "restart_tiny_3d";
+  const pid_t pid =
+      spawn({"run", c3.string(), "--output", root.string(), "--threads", "1"}, root / "log1.txt");
+  ASSERT_TRUE(waitForFile(pid, out / "checkpoint.h5")) << readFile(root / "log1.txt");
+  kill(pid, SIGINT);
+  ASSERT_EQ(waitFor(pid), 130) << "the run ended before the signal; lengthen the case\n"
+                               << readFile(root / "log1.txt");
+  const auto stopped = undex::io::readCheckpoint(out / "checkpoint.h5");
+  EXPECT_EQ(stopped.dimension, 3);
+  EXPECT_LT(stopped.clock.time, 60e-6);
+  const int rc = run({"run", "--resume", out.string()}, root / "log2.txt");
+  EXPECT_EQ(rc, 0) << readFile(root / "log2.txt");
+  for (const char* f : {"energy.csv", "probes.csv", "particles.pvd"}) {
+    SCOPED_TRACE(f);
+    EXPECT_FALSE(readFile(ref / f).empty());
+    EXPECT_EQ(readFile(ref / f), readFile(out / f));
+  }
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(ref / "vtp")) {
+    SCOPED_TRACE(e.path().filename().string());
+    EXPECT_EQ(readFile(e.path()), readFile(out / "vtp" / e.path().filename()));
+    ++n;
+  }
+  EXPECT_EQ(n, 13);  // 0, 5, ..., 60 us
+  expectSameCheckpoint(ref / "checkpoint.h5", out / "checkpoint.h5");
+  EXPECT_TRUE(fs::exists(out / "frames" / "solid_00012.png"));
 }
 
 TEST(Restart, SigtermAndForeignCaseRefused) {
