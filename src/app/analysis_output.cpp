@@ -89,6 +89,52 @@ void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
   }
 }
 
+void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
+                        const analysis::DamageTracker3d& damage, bool plots) {
+  if (!damage.active()) return;
+  render::writeTextAtomically(out / "damage.csv", damage.csvText());
+  if (!plots || damage.times().size() < 2) return;
+  struct Figure {
+    std::string file, title, y_title, y_unit;
+    std::vector<std::string> prefixes;
+    double scale;
+  };
+  const Figure figures[] = {
+      {"damage_dish.png",
+       "dish depth (deepest inward displacement)",
+       "Dish depth",
+       "mm",
+       {"dish_"},
+       1e3},
+      {"damage_area.png",
+       "plastic and failed shell area (full model)",
+       "Area",
+       "m2",
+       {"plastic_area_", "failed_area_"},
+       1.0},
+  };
+  for (const Figure& f : figures) {
+    render::LinePlot plot({.title = scene.name + ": " + f.title,
+                           .x_title = "Time",
+                           .x_unit = "us",
+                           .y_title = f.y_title,
+                           .y_unit = f.y_unit});
+    int n = 0;
+    for (const auto& s : damage.series()) {
+      if (std::none_of(f.prefixes.begin(), f.prefixes.end(),
+                       [&](const std::string& p) { return s.column.rfind(p, 0) == 0; }))
+        continue;
+      render::PlotSeries ps{s.label, {}, {}};
+      for (std::size_t k = 0; k < s.values.size(); ++k) {
+        ps.x.push_back(damage.times()[k] * 1e6);
+        ps.y.push_back(s.values[k] * f.scale);
+      }
+      if (ps.x.size() >= 2) plot.addSeries(ps), ++n;
+    }
+    if (n > 0) plot.write(out / f.file);
+  }
+}
+
 void addEmpiricalReference(render::LinePlot& plot, const Scene& scene, const Vec2& probe,
                            const std::vector<double>& t_s, const std::vector<double>& p_pa,
                            int series_index) {

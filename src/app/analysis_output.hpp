@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/damage3d.hpp"
 #include "analysis/damage_tracker.hpp"
 #include "case/scene.hpp"
 #include "render/line_plot.hpp"
@@ -26,6 +27,10 @@ double runInfoNumber(const std::filesystem::path& folder, const std::string& key
 // and only when it has a curve. Nothing when the tracker is inactive (no shell or plate).
 void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
                         const analysis::DamageTracker& damage, bool plots);
+// 3D (analysis/damage3d.hpp): damage.csv and, with `plots`, damage_dish.png (dish depth, mm) and
+// damage_area.png (plastic and failed areas, m²).
+void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
+                        const analysis::DamageTracker3d& damage, bool plots);
 
 // For a free-field scene (no shell): adds to `plot` (time in µs, pressure in MPa) the dashed
 // Zamyshlyayev curve p_m exp(−(t − t_a)/θ) for a pressure probe at `probe`, with the paper's

@@ -14,6 +14,7 @@
 #include <fmt/core.h>
 
 #include <vtkPolyData.h>
+#include "analysis/damage3d.hpp"
 #include "analysis/damage_tracker.hpp"
 #include "app/analysis_output.hpp"
 #include "case/case_file.hpp"
@@ -263,12 +264,14 @@ std::vector<ProbeTrack<Dim>> makeProbes(const Scene& scene, const Simulation<Dim
   return probes;
 }
 
-// `damage`: null in 3D (no damage metrics yet).
+// The damage metrics of each geometry: K, N, H in the plane and r–z, the shells' dish, areas and
+// tear extents in 3D.
 template <int Dim>
-void storeDriver(const DriverState<Dim>& d, const analysis::DamageTracker* damage,
-                 io::Checkpoint& c) {
-  if (damage)
-    for (const auto& [name, values] : damage->state()) c.series["damage." + name] = values;
+using DamageOf = std::conditional_t<Dim == 2, analysis::DamageTracker, analysis::DamageTracker3d>;
+
+template <int Dim>
+void storeDriver(const DriverState<Dim>& d, const DamageOf<Dim>& damage, io::Checkpoint& c) {
+  for (const auto& [name, values] : damage.state()) c.series["damage." + name] = values;
   c.integers["next_output"] = d.next_output;
   c.integers["next_probe"] = d.next_probe;
   c.integers["frame_index"] = d.frame_index;
@@ -285,7 +288,7 @@ void storeDriver(const DriverState<Dim>& d, const analysis::DamageTracker* damag
 
 template <int Dim>
 void loadDriver(const io::Checkpoint& c, const fs::path& path, double time, double probe_interval,
-                DriverState<Dim>& d, analysis::DamageTracker* damage) {
+                DriverState<Dim>& d, DamageOf<Dim>& damage) {
   auto need = [&](const auto& map, const std::string& key) -> const auto& {
     const auto it = map.find(key);
     if (it == map.end())
@@ -311,12 +314,11 @@ void loadDriver(const io::Checkpoint& c, const fs::path& path, double time, doub
     d.probes[k].t_s = need(c.series, "probe" + std::to_string(k) + ".t_s");
     d.probes[k].value = need(c.series, "probe" + std::to_string(k) + ".value");
   }
-  if (!damage) return;
   std::map<std::string, std::vector<double>> damage_state;
   for (const auto& [name, values] : c.series)
     if (name.rfind("damage.", 0) == 0) damage_state[name.substr(7)] = values;
   try {
-    damage->restore(damage_state);
+    damage.restore(damage_state);
   } catch (const std::invalid_argument& e) {
     throw InputError(path.string(), 0, "driver/series/damage", e.what());
   }
@@ -353,8 +355,7 @@ struct Progress {
 // Writes checkpoint.h5 and the CSV series (all atomically). Failures become OutputError.
 template <int Dim>
 void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulation<Dim>& sim,
-                    const DriverState<Dim>& d, const analysis::DamageTracker* damage,
-                    Progress& progress) {
+                    const DriverState<Dim>& d, const DamageOf<Dim>& damage, Progress& progress) {
   io::Checkpoint c;
   c.case_file = scene.source_file;
   c.case_text = scene.source_text;
@@ -394,14 +395,13 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
   DriverState<Dim> st;
   st.probes = makeProbes(scene, sim);
   // K, N, H (README "Damage metrics"): plane strain and r–z.
-  std::optional<analysis::DamageTracker> damage;
-  if constexpr (kPlane) damage.emplace(scene, sim.particles());
+  DamageOf<Dim> damage(scene, sim.particles());
   Progress progress{out};
   const CheckpointSettings& ck = scene.checkpoint;
   const char* energy_unit = scene.numerics.geometry == GeometryKind::PlaneStrain ? "J/m" : "J";
   if (resume) {
     loadDriver(*resume, out / "checkpoint.h5", sim.time(), scene.outputs.probe_interval_s, st,
-               damage ? &*damage : nullptr);
+               damage);
     // Outputs written after the checkpoint (before the interruption) are written again.
     series.dropEntriesAfter(sim.time());
     if (revolved) revolved->dropEntriesAfter(sim.time());
@@ -436,7 +436,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
       if (frames) render::renderFrame(poly, frame_index, out / "frames", render_settings);
       ++frame_index;
     }
-    if constexpr (kPlane) damage->observe(sim.time(), sim.particles());
+    damage.observe(sim.time(), sim.particles());
     const EnergyBudget e = sim.energy();
     energy_csv += fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
                               e.kinetic_J, e.internal_J, e.total());
@@ -477,7 +477,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
   auto checkpoint = [&]() {
     st.frame_index = static_cast<long>(frame_index);
     sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
-    saveCheckpoint(scene, options, sim, st, damage ? &*damage : nullptr, progress);
+    saveCheckpoint(scene, options, sim, st, damage, progress);
   };
 
   const double t_end = scene.numerics.end_time_s, interval = scene.outputs.interval_s;
@@ -494,7 +494,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
     }
     while (sim.time() < t_end * (1 - 1e-12) && sim.stepCount() < scene.numerics.max_steps) {
       sim.step();
-      if constexpr (kPlane) damage->afterStep(sim.particles());  // peaks for the σ_A/σ_B split
+      damage.afterStep(sim.particles());  // peak pressures for the σ_A/σ_B partition
       checkInsideDomain(sim, domain);
       if (probesDue()) {
         sampleProbes();
@@ -573,7 +573,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
       st.energy.drift(E1));
   try {
     writeSeriesCsv(out, st);
-    if constexpr (kPlane) writeDamageOutputs(out, scene, *damage, frames);
+    writeDamageOutputs(out, scene, damage, frames);
   } catch (const std::exception& e) {
     fmt::print(stderr, "undex: cannot write the CSV series: {}\nundex: {}\n", e.what(),
                progress.lastGood());
@@ -602,7 +602,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
         if (s.x.size() < 2) continue;
         plot.addSeries(s);
         if constexpr (kPlane)
-          if (pressure && !damage->active())  // free field: the paper's empirical curve (Fig. 3)
+          if (pressure && !damage.active())  // free field: the paper's empirical curve (Fig. 3)
             addEmpiricalReference(plot, scene, t.point, t.t_s, t.value, n);
         ++n;
       }

@@ -1187,9 +1187,10 @@ void parseAnalysis(const Reader& top, Scene& scene) {
   if (scene.numerics.geometry == GeometryKind::ThreeD) {
     if (t)
       throw InputError(top.file(), lineOf(*t), "analysis",
-                       "the damage metrics (K, N, H) are for plane strain and axisymmetric scenes "
-                       "so far; a 3D scene records probes and energy only (leave [analysis] out; "
-                       "displacement probes give deflections at points)");
+                       "is for plane strain and axisymmetric scenes so far: a 3D scene measures "
+                       "every pipe and box of a material with strength by itself (dish depth, "
+                       "plastic and failed area, tear extent; README, 3D) and reads no settings "
+                       "(leave [analysis] out; displacement probes give deflections at points)");
     return;
   }
   // Given shells first: a body listed there is no default plate.

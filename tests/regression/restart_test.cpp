@@ -162,7 +162,7 @@ TEST(Restart, ThreeDimensionalSigintAndResumeIsBitIdentical) {
   EXPECT_LT(stopped.clock.time, 60e-6);
   const int rc = run({"run", "--resume", out.string()}, root / "log2.txt");
   EXPECT_EQ(rc, 0) << readFile(root / "log2.txt");
-  for (const char* f : {"energy.csv", "probes.csv", "particles.pvd"}) {
+  for (const char* f : {"energy.csv", "probes.csv", "damage.csv", "particles.pvd"}) {
     SCOPED_TRACE(f);
     EXPECT_FALSE(readFile(ref / f).empty());
     EXPECT_EQ(readFile(ref / f), readFile(out / f));

@@ -300,7 +300,8 @@ TEST(PlateMetrics, ContactChargeDishesThenHolesThePlate) {
 // The 3D driver end to end: an octant of a 5 cm TNT sphere in a water box at dx = 10 mm (about
 // 4 000 particles, seconds on one thread) to 20 us. The series holds every particle in 3D, the
 // frames are drawn from the cut through z = 0 (the layer next to the mirror plane), the probes
-// and energy are written in J; no checkpoint or damage metrics in 3D yet.
+// and energy are written in J; no damage.csv without a shell (no steel here), and no checkpoint
+// in a run this short (every 10 min of wall time by default).
 TEST(ThreeDimensionalRun, OctantChargeInWaterWritesSeriesCutFramesAndProbes) {
   const fs::path dir = freshDir("octant3d");
   const std::string text =

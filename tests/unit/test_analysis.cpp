@@ -7,11 +7,13 @@
 #include <cmath>
 
 #include "analysis/damage.hpp"
+#include "analysis/damage3d.hpp"
 #include "analysis/damage_tracker.hpp"
 #include "analysis/free_field.hpp"
 #include "case/case_file.hpp"
 #include "core/error.hpp"
 #include "geometry/lattice.hpp"
+#include "geometry/lattice3d.hpp"
 
 namespace undex::analysis {
 namespace {
@@ -866,6 +868,83 @@ TEST(AnalysisTable, BadInputsNameTheKey) {
       EXPECT_GT(e.line(), 0) << e.what();
     }
   }
+}
+
+// The 3D shell metrics on a quarter pipe at rest (a hull segment along z, charge below it,
+// mirror planes x = 0 and z = 0): with every particle in place the dish and the areas are zero;
+// then a patch is pushed inward, strained and partly failed by hand, and each metric is checked
+// against what was done: the dish is the largest inward push, the areas Σ V/t over the patch
+// times the 4 images, the failed extents those of the failed patch with its mirror images.
+TEST(Damage3d, QuarterPipeMetricsAreWhatWasDoneToIt) {
+  Scene sc;
+  sc.source_file = "pipe.toml";
+  sc.numerics.geometry = GeometryKind::ThreeD;
+  sc.numerics.dx_m = 0.01;
+  sc.numerics.symmetry = {SymmetryPlane{0, 0.0, false}, SymmetryPlane{2, 0.0, true}};
+  Material steel;
+  steel.strength = StrengthModel::Elastic;
+  steel.shear_modulus_pa = 80e9;
+  sc.materials = {steel};
+  Body hull;
+  hull.name = "hull";
+  Shape pipe;
+  pipe.kind = Shape::Kind::Cylinder;
+  pipe.radius_m = 1.0, pipe.inner_radius_m = 0.96, pipe.axis = 2;
+  pipe.axis_min_m = -0.3, pipe.axis_max_m = 0.3;
+  hull.add = {pipe};
+  Shape trim;
+  trim.kind = Shape::Kind::Sphere;
+  trim.center_m = Vec3(0, -1.05, 0), trim.radius_m = 0.3;
+  hull.within = {trim};
+  hull.lattice = Body::Lattice::Polar;
+  sc.bodies = {hull};
+  sc.detonation.mode = Detonation::Mode::Programmed;
+  sc.detonation.point_m = Vec3(0, -1.05, 0);
+  const ParticleLattice3 lat = buildParticles3d(sc);
+  Particles<3> P;
+  P.resize(lat.size());
+  P.n_real = lat.size();
+  for (std::size_t i = 0; i < lat.size(); ++i) {
+    P.x[i] = P.x0[i] = lat.position_m[i];
+    P.body[i] = 0, P.id[i] = static_cast<int>(i), P.failed[i] = 0, P.eps_p[i] = 0.0;
+    P.rho[i] = 7800.0, P.m[i] = 7800.0 * lat.volume_m3[i];
+  }
+  DamageTracker3d d(sc, P);
+  ASSERT_TRUE(d.active());
+  d.observe(0.0, P);
+  // The patch: within 0.1 m of the bottom (x0 = (0, -0.98, z)) around and along.
+  double pushed = 0.0, patch_area = 0.0, failed_area = 0.0, max_arc = 0.0, max_z = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    const double arc = 0.98 * std::atan2(-P.x0[i].x(), -P.x0[i].y());  // ≥ 0 on x ≤ 0
+    const double z = P.x0[i].z();
+    if (arc > 0.1 || z > 0.1) continue;
+    const double push = 0.02 * (1.0 - arc / 0.1) * (1.0 - z / 0.1);
+    const Vec3 radial = Vec3(P.x0[i].x(), P.x0[i].y(), 0.0).normalized();
+    P.x[i] = P.x0[i] - push * radial;
+    pushed = std::max(pushed, push);
+    P.eps_p[i] = 0.05;
+    patch_area += lat.volume_m3[i] / 0.04;
+    if (arc < 0.05 && z < 0.05) {
+      P.failed[i] = 1;
+      failed_area += lat.volume_m3[i] / 0.04;
+      max_arc = std::max(max_arc, arc), max_z = std::max(max_z, z);
+    }
+  }
+  d.observe(1e-5, P);
+  const auto& s = d.series();
+  ASSERT_EQ(s.size(), 5u);
+  for (const auto& m : s) EXPECT_EQ(m.values[0], 0.0) << m.column;
+  // The deepest push among the non-failed particles (the failed ones are excluded; the deepest
+  // intact one is just outside the failed corner): within one particle's share of the ramp.
+  EXPECT_LE(s[0].values[1], pushed + 1e-15);
+  EXPECT_GT(s[0].values[1], 0.02 * (1.0 - 0.06 / 0.1));
+  EXPECT_NEAR(s[1].values[1], 4.0 * (patch_area - failed_area), 1e-12);
+  EXPECT_NEAR(s[2].values[1], 4.0 * failed_area, 1e-12);
+  // Extents with the mirror images: twice the farthest failed particle's arc (mid-wall radius
+  // 0.98 m) and z, both mirrored.
+  EXPECT_NEAR(s[3].values[1], 2.0 * max_arc, 1e-9);
+  EXPECT_NEAR(s[4].values[1], 2.0 * max_z, 1e-12);
+  EXPECT_GT(s[2].values[1], 0.0);
 }
 
 }  // namespace

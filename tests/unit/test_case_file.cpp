@@ -517,7 +517,7 @@ TEST(CaseFile, ThreeDimensionalBadCasesNameFileLineAndKey) {
        edit3d("position = [-0.1, -0.1, 0.05]", "position = [-0.1, -0.1, -0.05]"), 27,
        "probes[0].position", "discarded side of a symmetry plane"},
       {"analysis in 3D", k3d + "[analysis]\nshells = []\n", 30, "analysis",
-       "a 3D scene records probes and energy only"},
+       "a 3D scene measures every pipe and box of a material with strength by itself"},
       {"cut in the plane", edit("interval = \"10 us\"", "interval = \"10 us\"\ncut = \"x=0\""), 28,
        "output.cut", "a cut plane is for 3D scenes"},
       {"polar lattice in 3D",
