@@ -49,6 +49,11 @@ int analyseSeries(const fs::path& folder) {
   std::stringstream text;
   text << in.rdbuf();
   Scene scene = parseCase(text.str(), case_file.string());
+  if (scene.numerics.geometry == GeometryKind::ThreeD)
+    throw InputError(case_file.string(), 0, "numerics.geometry",
+                     "undex analyse recomputes the plane and r-z damage metrics from a series; a "
+                     "3D run writes its damage.csv (dish, plastic and failed area) while it runs "
+                     "(README, 3D)");
   scene.numerics.dx_m = runInfoDx(folder, scene.numerics.dx_m);  // dx after --resolution
   const fs::path pvd = folder / "particles.pvd";
   if (!fs::exists(pvd)) throw InputError(pvd.string(), 0, "", "no particle series to analyse");

@@ -25,9 +25,24 @@ class CellGrid {
       lo_ = lo_.cwiseMin(x[i]);
       hi = hi.cwiseMax(x[i]);
     }
+    std::int64_t cells[3] = {1, 1, 1};
+    for (int d = 0; d < Dim; ++d)
+      cells[d] = std::max<std::int64_t>(1, std::int64_t((hi[d] - lo_[d]) / cell_size) + 1);
+    // 3D: the rows (the grid's last, slowest axis, over which the stripes run in parallel) go
+    // along the physical axis with the most cells, so that a thin slab or plate still has many
+    // stripes; the other two keep their order. 1D and 2D: the natural order (rows along y).
+    if constexpr (Dim == 3) {
+      int longest = 2;
+      for (int d = 1; d >= 0; --d)
+        if (cells[d] > cells[longest]) longest = d;
+      int k = 0;
+      for (int d = 0; d < 3; ++d)
+        if (d != longest) axis_[k++] = d;
+      axis_[2] = longest;
+    }
     std::size_t ncell = 1;
     for (int d = 0; d < Dim; ++d) {
-      dims_[d] = std::max<std::int64_t>(1, std::int64_t((hi[d] - lo_[d]) / cell_size) + 1);
+      dims_[d] = cells[axis_[d]];
       ncell *= dims_[d];
     }
     cell_of_.resize(n);
@@ -45,10 +60,10 @@ class CellGrid {
 
   // Visit each unordered pair of slots (k, l) — positions in `order()`, i.e. particles
   // order()[k], order()[l] — in the same or adjacent cells once, for the cell rows [row0, row1)
-  // (rows along the last axis: y in 2D, z-layers in 3D; in 1D the whole line). The half stencil
-  // takes the neighbours ahead in (last axis, ..., x) order: in 2D the cell itself, +x and the
-  // three cells of the next row; in 3D the cell itself, 4 in its own layer and the 9 of the next
-  // layer. A row's stencil reaches the next row only, so stripes of rows two apart never touch
+  // (rows along the last grid axis: y in 2D, the longest axis in 3D; in 1D the whole line). The
+  // half stencil takes the neighbours ahead in (last axis, ..., x) order: in 2D the cell itself, +x
+  // and the three cells of the next row; in 3D the cell itself, 4 in its own layer and the 9 of the
+  // next layer. A row's stencil reaches the next row only, so stripes of rows two apart never touch
   // the same particles: that is what lets stripes run in parallel.
   // `cell_active` (optional, one entry per cell): a cell pair with both cells inactive is skipped.
   template <class F>
@@ -99,7 +114,8 @@ class CellGrid {
     }
   }
 
-  // Cell rows (along the last axis: 2D y, 3D z; 1D: 1) and cells.
+  // Cell rows (along the last grid axis: 2D y, 3D the physical axis with the most cells; 1D: 1)
+  // and cells.
   std::int64_t rows() const { return Dim >= 2 ? dims_[Dim - 1] : 1; }
   std::size_t cellCount() const { return cell_start_.size() - 1; }
   // Slots [cellBegin(c), cellBegin(c + 1)) of `order()` hold the particles of cell c.
@@ -123,7 +139,8 @@ class CellGrid {
   void forEachNear(const Vec<Dim>& p, F&& f) const {
     std::int64_t c[3] = {0, 0, 0}, lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (int d = 0; d < Dim; ++d) {
-      c[d] = std::int64_t(std::floor((p[d] - lo_[d]) / cell_size_));
+      const int a = axis_[d];
+      c[d] = std::int64_t(std::floor((p[a] - lo_[a]) / cell_size_));
       lo[d] = c[d] - 1, hi[d] = c[d] + 1;
     }
     for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
@@ -143,7 +160,8 @@ class CellGrid {
   std::int64_t cellIndex(const Vec<Dim>& p) const {
     std::int64_t c = 0, stride = 1;
     for (int d = 0; d < Dim; ++d) {
-      std::int64_t k = std::int64_t((p[d] - lo_[d]) / cell_size_);
+      const int a = axis_[d];
+      std::int64_t k = std::int64_t((p[a] - lo_[a]) / cell_size_);
       k = std::clamp<std::int64_t>(k, 0, dims_[d] - 1);
       c += k * stride;
       stride *= dims_[d];
@@ -152,7 +170,8 @@ class CellGrid {
   }
   double cell_size_ = 1.0;
   Vec<Dim> lo_;
-  std::int64_t dims_[3] = {1, 1, 1};
+  std::int64_t dims_[3] = {1, 1, 1};    // cells along each grid axis
+  int axis_[3] = {0, 1, 2};             // the physical axis of each grid axis
   std::vector<std::uint32_t> cell_of_;  // cell of each particle (cell counts stay below 2^32)
   std::vector<std::uint32_t> cell_start_, fill_, order_;
 };

@@ -80,5 +80,25 @@ TEST(CellGrid, HalfStencilFindsEveryPairOnceIn3D) {
   checkAgainstBruteForce<3>(3000, 0.15);
 }
 
+// 3D: the stripes run over the axis with the most cells, so that a thin slab (here 2 cells
+// thick in z, 20 long in x) still has 10 stripes for the threads, not 1; the pairs stay exact.
+TEST(CellGrid, RowsRunAlongTheLongestAxisIn3D) {
+  std::mt19937 rng(11u);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec<3>> x(2000);
+  for (auto& p : x) p = Vec<3>(u(rng), 0.5 * u(rng), 0.099 * u(rng));
+  CellGrid<3> grid;
+  grid.build(x, x.size(), 0.05);
+  EXPECT_EQ(grid.rows(), 20);  // cells along x: floor(max x / 0.05) + 1
+  std::size_t close = 0, found = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j) close += (x[i] - x[j]).norm() < 0.05;
+  grid.forEachSlotPair(0, grid.rows(), nullptr, [&](std::uint32_t k, std::uint32_t l) {
+    found += (x[grid.order()[k]] - x[grid.order()[l]]).norm() < 0.05;
+  });
+  EXPECT_EQ(found, close);
+  EXPECT_GT(close, x.size());
+}
+
 }  // namespace
 }  // namespace undex
