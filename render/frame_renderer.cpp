@@ -133,6 +133,20 @@ std::function<double(vtkIdType)> particleExtent(vtkPolyData* particles, double d
   };
 }
 
+// The points to draw, one vertex each, with their values (the scalars the lookup table colours)
+// and splat half-widths (kSplatArray).
+vtkSmartPointer<vtkPolyData> splatSet(vtkPoints* points, vtkDataArray* values,
+                                      vtkDataArray* half_widths) {
+  auto set = vtkSmartPointer<vtkPolyData>::New();
+  set->SetPoints(points);
+  vtkNew<vtkCellArray> verts;
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) verts->InsertNextCell(1, &i);
+  set->SetVerts(verts);
+  set->GetPointData()->SetScalars(values);
+  set->GetPointData()->AddArray(half_widths);
+  return set;
+}
+
 // Particles inside `region` with one value each: `value(i)` for source point i, and the splat
 // half-width `half_width_dx` · extent(i) in the array kSplatArray. Verts are rebuilt for the
 // subset. Particles just outside are kept when their splats reach into the region (the edge
@@ -162,14 +176,7 @@ vtkSmartPointer<vtkPolyData> subsetInRegion(vtkPolyData* particles, const Region
     half_widths->InsertNextValue(half_width);
     max_half_width_m = std::max(max_half_width_m, half_width);
   }
-  auto subset = vtkSmartPointer<vtkPolyData>::New();
-  subset->SetPoints(points);
-  vtkNew<vtkCellArray> verts;
-  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) verts->InsertNextCell(1, &i);
-  subset->SetVerts(verts);
-  subset->GetPointData()->SetScalars(values);
-  subset->GetPointData()->AddArray(half_widths);
-  return subset;
+  return splatSet(points, values, half_widths);
 }
 
 std::string lowerCase(std::string s) {
@@ -679,13 +686,7 @@ vtkSmartPointer<vtkImageData> FrameRenderer::renderSolid(vtkPolyData* particles,
       half_widths->InsertNextValue(half_width);
     }
   }
-  auto subset = vtkSmartPointer<vtkPolyData>::New();
-  subset->SetPoints(points);
-  vtkNew<vtkCellArray> verts;
-  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) verts->InsertNextCell(1, &i);
-  subset->SetVerts(verts);
-  subset->GetPointData()->SetScalars(values);
-  subset->GetPointData()->AddArray(half_widths);
+  auto subset = splatSet(points, values, half_widths);
   auto lut = rainbowLookupTable(style.min, style.max, style.bands);
   auto display_lut = rainbowLookupTable(style.min * style.display_scale,
                                         style.max * style.display_scale, style.bands);

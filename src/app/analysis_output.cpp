@@ -42,51 +42,69 @@ double runInfoDx(const std::filesystem::path& folder, double fallback) {
   return runInfoNumber(folder, "dx_m", fallback);
 }
 
+namespace {
+
+// One figure of damage metrics against time: the series whose columns start with one of
+// `prefixes`, times scale (non-finite values skipped); written when at least one has 2 points.
+struct DamageFigure {
+  std::string file, title, y_title, y_unit = "-";
+  std::vector<std::string> prefixes;
+  double scale = 1.0;
+};
+
+void plotDamage(const std::filesystem::path& out, const Scene& scene, const DamageFigure& f,
+                const std::vector<double>& times_s,
+                const std::vector<analysis::MetricSeries>& series) {
+  render::LinePlot plot({.title = scene.name + ": " + f.title,
+                         .x_title = "Time",
+                         .x_unit = "us",
+                         .y_title = f.y_title,
+                         .y_unit = f.y_unit});
+  int n = 0;
+  for (const auto& s : series) {
+    if (std::none_of(f.prefixes.begin(), f.prefixes.end(),
+                     [&](const std::string& p) { return s.column.rfind(p, 0) == 0; }))
+      continue;
+    render::PlotSeries ps{s.label, {}, {}};
+    for (std::size_t k = 0; k < s.values.size(); ++k) {
+      if (!std::isfinite(s.values[k])) continue;
+      ps.x.push_back(times_s[k] * 1e6);
+      ps.y.push_back(s.values[k] * f.scale);
+    }
+    if (ps.x.size() >= 2) plot.addSeries(ps), ++n;
+  }
+  if (n > 0) plot.write(out / f.file);
+}
+
+}  // namespace
+
 void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
                         const analysis::DamageTracker& damage, bool plots) {
   if (!damage.active()) return;
   render::writeTextAtomically(out / "damage.csv", damage.csvText());
   if (!plots || damage.times().size() < 2) return;
-  struct Figure {
-    std::string file, title, y_title;
-    std::vector<std::string> prefixes;
-  };
   // K(t) (paper Fig. 9–10) with the lost-material length, N(t) (Fig. 11), H(t) (Fig. 8):
   // columns by prefix.
-  const Figure figures[] = {
-      {"damage_K.png",
-       "crevasse K (opening) and lost-material length",
-       "Crevasse K = opening / R; lost length / R",
-       {"K_", "lost_"}},
-      {"damage_N.png", "deflection", "Deflection N = d / R", {"N_"}},
-      {"damage_H.png", "plastic zone", "Plastic-zone radius H = r / R", {"H"}},
+  const DamageFigure figures[] = {
+      {.file = "damage_K.png",
+       .title = "crevasse K (opening) and lost-material length",
+       .y_title = "Crevasse K = opening / R; lost length / R",
+       .prefixes = {"K_", "lost_"}},
+      {.file = "damage_N.png",
+       .title = "deflection",
+       .y_title = "Deflection N = d / R",
+       .prefixes = {"N_"}},
+      {.file = "damage_H.png",
+       .title = "plastic zone",
+       .y_title = "Plastic-zone radius H = r / R",
+       .prefixes = {"H"}},
       // A plate on the axis (r–z): hole radius, deflection on the axis, plastic-zone radius.
-      {"damage_plate.png",
-       "plate on the axis",
-       "Hole radius, deflection on the axis, plastic-zone radius / R",
-       {"hole_radius_", "axis_deflection_", "plastic_radius_"}},
+      {.file = "damage_plate.png",
+       .title = "plate on the axis",
+       .y_title = "Hole radius, deflection on the axis, plastic-zone radius / R",
+       .prefixes = {"hole_radius_", "axis_deflection_", "plastic_radius_"}},
   };
-  for (const Figure& f : figures) {
-    render::LinePlot plot({.title = scene.name + ": " + f.title,
-                           .x_title = "Time",
-                           .x_unit = "us",
-                           .y_title = f.y_title,
-                           .y_unit = "-"});
-    int n = 0;
-    for (const auto& s : damage.series()) {
-      if (std::none_of(f.prefixes.begin(), f.prefixes.end(),
-                       [&](const std::string& p) { return s.column.rfind(p, 0) == 0; }))
-        continue;
-      render::PlotSeries ps{s.label, {}, {}};
-      for (std::size_t k = 0; k < s.values.size(); ++k) {
-        if (!std::isfinite(s.values[k])) continue;
-        ps.x.push_back(damage.times()[k] * 1e6);
-        ps.y.push_back(s.values[k]);
-      }
-      if (ps.x.size() >= 2) plot.addSeries(ps), ++n;
-    }
-    if (n > 0) plot.write(out / f.file);
-  }
+  for (const DamageFigure& f : figures) plotDamage(out, scene, f, damage.times(), damage.series());
 }
 
 void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
@@ -94,45 +112,20 @@ void writeDamageOutputs(const std::filesystem::path& out, const Scene& scene,
   if (!damage.active()) return;
   render::writeTextAtomically(out / "damage.csv", damage.csvText());
   if (!plots || damage.times().size() < 2) return;
-  struct Figure {
-    std::string file, title, y_title, y_unit;
-    std::vector<std::string> prefixes;
-    double scale;
+  const DamageFigure figures[] = {
+      {.file = "damage_dish.png",
+       .title = "dish depth (deepest inward displacement)",
+       .y_title = "Dish depth",
+       .y_unit = "mm",
+       .prefixes = {"dish_"},
+       .scale = 1e3},
+      {.file = "damage_area.png",
+       .title = "plastic and failed shell area (full model)",
+       .y_title = "Area",
+       .y_unit = "m2",
+       .prefixes = {"plastic_area_", "failed_area_"}},
   };
-  const Figure figures[] = {
-      {"damage_dish.png",
-       "dish depth (deepest inward displacement)",
-       "Dish depth",
-       "mm",
-       {"dish_"},
-       1e3},
-      {"damage_area.png",
-       "plastic and failed shell area (full model)",
-       "Area",
-       "m2",
-       {"plastic_area_", "failed_area_"},
-       1.0},
-  };
-  for (const Figure& f : figures) {
-    render::LinePlot plot({.title = scene.name + ": " + f.title,
-                           .x_title = "Time",
-                           .x_unit = "us",
-                           .y_title = f.y_title,
-                           .y_unit = f.y_unit});
-    int n = 0;
-    for (const auto& s : damage.series()) {
-      if (std::none_of(f.prefixes.begin(), f.prefixes.end(),
-                       [&](const std::string& p) { return s.column.rfind(p, 0) == 0; }))
-        continue;
-      render::PlotSeries ps{s.label, {}, {}};
-      for (std::size_t k = 0; k < s.values.size(); ++k) {
-        ps.x.push_back(damage.times()[k] * 1e6);
-        ps.y.push_back(s.values[k] * f.scale);
-      }
-      if (ps.x.size() >= 2) plot.addSeries(ps), ++n;
-    }
-    if (n > 0) plot.write(out / f.file);
-  }
+  for (const DamageFigure& f : figures) plotDamage(out, scene, f, damage.times(), damage.series());
 }
 
 void addEmpiricalReference(render::LinePlot& plot, const Scene& scene, const Vec2& probe,
