@@ -118,7 +118,7 @@ std::unique_ptr<Simulation<3>> makeSlab(const Scene& scene) {
   Numerics num = scene.numerics;
   num.symmetry.push_back(SymmetryPlane{2, 0.0, true});
   num.symmetry.push_back(SymmetryPlane{2, kSlabLayers * dx, false});
-  const DetonationSetup<2> plane_det = detonationSetup(scene.detonation);
+  const DetonationSetup<2> plane_det = detonationSetup<2>(scene.detonation);
   DetonationSetup<3> det;
   det.mode = plane_det.mode;
   det.point = Vec<3>(plane_det.point.x(), plane_det.point.y(), 0.0);

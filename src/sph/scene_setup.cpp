@@ -13,17 +13,20 @@ InitialParticles<2> initialParticles(const ParticleLattice& lattice) {
   return init;
 }
 
-DetonationSetup<2> detonationSetup(const Detonation& detonation) {
-  DetonationSetup<2> s;
+template <int Dim>
+DetonationSetup<Dim> detonationSetup(const Detonation& detonation) {
+  DetonationSetup<Dim> s;
   s.mode = detonation.mode;
-  s.point = xy(detonation.point_m);
+  s.point = detonation.point_m.head<Dim>();  // z = 0 in the plane scenes
   s.burn_width_h = detonation.burn_width_h;
   return s;
 }
+template DetonationSetup<2> detonationSetup<2>(const Detonation&);
+template DetonationSetup<3> detonationSetup<3>(const Detonation&);
 
 Simulation<2> makeSimulation(const Scene& scene, const ParticleLattice& lattice) {
   return Simulation<2>(scene.materials, scene.numerics, initialParticles(lattice),
-                       detonationSetup(scene.detonation));
+                       detonationSetup<2>(scene.detonation));
 }
 
 InitialParticles<3> initialParticles(const ParticleLattice3& lattice) {
@@ -36,17 +39,9 @@ InitialParticles<3> initialParticles(const ParticleLattice3& lattice) {
   return init;
 }
 
-DetonationSetup<3> detonationSetup3d(const Detonation& detonation) {
-  DetonationSetup<3> s;
-  s.mode = detonation.mode;
-  s.point = detonation.point_m;
-  s.burn_width_h = detonation.burn_width_h;
-  return s;
-}
-
 Simulation<3> makeSimulation(const Scene& scene, const ParticleLattice3& lattice) {
   return Simulation<3>(scene.materials, scene.numerics, initialParticles(lattice),
-                       detonationSetup3d(scene.detonation));
+                       detonationSetup<3>(scene.detonation));
 }
 
 }  // namespace undex

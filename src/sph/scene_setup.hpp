@@ -9,12 +9,13 @@
 namespace undex {
 
 InitialParticles<2> initialParticles(const ParticleLattice& lattice);
-DetonationSetup<2> detonationSetup(const Detonation& detonation);
+// The scene's detonation for the solver of dimension Dim (2: the point's x, y).
+template <int Dim>
+DetonationSetup<Dim> detonationSetup(const Detonation& detonation);
 Simulation<2> makeSimulation(const Scene& scene, const ParticleLattice& lattice);
 
 // The same for a 3D scene (numerics.geometry = "3d").
 InitialParticles<3> initialParticles(const ParticleLattice3& lattice);
-DetonationSetup<3> detonationSetup3d(const Detonation& detonation);
 Simulation<3> makeSimulation(const Scene& scene, const ParticleLattice3& lattice);
 
 }  // namespace undex
