@@ -14,6 +14,7 @@ namespace {
 
 constexpr unsigned char kStrength = 1;  // as in pair_rates.cpp
 constexpr unsigned char kArtStress = 2;
+constexpr unsigned char kIsotropic = 16;
 
 // σ̃_i ∇W: the pair's stress on i's side, Hu & Adams's average or i's own.
 template <bool DensityWeighted, class M, class V, class R>
@@ -76,7 +77,12 @@ template <class Kernel, class R, int Dim>
 }
 
 // Step 1 for pairs [0, n): what the scalar loop's `interact` computes, lane by lane.
-template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Dim>
+// Isotropic: every particle of the batch has σ = −p I exactly and no artificial stress (water,
+// detonation products, steel before it is stressed), so σ∇W is the scalar σ_00 times ∇W: one
+// stress value gathered per particle instead of 2 Dim², and no matrix products. The bits are the
+// general form's: there each component of σ∇W is σ_aa ∇W_a plus products with the exact zeros
+// off the diagonal, and x + (±0) = x for x ≠ 0 (σ_aa is never −0: it is 0 − p).
+template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic, class R, int Dim>
 [[gnu::always_inline]] inline void computePairs(const SlotRecords<R, Dim>& S,
                                                 const BatchSettings& set, PairBatch<R, Dim>& B) {
   using V = PlainVec<R, Dim>;
@@ -93,7 +99,9 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Di
   // A batch without artificial stress (fluid pairs) leaves fⁿ at zero: its particles' R are
   // zero, so σ + fⁿR is σ either way, and the two kernel values per pair are saved.
   bool any_art = false;
-  for (std::size_t p = 0; p < n; ++p) any_art |= ((S.flags[B.k[p]] | S.flags[B.l[p]]) & kArtStress);
+  if constexpr (!Isotropic)
+    for (std::size_t p = 0; p < n; ++p)
+      any_art |= ((S.flags[B.k[p]] | S.flags[B.l[p]]) & kArtStress);
   if (!any_art) {
     std::fill_n(B.fn, n, R(0));
   } else {
@@ -131,19 +139,34 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Di
     // and no copy of a local matrix: either keeps the loop out of the vector units (the compiler
     // keeps a vector loop's local aggregates as per-lane arrays, and copies between them do not
     // vectorise).
-    const R fn = B.fn[p];
-    M sia, sja, aia, aja;
-    for (int a = 0; a < Dim * Dim; ++a) {
-      sia.a[a] = A(Rec::kSigma + a), sja.a[a] = Bq(Rec::kSigma + a);
-      aia.a[a] = A(Rec::kArt + a), aja.a[a] = Bq(Rec::kArt + a);
-    }
-    const M si_own = sia + fn * aia;
-    const M sj_own = sja + fn * aja;
     // Hu & Adams: one stress and one weight for the pair.
     const R wi = DensityWeighted ? equations::densityWeightedWeight(Vi, Vj) : cont.w_i;
     const R wj = DensityWeighted ? wi : cont.w_j;
-    const V si_g = pairStressGrad<DensityWeighted>(si_own, sj_own, rhoi, rhoj, gradW);
-    const V sj_g = pairStressGrad<DensityWeighted>(sj_own, si_own, rhoj, rhoi, gradW);
+    V si_g, sj_g;
+    M si_own, sj_own;                // general form only
+    R pi_own = R(0), pj_own = R(0);  // isotropic form only: σ_00 = −p
+    if constexpr (Isotropic) {
+      pi_own = A(Rec::kSigma), pj_own = Bq(Rec::kSigma);
+      if constexpr (DensityWeighted) {  // equations::densityWeightedStress, one element
+        const R inv_ij = R(1) / (rhoi + rhoj), inv_ji = R(1) / (rhoj + rhoi);
+        si_g = ((rhoj * inv_ij) * pi_own + (rhoi * inv_ij) * pj_own) * gradW;
+        sj_g = ((rhoi * inv_ji) * pj_own + (rhoj * inv_ji) * pi_own) * gradW;
+      } else {
+        si_g = pi_own * gradW;
+        sj_g = pj_own * gradW;
+      }
+    } else {
+      const R fn = B.fn[p];
+      M sia, sja, aia, aja;
+      for (int a = 0; a < Dim * Dim; ++a) {
+        sia.a[a] = A(Rec::kSigma + a), sja.a[a] = Bq(Rec::kSigma + a);
+        aia.a[a] = A(Rec::kArt + a), aja.a[a] = Bq(Rec::kArt + a);
+      }
+      si_own = sia + fn * aia;
+      sj_own = sja + fn * aja;
+      si_g = pairStressGrad<DensityWeighted>(si_own, sj_own, rhoi, rhoj, gradW);
+      sj_g = pairStressGrad<DensityWeighted>(sj_own, si_own, rhoj, rhoi, gradW);
+    }
     const R vv = Vi * Vj;
     const V F = equations::pairForce(wi, wj, si_g, sj_g, vv, q, gradW);
     const R visc_w = equations::viscousWorkHalf(vv, q, vdot);
@@ -159,8 +182,18 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Di
         const R dr = R(std::abs(xs[std::size_t(k) * Dim]) - std::abs(xs[std::size_t(l) * Dim]));
         const R two_w = R(2) * wi / (rhoi + rhoj);
         // The force's parts from σ_i, σ_j (pair_rates.cpp, the same split).
-        const V F_i = stressForcePart<DensityWeighted>(two_w * rhoj, si_own, wi, si_g, gradW);
-        const V F_j = stressForcePart<DensityWeighted>(two_w * rhoi, sj_own, wj, sj_g, gradW);
+        V F_i, F_j;
+        if constexpr (Isotropic) {  // stressForcePart with σ_own = σ_00 I
+          if constexpr (DensityWeighted) {
+            F_i = (two_w * rhoj) * (pi_own * gradW);
+            F_j = (two_w * rhoi) * (pj_own * gradW);
+          } else {
+            F_i = wi * si_g, F_j = wj * sj_g;
+          }
+        } else {
+          F_i = stressForcePart<DensityWeighted>(two_w * rhoj, si_own, wi, si_g, gradW);
+          F_j = stressForcePart<DensityWeighted>(two_w * rhoi, sj_own, wj, sj_g, gradW);
+        }
         const V F_v = (-(vv * q)) * gradW;
         const auto d = equations::ringPairDefect(dr, F_i, F_j, F_v, vi, vj, DensityWeighted);
         B.ring[0][p] = d.axial_momentum_i, B.ring[1][p] = d.energy_i;
@@ -218,10 +251,11 @@ template <class R, int Dim>
 // Each pair form compiled for each instruction set as a function of its own (so that the
 // vectoriser sees one loop per function; all forms in one function left some unvectorised).
 #define UNDEX_PAIR_BATCH_VARIANT(NAME, TARGET)                                                 \
-  template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Dim>           \
+  template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic, class R,    \
+            int Dim>                                                                           \
   TARGET __attribute__((noinline)) void NAME(const SlotRecords<R, Dim>& S,                     \
                                              const BatchSettings& set, PairBatch<R, Dim>& B) { \
-    computePairs<Kernel, Axisymmetric, DensityWeighted>(S, set, B);                            \
+    computePairs<Kernel, Axisymmetric, DensityWeighted, Isotropic>(S, set, B);                 \
   }
 // Instruction-set extensions, not `arch=`: GCC inlines a function into one of another `arch`
 // only if it is always_inline, and the pair equations are plain inline functions.
@@ -248,40 +282,52 @@ Isa detectIsa() {
 }
 const Isa kIsa = detectIsa();
 
-template <class Kernel, bool Axisymmetric, bool DensityWeighted, class R, int Dim>
+template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic, class R, int Dim>
 void computeOn(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B) {
   switch (kIsa) {
     case Isa::V4:
-      return computePairsV4<Kernel, Axisymmetric, DensityWeighted>(S, set, B);
+      return computePairsV4<Kernel, Axisymmetric, DensityWeighted, Isotropic>(S, set, B);
     case Isa::V3:
-      return computePairsV3<Kernel, Axisymmetric, DensityWeighted>(S, set, B);
+      return computePairsV3<Kernel, Axisymmetric, DensityWeighted, Isotropic>(S, set, B);
     default:
-      return computePairsBaseline<Kernel, Axisymmetric, DensityWeighted>(S, set, B);
+      return computePairsBaseline<Kernel, Axisymmetric, DensityWeighted, Isotropic>(S, set, B);
   }
 }
 
-template <class Kernel, class R, int Dim>
+template <class Kernel, bool Isotropic, class R, int Dim>
 void computeForm(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B) {
   // The r–z ring defects and the pair-stress form compiled in or out (a plane-strain batch
   // stores no ring defects).
   const bool rz = Dim == 2 && set.axisymmetric, dw = set.density_weighted;
   if (rz && dw)
-    computeOn<Kernel, true, true>(S, set, B);
+    computeOn<Kernel, true, true, Isotropic>(S, set, B);
   else if (rz)
-    computeOn<Kernel, true, false>(S, set, B);
+    computeOn<Kernel, true, false, Isotropic>(S, set, B);
   else if (dw)
-    computeOn<Kernel, false, true>(S, set, B);
+    computeOn<Kernel, false, true, Isotropic>(S, set, B);
   else
-    computeOn<Kernel, false, false>(S, set, B);
+    computeOn<Kernel, false, false, Isotropic>(S, set, B);
+}
+
+template <class Kernel, class R, int Dim>
+void computeBatch(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B) {
+  // The isotropic form where every particle of the batch is isotropic (most batches of a hull
+  // scene: the water and the products), else the general one.
+  unsigned char all = kIsotropic;
+  for (std::size_t p = 0; p < B.n; ++p) all &= S.flags[B.k[p]] & S.flags[B.l[p]];
+  if (all)
+    computeForm<Kernel, true>(S, set, B);
+  else
+    computeForm<Kernel, false>(S, set, B);
 }
 
 template <class R, int Dim>
 void evaluate(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B,
               KernelKind kernel) {
   if (kernel == KernelKind::WendlandC2)
-    computeForm<WendlandC2<Dim>>(S, set, B);
+    computeBatch<WendlandC2<Dim>>(S, set, B);
   else
-    computeForm<CubicSpline<Dim>>(S, set, B);
+    computeBatch<CubicSpline<Dim>>(S, set, B);
   addToSlots(S, set, B);
 }
 

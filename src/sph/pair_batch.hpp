@@ -47,8 +47,9 @@ struct SlotRecords {
   const R* in;
   std::size_t n_slots;
   R* out;
-  int out_stride, ring;        // ring: offset of the ring defects in `out` (r–z only)
-  const unsigned char* flags;  // PairRates' kStrength | kArtStress | kGhost | kActive
+  int out_stride, ring;  // ring: offset of the ring defects in `out` (r–z only)
+  // PairRates' kStrength | kArtStress | kGhost | kActive | kIsotropic
+  const unsigned char* flags;
   const double* x;  // slot positions, Dim per slot (x_k at x[k·Dim]); r–z takes |r_k| − |r_l|
 };
 

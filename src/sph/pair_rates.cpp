@@ -20,6 +20,8 @@ constexpr unsigned char kStrength = 1;   // particle carries deviatoric stress
 constexpr unsigned char kArtStress = 2;  // particle has a non-zero artificial stress
 constexpr unsigned char kGhost = 4;      // mirror ghost (rates discarded)
 constexpr unsigned char kActive = 8;     // moving or stressed (not quiescent)
+// σ = −p I exactly (S = 0, no artificial stress): the batched loop's isotropic form (pair_batch)
+constexpr unsigned char kIsotropic = 16;
 // h Σ_j V_j |∇W_ij| inside a 2D lattice for the cubic spline (2πh ∫|W'| r dr = 15/7): the
 // kernel form's stiffness, which its signal-speed time-step bound is stable for.
 constexpr double kKernelStiffness = 15.0 / 7.0;
@@ -146,6 +148,7 @@ void PairRates<Dim>::gatherSlots() {
     if (strong) f |= kStrength;
     if (art.squaredNorm() > 0.0) f |= kArtStress;
     if (i >= nr) f |= kGhost;
+    if (!(f & kArtStress) && (P_->S[i].array() == 0.0).all()) f |= kIsotropic;
     // Quiescent: (nearly) at rest and stress-free, so every term of a pair of two such particles
     // vanishes or is negligible: v_ij ≈ 0 (continuity, viscosity, L) and σ ≈ R ≈ 0 (force).
     const bool quiet = v.cwiseAbs().maxCoeff() <= quiet_v_[P_->mat[i]] &&
