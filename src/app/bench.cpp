@@ -345,11 +345,28 @@ int runBench(const BenchOptions& options) {
                                                    : plane;
       for (int threads : options.threads)
         for (const std::string& precision : options.precisions)
-          for (bool skip : {false, true})
-            for (const std::string& kernel : options.kernels)
-              rows.push_back(
-                  slab ? measure<3>(g, target, threads, precision, kernel, skip, options)
-                       : measure<2>(g, target, threads, precision, kernel, skip, options));
+          for (bool skip : {false, true}) {
+            std::vector<Row> best(options.kernels.size());
+            std::vector<std::vector<double>> walls(options.kernels.size());
+            for (int rep = 0; rep < options.repeat; ++rep)
+              for (std::size_t kk = 0; kk < options.kernels.size(); ++kk) {
+                const std::string& kernel = options.kernels[kk];
+                Row row = slab ? measure<3>(g, target, threads, precision, kernel, skip, options)
+                               : measure<2>(g, target, threads, precision, kernel, skip, options);
+                walls[kk].push_back(row.wall_s);
+                if (rep == 0 || row.wall_s < best[kk].wall_s) best[kk] = row;
+              }
+            for (std::size_t kk = 0; kk < options.kernels.size(); ++kk) {
+              if (options.repeat > 1) {
+                std::sort(walls[kk].begin(), walls[kk].end());
+                fmt::print("  {} {}: fastest of {} runs kept ({:.3f} s); the others {:.3f} s\n",
+                           options.kernels[kk], skip ? "skip quiescent" : "all pairs",
+                           options.repeat, walls[kk].front(),
+                           fmt::join(walls[kk].begin() + 1, walls[kk].end(), " "));
+              }
+              rows.push_back(best[kk]);
+            }
+          }
     }
   }
 
@@ -358,7 +375,8 @@ int runBench(const BenchOptions& options) {
   // (state read, slot gather/scatter, pair-loop streams, integration: counted from the arrays).
   constexpr double kFlopsPerPair = 146.0, kBytesPerParticleStep = 1000.0;
   std::ostringstream js;
-  js << "{\n  \"case\": \"" << base.name << "\",\n  \"steps\": " << options.steps << ",\n";
+  js << "{\n  \"case\": \"" << base.name << "\",\n  \"steps\": " << options.steps
+     << ",\n  \"repeat\": " << options.repeat << ",\n";
   js << fmt::format(
       "  \"machine\": {{\"triad_bandwidth_B_s\": {:.4g}, \"scalar_flops\": {:.4g}, "
       "\"vector_flops\": {:.4g}, \"vector_instruction_set\": \"{}\", \"omp_max_threads\": {}}},\n",

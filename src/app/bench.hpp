@@ -13,6 +13,10 @@ struct BenchOptions {
   std::vector<long> sizes = {50000, 200000, 700000};
   std::vector<int> threads = {1, 2};
   int steps = 100;
+  // Each configuration runs `repeat` times, its kernels interleaved (scalar, vector, scalar, …),
+  // and the fastest run of each is kept: this shared machine has slow spells of seconds that
+  // slow a whole run by up to 60 %, and the fastest of several is what the code can do.
+  int repeat = 1;
   std::vector<std::string> precisions = {"float64"};  // pair-loop arithmetic, see pair_precision
   // pair-loop code (numerics.pair_kernel): each size runs with each, in the same process
   std::vector<std::string> kernels = {"scalar", "vector"};

@@ -54,6 +54,11 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", bench_opts.threads, "thread counts")->capture_default_str();
   bench->add_option("--steps", bench_opts.steps, "steps per run")->capture_default_str();
   bench
+      ->add_option("--repeat", bench_opts.repeat,
+                   "runs per configuration, the kernels interleaved; the fastest is kept")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bench
       ->add_option("--pair-precision", bench_opts.precisions,
                    "pair-loop arithmetic (float64, float32; several: one run each)")
       ->capture_default_str()
