@@ -28,6 +28,7 @@ template <bool DensityWeighted, class M, class V, class R>
 
 // The part of the pair force from one particle's stress (for the r–z ring defects): Hu & Adams
 // 2w ρ_other/(ρ_i + ρ_j) σ_own ∇W (`dw_weight` = 2w ρ_other/(ρ_i + ρ_j)), else w σ_own ∇W.
+// `s_own`: a matrix, or (the isotropic form) the scalar σ_00.
 template <bool DensityWeighted, class M, class V, class R>
 [[gnu::always_inline]] inline V stressForcePart(R dw_weight, const M& s_own, R w, const V& s_grad,
                                                 const V& gradW) {
@@ -148,9 +149,9 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
     if constexpr (Isotropic) {
       pi_own = A(Rec::kSigma), pj_own = Bq(Rec::kSigma);
       if constexpr (DensityWeighted) {  // equations::densityWeightedStress, one element
-        const R inv_ij = R(1) / (rhoi + rhoj), inv_ji = R(1) / (rhoj + rhoi);
-        si_g = ((rhoj * inv_ij) * pi_own + (rhoi * inv_ij) * pj_own) * gradW;
-        sj_g = ((rhoi * inv_ji) * pj_own + (rhoj * inv_ji) * pi_own) * gradW;
+        const R inv = R(1) / (rhoi + rhoj);
+        si_g = ((rhoj * inv) * pi_own + (rhoi * inv) * pj_own) * gradW;
+        sj_g = si_g;  // the pair's one stress (the sum in the other order has the same bits)
       } else {
         si_g = pi_own * gradW;
         sj_g = pj_own * gradW;
@@ -165,7 +166,8 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
       si_own = sia + fn * aia;
       sj_own = sja + fn * aja;
       si_g = pairStressGrad<DensityWeighted>(si_own, sj_own, rhoi, rhoj, gradW);
-      sj_g = pairStressGrad<DensityWeighted>(sj_own, si_own, rhoj, rhoi, gradW);
+      // Hu & Adams: the pair's one stress, the same bits in either order (a + b = b + a).
+      sj_g = DensityWeighted ? si_g : pairStressGrad<false>(sj_own, si_own, rhoj, rhoi, gradW);
     }
     const R vv = Vi * Vj;
     const V F = equations::pairForce(wi, wj, si_g, sj_g, vv, q, gradW);
@@ -183,13 +185,9 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
         const R two_w = R(2) * wi / (rhoi + rhoj);
         // The force's parts from σ_i, σ_j (pair_rates.cpp, the same split).
         V F_i, F_j;
-        if constexpr (Isotropic) {  // stressForcePart with σ_own = σ_00 I
-          if constexpr (DensityWeighted) {
-            F_i = (two_w * rhoj) * (pi_own * gradW);
-            F_j = (two_w * rhoi) * (pj_own * gradW);
-          } else {
-            F_i = wi * si_g, F_j = wj * sj_g;
-          }
+        if constexpr (Isotropic) {  // σ_own = σ_00 I: the scalar σ_00 for the matrix
+          F_i = stressForcePart<DensityWeighted>(two_w * rhoj, pi_own, wi, si_g, gradW);
+          F_j = stressForcePart<DensityWeighted>(two_w * rhoi, pj_own, wj, sj_g, gradW);
         } else {
           F_i = stressForcePart<DensityWeighted>(two_w * rhoj, si_own, wi, si_g, gradW);
           F_j = stressForcePart<DensityWeighted>(two_w * rhoi, sj_own, wj, sj_g, gradW);
