@@ -28,6 +28,12 @@ find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# Domain decomposition across processes: OpenMPI and Zoltan's partitioners (Debian's
+# libopenmpi-dev, libtrilinos-zoltan-dev; its CMake targets name the Scotch and zlib libraries,
+# hence libptscotch-dev, libscotch-dev, zlib1g-dev). Without mpirun, undex never initialises MPI.
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(Zoltan CONFIG REQUIRED)
+find_path(ZOLTAN_INCLUDE_DIR zoltan.h PATH_SUFFIXES trilinos REQUIRED)
 
 add_subdirectory(src)
 if(UNDEX_WITH_RENDER)

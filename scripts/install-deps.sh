@@ -3,6 +3,7 @@
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config libvtk9-dev libosmesa6-dev libhdf5-dev libeigen3-dev
       libtomlplusplus-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev libbenchmark-dev
+      libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev libptscotch-dev libscotch-dev zlib1g-dev
       fonts-dejavu-core)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -7,13 +7,17 @@ file(GLOB_RECURSE UNDEX_SOLVER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/sph/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/case/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/parallel/*.cpp)
 add_library(undex_solver STATIC ${UNDEX_SOLVER_SOURCES})
 target_include_directories(undex_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(undex_solver PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt spdlog::spdlog
-  PkgConfig::TOMLPP ${HDF5_C_LIBRARIES})
+  PkgConfig::TOMLPP ${HDF5_C_LIBRARIES} MPI::MPI_C trilinos_zoltan)
 target_include_directories(undex_solver PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_include_directories(undex_solver PRIVATE ${ZOLTAN_INCLUDE_DIR})
 target_compile_definitions(undex_solver PUBLIC UNDEX_VERSION="${PROJECT_VERSION}")
+# MPI's C interface only: OpenMPI's mpi.h would otherwise pull in the removed C++ bindings.
+target_compile_definitions(undex_solver PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 
 # The batched pair loop is compiled for three instruction sets (target_clones, sph/pair_batch.hpp)
 # and must round like the scalar loop: no fused multiply–add, no errno from sqrt (which would keep

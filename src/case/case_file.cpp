@@ -415,6 +415,7 @@ void parseNumerics(const Reader& top, Scene& scene) {
             "adaptive_h_max_ratio",
             "symmetry",
             "sort_interval",
+            "rebalance_imbalance",
             "skip_quiescent",
             "quiescent_tolerance",
             "threads",
@@ -495,6 +496,10 @@ void parseNumerics(const Reader& top, Scene& scene) {
       static_cast<long>(r.integer("max_steps", nm.max_steps, 1, std::numeric_limits<long>::max()));
   nm.dt_floor_s = r.quantity("dt_floor", Dimension::Time, nm.dt_floor_s);
   r.require("dt_floor", nm.dt_floor_s > 0.0, "positive", nm.dt_floor_s);
+  nm.rebalance_imbalance =
+      r.quantity("rebalance_imbalance", Dimension::Dimensionless, nm.rebalance_imbalance);
+  r.require("rebalance_imbalance", nm.rebalance_imbalance >= 1.0, "at least 1",
+            nm.rebalance_imbalance);
   nm.energy_drift_limit =
       r.quantity("energy_drift_limit", Dimension::Dimensionless, nm.energy_drift_limit);
   r.require("energy_drift_limit", nm.energy_drift_limit > 0.0, "positive", nm.energy_drift_limit);

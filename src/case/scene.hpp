@@ -160,6 +160,9 @@ struct Numerics {
   double energy_drift_limit = 0.01;
   std::vector<SymmetryPlane> symmetry;
   int sort_interval = 20;  // steps between cell re-sorts of the particle arrays
+  // MPI: the regions are cut again when the most loaded rank carries more than this multiple of
+  // the mean load (cost weights, Simulation::costWeight); otherwise particles only migrate.
+  double rebalance_imbalance = 1.1;
   // Skip cell pairs whose particles are all quiescent: every velocity component ≤ tol·c0 and every
   // stress component ≤ tol·ρ0c0² of the particle's material (c0 its sound speed at ρ0, e0): water
   // no wave has reached. Exactly-zero pairs contribute nothing; the SPH stencil spreads a front's

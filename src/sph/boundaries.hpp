@@ -23,11 +23,14 @@ class MirrorGhosts {
   MirrorGhosts() = default;
   explicit MirrorGhosts(std::vector<SymmetryPlane> planes) : planes_(std::move(planes)) {}
 
-  // Resizes P to n_real + ghosts and fills the ghosts: every real particle within `reach` of a
+  // Resizes P to its size + ghosts and fills the ghosts: every particle within `reach` of a
   // plane is mirrored across it; a second plane also mirrors the first plane's ghosts (corner
   // ghosts), testing the ghost's own position so that parallel planes do not mirror each other's.
   void build(Particles<Dim>& P, double reach) {
-    const std::size_t nr = P.n_real;
+    // Sources: the real particles and, under MPI, the halo copies appended after them (a mirror
+    // image of another rank's particle can fall within the support of one of ours; it then lies
+    // within the support itself, since a reflection is never nearer than the original).
+    const std::size_t nr = P.size();
     src_.clear();
     mask_.clear();
     for (std::size_t k = 0; k < planes_.size(); ++k) {

@@ -31,8 +31,10 @@ burn::ProgrammedBurn Simulation<Dim>::programmedBurn(const Material& mat) const 
 
 template <int Dim>
 Simulation<Dim>::Simulation(std::vector<Material> materials, Numerics numerics,
-                            const InitialParticles<Dim>& init, DetonationSetup<Dim> detonation)
-    : mats_(std::move(materials)),
+                            const InitialParticles<Dim>& init, DetonationSetup<Dim> detonation,
+                            parallel::Communicator comm)
+    : reduce_(comm),
+      mats_(std::move(materials)),
       num_(std::move(numerics)),
       det_(detonation),
       geom_{num_.geometry},
@@ -40,46 +42,96 @@ Simulation<Dim>::Simulation(std::vector<Material> materials, Numerics numerics,
       rates_(mats_, num_) {
   if (Dim != 2 && geom_.axisymmetric())
     throw InputError("", 0, "numerics.geometry", "axisymmetric geometry is a 2D (r-z) model");
+  if (comm.distributed()) decomp_ = std::make_unique<parallel::Decomposition<Dim>>(comm);
   initialize(init);
 }
 
 template <int Dim>
 void Simulation<Dim>::initialize(const InitialParticles<Dim>& init) {
-  const std::size_t n = init.x.size();
-  if (n == 0) throw InputError("", 0, "bodies", "the scene has no particles");
+  const std::size_t n_all = init.x.size();
+  if (n_all == 0) throw InputError("", 0, "bodies", "the scene has no particles");
+  // Under MPI each rank starts from an equal slice of the scene; the first rebalance below moves
+  // every particle to the rank whose region holds it.
+  const auto& comm = reduce_.communicator();
+  const std::size_t first = n_all * std::size_t(comm.rank()) / std::size_t(comm.size());
+  const std::size_t n = n_all * std::size_t(comm.rank() + 1) / std::size_t(comm.size()) - first;
   P_.resize(n);
   P_.n_real = n;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = first + k;  // the scene's index: the particle's id
     const Material& mat = mats_.at(init.mat[i]);
-    P_.x[i] = init.x[i];
-    P_.x0[i] = init.x[i];
-    P_.v[i] = init.v.empty() ? Vec<Dim>::Zero() : init.v[i];
-    P_.rho[i] = init.rho.empty() ? mat.density0_kg_m3 : init.rho[i];
-    P_.e[i] = init.e.empty() ? mat.e0_J_kg : init.e[i];
+    P_.x[k] = init.x[i];
+    P_.x0[k] = init.x[i];
+    P_.v[k] = init.v.empty() ? Vec<Dim>::Zero() : init.v[i];
+    P_.rho[k] = init.rho.empty() ? mat.density0_kg_m3 : init.rho[i];
+    P_.e[k] = init.e.empty() ? mat.e0_J_kg : init.e[i];
     // ρ A per metre in plane strain, 2π r ρ A (the ring) in r–z.
     const double rho0 = init.rho.empty() ? mat.density0_kg_m3 : init.rho[i];
-    P_.m[i] = geom_.massFromArea(rho0, init.volume[i], init.x[i][0]);
+    P_.m[k] = geom_.massFromArea(rho0, init.volume[i], init.x[i][0]);
     // h0 from the particle's own volume (square lattice: h_over_dx·dx; polar rings and
     // equal-mass set-ups get theirs).
     const double h0 = num_.h_over_dx * std::pow(init.volume[i], 1.0 / Dim);
-    P_.h0[i] = h0;
-    P_.h[i] = h0;
-    P_.mat[i] = init.mat[i];
-    P_.body[i] = init.body.empty() ? 0 : init.body[i];
-    P_.id[i] = static_cast<int>(i);
-    P_.S[i].setZero();
-    P_.eps_p[i] = P_.damage[i] = 0.0;
-    P_.failed[i] = 0;
-    P_.light_time[i] = std::numeric_limits<double>::infinity();
+    P_.h0[k] = h0;
+    P_.h[k] = h0;
+    P_.mat[k] = init.mat[i];
+    P_.body[k] = init.body.empty() ? 0 : init.body[i];
+    P_.id[k] = static_cast<int>(i);
+    P_.S[k].setZero();
+    P_.eps_p[k] = P_.damage[k] = 0.0;
+    P_.failed[k] = 0;
+    P_.light_time[k] = std::numeric_limits<double>::infinity();
     if (mat.explosive) {
       if (det_.mode == Detonation::Mode::Instantaneous) {
-        P_.light_time[i] = 0.0;
+        P_.light_time[k] = 0.0;
       } else if (det_.mode == Detonation::Mode::Programmed) {
-        P_.light_time[i] = programmedBurn(mat).lightingTime((init.x[i] - det_.point).norm());
+        P_.light_time[k] = programmedBurn(mat).lightingTime((init.x[i] - det_.point).norm());
       }
     }
   }
+  if (decomp_) {
+    std::vector<double> w(P_.n_real);
+    for (std::size_t i = 0; i < P_.n_real; ++i) w[i] = costWeight(i);
+    decomp_->rebalance(P_, w);
+    ++rebalances_;
+  }
   sortParticles();
+}
+
+template <int Dim>
+double Simulation<Dim>::costWeight(std::size_t i) const {
+  // Relative pair-loop cost per particle: a particle with strength gathers and scatters a stress
+  // tensor, its artificial stress and the Jaumann rate and goes through the radial return; the
+  // factor is the measured cost ratio of a steel to a water particle (README, "Running on several
+  // processes").
+  constexpr double kStrengthCost = 2.0;
+  return mats_[P_.mat[i]].hasStrength() && !P_.failed[i] ? kStrengthCost : 1.0;
+}
+
+template <int Dim>
+double Simulation<Dim>::localLoad() const {
+  double load = 0.0;
+  for (std::size_t i = 0; i < P_.n_real; ++i) load += costWeight(i);
+  return load;
+}
+
+template <int Dim>
+void Simulation<Dim>::redistribute() {
+  const auto t0 = Clock::now();
+  const auto& comm = reduce_.communicator();
+  const double load = localLoad();
+  const std::vector<double> loads = comm.allGather(&load, 1);
+  double most = 0.0, total = 0.0;
+  for (double l : loads) most = std::max(most, l), total += l;
+  const double mean = total / comm.size();
+  if (most > num_.rebalance_imbalance * mean) {
+    std::vector<double> w(P_.n_real);
+    for (std::size_t i = 0; i < P_.n_real; ++i) w[i] = costWeight(i);
+    migrated_ += long(decomp_->rebalance(P_, w));
+    ++rebalances_;
+  } else {
+    migrated_ += long(decomp_->migrate(P_));
+  }
+  timings_.migrate += secondsSince(t0);
 }
 
 template <int Dim>
@@ -141,14 +193,22 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
   // The kernel support 2 h; with a consistent solid gradient (sph/solid_stress.hpp) a ghost within
   // the support of a real particle needs its own fit, which reaches another 2 h.
   const double reach = num_.solid_gradient == SolidGradient::Kernel ? 2.0 : 4.0;
+  if (decomp_) {  // other ranks' particles first: the mirror ghosts are built from them too
+    halos_ = decomp_->appendHalos(P_, reach * hmax, halo_margin_m_);
+    timings_.halos += secondsSince(t0);
+    t0 = Clock::now();
+  }
   ghosts_.build(P_, reach * hmax);
   timings_.ghosts += secondsSince(t0);
   const std::size_t n = P_.size();
-  t0 = Clock::now();
-  grid_.build(P_.x, n, 2.0 * hmax);
-  timings_.grid += secondsSince(t0);
-  t0 = Clock::now();
-  const auto result = rates_.evaluate(P_, grid_, integrator_, revert_hdt);
+  typename PairRates<Dim>::Result result{std::numeric_limits<double>::infinity(), 0};
+  if (n > 0) {  // a rank whose region holds no particle has nothing to evaluate
+    t0 = Clock::now();
+    grid_.build(P_.x, n, 2.0 * hmax);
+    timings_.grid += secondsSince(t0);
+    t0 = Clock::now();
+    result = rates_.evaluate(P_, grid_, integrator_, revert_hdt);
+  }
   dt_bound_ = reduce_.min(result.dt_bound_s);
   pairs_ = result.pairs;
   timings_.pairs += secondsSince(t0);
@@ -164,7 +224,9 @@ double Simulation<Dim>::nextDt() const {
 
 template <int Dim>
 void Simulation<Dim>::step() {
+  if (decomp_) redistribute();  // no stage in flight: every particle is at qⁿ
   if (!have_rates_) {
+    halo_margin_m_ = 0.0;
     computeRates(0.0);
     have_rates_ = true;
     dt_ = nextDt();
@@ -178,6 +240,9 @@ void Simulation<Dim>::step() {
   auto t0 = Clock::now();
   const double dt = dt_;
   const double hdt = 0.5 * dt;
+  if (decomp_)  // the predictor moves each particle by ½dt·v before the halos are chosen
+    halo_margin_m_ =
+        hdt * reduce_.maxOver(P_.n_real, [&](std::size_t i) { return P_.v[i].norm(); });
   integrator_.predict(P_, dt, mats_, num_.min_density_ratio);
   timings_.integrate += secondsSince(t0);
   const double t_start = time_;
@@ -235,7 +300,9 @@ void Simulation<Dim>::checkState() const {
 template <int Dim>
 void Simulation<Dim>::sortParticles() {
   const std::size_t n = P_.n_real;
-  grid_.build(P_.x, n, 2.0 * std::max(maxSmoothingLength(), 1e-12));
+  const double hmax = maxSmoothingLength();  // collective: every rank calls it
+  if (n == 0) return;
+  grid_.build(P_.x, n, 2.0 * std::max(hmax, 1e-12));
   const auto& order = grid_.order();
   P_.forEachArray([&](auto& a) {
     using T = typename std::decay_t<decltype(a)>::value_type;

@@ -14,6 +14,7 @@
 // continuous time (equations.hpp says how).
 #pragma once
 #include <functional>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -21,6 +22,8 @@
 #include "case/scene.hpp"
 #include "materials/burn/programmed_burn.hpp"
 #include "materials/material.hpp"
+#include "parallel/communicator.hpp"
+#include "parallel/decomposition.hpp"
 #include "parallel/reduce.hpp"
 #include "sph/boundaries.hpp"
 #include "sph/energy_guard.hpp"
@@ -51,13 +54,17 @@ struct DetonationSetup {
 
 struct StepTimings {  // accumulated wall seconds by phase
   double eos = 0, ghosts = 0, grid = 0, pairs = 0, integrate = 0, sort = 0;
+  double halos = 0, migrate = 0;  // MPI: halo exchange, migration and rebalancing
 };
 
 template <int Dim>
 class Simulation {
  public:
+  // `init` is the whole scene. With a distributed communicator (MPI) every rank passes the same
+  // scene and keeps the particles of its region (parallel/decomposition.hpp); ids are the scene's
+  // indices on every rank count.
   Simulation(std::vector<Material> materials, Numerics numerics, const InitialParticles<Dim>& init,
-             DetonationSetup<Dim> detonation = {});
+             DetonationSetup<Dim> detonation = {}, parallel::Communicator comm = {});
 
   void step();
   // Advance until time ≥ t_end (the last step is not shortened).
@@ -76,6 +83,14 @@ class Simulation {
   double totalMass() const;
   const StepTimings& timings() const { return timings_; }
   std::size_t pairCount() const { return pairs_; }
+  // MPI: this rank's share; halo copies in the last evaluation; rebalances so far.
+  const parallel::Communicator& communicator() const { return reduce_.communicator(); }
+  std::size_t haloCount() const { return halos_; }
+  std::size_t haloBytesSent() const { return decomp_ ? decomp_->haloBytesSent() : 0; }
+  long rebalanceCount() const { return rebalances_; }
+  long migratedCount() const { return migrated_; }  // particles this rank sent to others so far
+  // Σ cost weight of this rank's particles (the load the decomposition balances).
+  double localLoad() const;
 
   // --- checkpoint/restart (src/io/checkpoint) ---
   // Besides the particle arrays (all of them, including the previous evaluation's rates that the
@@ -118,6 +133,11 @@ class Simulation {
   // particles are also taken back to qⁿ (PairRates::evaluate).
   void computeRates(double revert_hdt);
   void sortParticles();
+  // MPI: migrate the particles that left this rank's region, or rebalance when the load is more
+  // uneven than numerics' threshold (at the start of a step, when no stage is in flight).
+  void redistribute();
+  // The decomposition's estimate of a particle's pair-loop cost, relative to a water particle.
+  double costWeight(std::size_t i) const;
   void checkState() const;
   double nextDt() const;
 
@@ -136,6 +156,11 @@ class Simulation {
   bool have_rates_ = false;
   std::size_t pairs_ = 0;
   StepTimings timings_;
+  std::unique_ptr<parallel::Decomposition<Dim>> decomp_;  // MPI only (more than one rank)
+  std::size_t halos_ = 0;
+  long rebalances_ = 0;
+  long migrated_ = 0;
+  double halo_margin_m_ = 0.0;          // how far a particle moved since the step's migration [m]
   PredictorCorrector<Dim> integrator_;  // holds ρⁿ between its stages
   // view buffers (3D-padded positions, velocity, displacement, stress; von Mises)
   std::vector<double> vb_pos_, vb_vel_, vb_disp_, vb_sig_, vb_vm_;
