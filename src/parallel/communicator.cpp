@@ -51,6 +51,22 @@ bool Communicator::any(bool local) const {
   return out != 0;
 }
 
+void Communicator::maxInPlace(std::vector<double>& values) const {
+  if (!distributed() || values.empty()) return;
+  check(MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE,
+                      MPI_MAX, commOf(handle_)),
+        "Allreduce");
+}
+
+void Communicator::broadcast(std::vector<char>& bytes) const {
+  if (!distributed()) return;
+  long n = static_cast<long>(bytes.size());
+  check(MPI_Bcast(&n, 1, MPI_LONG, 0, commOf(handle_)), "Bcast");
+  bytes.resize(static_cast<std::size_t>(n));
+  if (n > static_cast<long>(INT32_MAX)) throw std::runtime_error("a broadcast over 2 GiB");
+  check(MPI_Bcast(bytes.data(), static_cast<int>(n), MPI_BYTE, 0, commOf(handle_)), "Bcast");
+}
+
 std::vector<double> Communicator::allGather(const double* local, int count) const {
   std::vector<double> all(static_cast<std::size_t>(size_) * static_cast<std::size_t>(count));
   if (!distributed()) {

@@ -25,6 +25,10 @@ class Communicator {
   double min(double local) const;
   double max(double local) const;
   bool any(bool local) const;
+  // Element-wise maximum over the ranks, on every rank (exact in any order).
+  void maxInPlace(std::vector<double>& values) const;
+  // Rank 0's bytes on every rank.
+  void broadcast(std::vector<char>& bytes) const;
   // Every process's `count` values, in rank order (size()·count values).
   std::vector<double> allGather(const double* local, int count) const;
   std::vector<long> allGather(long local) const;

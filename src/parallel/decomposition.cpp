@@ -5,6 +5,7 @@
 #include <zoltan.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -162,28 +163,52 @@ std::size_t Decomposition<Dim>::rebalance(Particles<Dim>& P, const std::vector<d
          "LB_Partition");
   Zoltan_LB_Free_Part(&import_gids, &import_lids, &import_procs, &import_parts);
   Zoltan_LB_Free_Part(&export_gids, &export_lids, &export_procs, &export_parts);
-  int ndim = 0;
-  double lo[3], hi[3];
-  zcheck(Zoltan_RCB_Box(zz_, comm_.rank(), &ndim, &lo[0], &lo[1], &lo[2], &hi[0], &hi[1], &hi[2]),
-         "RCB_Box");
-  for (int d = 0; d < 3; ++d) own_.lo[d] = lo[d], own_.hi[d] = hi[d];
+  boxes_.assign(std::size_t(comm_.size()), Region{});
+  for (int r = 0; r < comm_.size(); ++r) {
+    Region& b = boxes_[std::size_t(r)];
+    int ndim = 0;
+    zcheck(
+        Zoltan_RCB_Box(zz_, r, &ndim, &b.lo[0], &b.lo[1], &b.lo[2], &b.hi[0], &b.hi[1], &b.hi[2]),
+        "RCB_Box");
+  }
   have_cuts_ = true;
   return migrate(P);
 }
 
 template <int Dim>
 int Decomposition<Dim>::ownerOf(const Vec<Dim>& x) const {
-  double c[3] = {0, 0, 0};
-  for (int d = 0; d < Dim; ++d) c[d] = x[d];
-  int proc = -1, part = -1;
-  zcheck(Zoltan_LB_Point_PP_Assign(zz_, c, &proc, &part), "Point_PP_Assign");
-  return proc;
+  for (std::size_t r = 0; r < boxes_.size(); ++r) {
+    bool in = true;
+    for (int d = 0; d < Dim; ++d) in = in && boxes_[r].lo[d] <= x[d] && x[d] < boxes_[r].hi[d];
+    if (in) return static_cast<int>(r);
+  }
+  return -1;  // beyond ±DBL_MAX: not a position (the blow-up check names it)
+}
+
+template <int Dim>
+std::vector<double> Decomposition<Dim>::regions() const {
+  std::vector<double> v;
+  for (const Region& b : boxes_) {
+    v.insert(v.end(), b.lo, b.lo + 3);
+    v.insert(v.end(), b.hi, b.hi + 3);
+  }
+  return v;
+}
+
+template <int Dim>
+void Decomposition<Dim>::restoreRegions(const std::vector<double>& v) {
+  if (v.size() != 6 * std::size_t(comm_.size()))
+    throw std::invalid_argument("the regions are those of another number of ranks");
+  boxes_.assign(std::size_t(comm_.size()), Region{});
+  for (std::size_t r = 0; r < boxes_.size(); ++r)
+    for (int d = 0; d < 3; ++d) boxes_[r].lo[d] = v[6 * r + d], boxes_[r].hi[d] = v[6 * r + 3 + d];
+  have_cuts_ = true;
 }
 
 template <int Dim>
 bool Decomposition<Dim>::insideOwnRegion(const Vec<Dim>& x, double grow) const {
   for (int d = 0; d < Dim; ++d)
-    if (!(x[d] - grow > own_.lo[d] && x[d] + grow < own_.hi[d])) return false;
+    if (!(x[d] - grow > own().lo[d] && x[d] + grow < own().hi[d])) return false;
   return true;
 }
 
@@ -227,23 +252,34 @@ std::size_t Decomposition<Dim>::migrate(Particles<Dim>& P) {
 }
 
 template <int Dim>
-std::size_t Decomposition<Dim>::appendHalos(Particles<Dim>& P, double reach, double margin) {
+std::size_t Decomposition<Dim>::appendHalos(Particles<Dim>& P, double reach, double margin,
+                                            const CellLattice* cells) {
   const std::size_t n = P.n_real;
   const int me = comm_.rank();
   const auto nranks = static_cast<std::size_t>(comm_.size());
   const double R = reach + margin;
   std::vector<std::vector<std::size_t>> to(nranks);
-  std::vector<int> procs(nranks), parts(nranks);
   for (std::size_t i = 0; i < n; ++i) {
-    if (insideOwnRegion(P.x[i], R)) continue;  // its box meets no other region
     double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-    for (int d = 0; d < Dim; ++d) lo[d] = P.x[i][d] - R, hi[d] = P.x[i][d] + R;
-    int nprocs = 0, nparts = 0;
-    zcheck(Zoltan_LB_Box_PP_Assign(zz_, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], procs.data(),
-                                   &nprocs, parts.data(), &nparts),
-           "Box_PP_Assign");
-    for (int k = 0; k < nprocs; ++k)
-      if (procs[k] != me) to[static_cast<std::size_t>(procs[k])].push_back(i);
+    for (int d = 0; d < Dim; ++d) {
+      double a = P.x[i][d], b = P.x[i][d];
+      if (cells) {  // the box of the particle's cell (CellGrid's binning)
+        const double k = std::trunc((P.x[i][d] - cells->origin[d]) / cells->cell_m);
+        a = cells->origin[d] + k * cells->cell_m;
+        b = a + cells->cell_m;
+      }
+      lo[d] = a - R, hi[d] = b + R;
+    }
+    bool inside = true;  // the box meets no other region
+    for (int d = 0; d < Dim; ++d) inside = inside && lo[d] > own().lo[d] && hi[d] < own().hi[d];
+    if (inside) continue;
+    for (std::size_t r = 0; r < nranks; ++r) {
+      if (int(r) == me) continue;
+      bool meets = true;
+      for (int d = 0; d < Dim; ++d)
+        meets = meets && lo[d] <= boxes_[r].hi[d] && boxes_[r].lo[d] <= hi[d];
+      if (meets) to[r].push_back(i);
+    }
   }
   auto ghostField = [](const FieldInfo& f) { return f.ghost != GhostCopy::No; };
   std::vector<std::vector<char>> send(nranks);
@@ -255,6 +291,41 @@ std::size_t Decomposition<Dim>::appendHalos(Particles<Dim>& P, double reach, dou
   std::vector<std::size_t> piece;
   const std::vector<char> recv = comm_.exchange(send, piece);
   return unpack(P, n, recv, piece, ghostField);
+}
+
+template <int Dim>
+void Decomposition<Dim>::gather(const Particles<Dim>& P, Particles<Dim>& out, bool to_all) const {
+  auto all = [](const FieldInfo&) { return true; };
+  std::vector<std::size_t> list(P.n_real);
+  for (std::size_t i = 0; i < P.n_real; ++i) list[i] = i;
+  std::vector<char> mine;
+  pack(P, list, all, mine);
+  std::vector<char> recv;
+  std::vector<std::size_t> piece;
+  if (to_all) {
+    recv = comm_.exchange(std::vector<std::vector<char>>(std::size_t(comm_.size()), mine), piece);
+  } else {
+    // Each piece's size from its particle count (the gather itself carries only bytes).
+    const std::vector<long> counts = comm_.allGather(static_cast<long>(P.n_real));
+    const std::size_t rec = recordBytes(P, all);
+    recv = comm_.gatherToRoot(mine);
+    if (comm_.rank() == 0)
+      for (long c : counts) piece.push_back(std::size_t(c) * rec);
+  }
+  out.resize(0);
+  const std::size_t n = unpack(out, 0, recv, piece, all);
+  out.n_real = n;
+  // In id order: the same layout whatever the number of ranks.
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return out.id[a] < out.id[b]; });
+  out.forEachArray([&](auto& a) {
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    std::vector<T> tmp(n);
+    for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
+    a.swap(tmp);
+  });
 }
 
 template class Decomposition<1>;

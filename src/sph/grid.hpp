@@ -16,8 +16,11 @@ class CellGrid {
  public:
   static_assert(Dim >= 1 && Dim <= 3, "the grid is written for 1D, 2D and 3D");
 
-  // Bin particles [0, n) of `x` into cells of edge `cell_size`.
-  void build(const std::vector<Vec<Dim>>& x, std::size_t n, double cell_size) {
+  // Bin particles [0, n) of `x` into cells of edge `cell_size`. The cells start at the particles'
+  // lowest corner, or (`origin`, at or below every particle; MPI) on the lattice origin + k·cell,
+  // so that the ranks' grids are pieces of one grid: the one a single process would build.
+  void build(const std::vector<Vec<Dim>>& x, std::size_t n, double cell_size,
+             const Vec<Dim>* origin = nullptr) {
     cell_size_ = cell_size;
     lo_ = x[0];
     Vec<Dim> hi = x[0];
@@ -25,9 +28,17 @@ class CellGrid {
       lo_ = lo_.cwiseMin(x[i]);
       hi = hi.cwiseMax(x[i]);
     }
+    // Cell k along an axis holds (x − lo)/cell ∈ [k + skip, k + skip + 1), truncated as one
+    // process does with lo its lowest particle, so that both bin every particle alike.
+    for (int d = 0; d < 3; ++d) skip_[d] = 0;
+    if (origin) {
+      for (int d = 0; d < Dim; ++d) skip_[d] = std::int64_t((lo_[d] - (*origin)[d]) / cell_size);
+      lo_ = *origin;
+    }
     std::int64_t cells[3] = {1, 1, 1};
     for (int d = 0; d < Dim; ++d)
-      cells[d] = std::max<std::int64_t>(1, std::int64_t((hi[d] - lo_[d]) / cell_size) + 1);
+      cells[d] =
+          std::max<std::int64_t>(1, std::int64_t((hi[d] - lo_[d]) / cell_size) - skip_[d] + 1);
     // 3D: the rows (the grid's last, slowest axis, over which the stripes run in parallel) go
     // along the physical axis with the most cells, so that a thin slab or plate still has many
     // stripes; the other two keep their order. 1D and 2D: the natural order (rows along y).
@@ -140,7 +151,7 @@ class CellGrid {
     std::int64_t c[3] = {0, 0, 0}, lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (int d = 0; d < Dim; ++d) {
       const int a = axis_[d];
-      c[d] = std::int64_t(std::floor((p[a] - lo_[a]) / cell_size_));
+      c[d] = std::int64_t(std::floor((p[a] - lo_[a]) / cell_size_)) - skip_[a];
       lo[d] = c[d] - 1, hi[d] = c[d] + 1;
     }
     for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
@@ -161,7 +172,7 @@ class CellGrid {
     std::int64_t c = 0, stride = 1;
     for (int d = 0; d < Dim; ++d) {
       const int a = axis_[d];
-      std::int64_t k = std::int64_t((p[a] - lo_[a]) / cell_size_);
+      std::int64_t k = std::int64_t((p[a] - lo_[a]) / cell_size_) - skip_[a];
       k = std::clamp<std::int64_t>(k, 0, dims_[d] - 1);
       c += k * stride;
       stride *= dims_[d];
@@ -169,7 +180,8 @@ class CellGrid {
     return c;
   }
   double cell_size_ = 1.0;
-  Vec<Dim> lo_;
+  Vec<Dim> lo_;                         // the grid's origin
+  std::int64_t skip_[3] = {0, 0, 0};    // per physical axis: cells of the origin's lattice below
   std::int64_t dims_[3] = {1, 1, 1};    // cells along each grid axis
   int axis_[3] = {0, 1, 2};             // the physical axis of each grid axis
   std::vector<std::uint32_t> cell_of_;  // cell of each particle (cell counts stay below 2^32)

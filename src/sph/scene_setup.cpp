@@ -24,9 +24,10 @@ DetonationSetup<Dim> detonationSetup(const Detonation& detonation) {
 template DetonationSetup<2> detonationSetup<2>(const Detonation&);
 template DetonationSetup<3> detonationSetup<3>(const Detonation&);
 
-Simulation<2> makeSimulation(const Scene& scene, const ParticleLattice& lattice) {
+Simulation<2> makeSimulation(const Scene& scene, const ParticleLattice& lattice,
+                             parallel::Communicator comm) {
   return Simulation<2>(scene.materials, scene.numerics, initialParticles(lattice),
-                       detonationSetup<2>(scene.detonation));
+                       detonationSetup<2>(scene.detonation), comm);
 }
 
 InitialParticles<3> initialParticles(const ParticleLattice3& lattice) {
@@ -39,9 +40,10 @@ InitialParticles<3> initialParticles(const ParticleLattice3& lattice) {
   return init;
 }
 
-Simulation<3> makeSimulation(const Scene& scene, const ParticleLattice3& lattice) {
+Simulation<3> makeSimulation(const Scene& scene, const ParticleLattice3& lattice,
+                             parallel::Communicator comm) {
   return Simulation<3>(scene.materials, scene.numerics, initialParticles(lattice),
-                       detonationSetup<3>(scene.detonation));
+                       detonationSetup<3>(scene.detonation), comm);
 }
 
 }  // namespace undex

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -100,9 +101,10 @@ void Simulation<Dim>::initialize(const InitialParticles<Dim>& init) {
 template <int Dim>
 double Simulation<Dim>::costWeight(std::size_t i) const {
   // Relative pair-loop cost per particle: a particle with strength gathers and scatters a stress
-  // tensor, its artificial stress and the Jaumann rate and goes through the radial return; the
-  // factor is the measured cost ratio of a steel to a water particle (README, "Running on several
-  // processes").
+  // tensor, its artificial stress and the Jaumann rate and goes through the radial return, where
+  // water and products take the isotropic form (one pressure). 2 is an estimate, not a fit: the
+  // isotropic form alone made the vector loop 1.45x faster on the hull bench, and the strength
+  // terms add about as much again.
   constexpr double kStrengthCost = 2.0;
   return mats_[P_.mat[i]].hasStrength() && !P_.failed[i] ? kStrengthCost : 1.0;
 }
@@ -115,6 +117,17 @@ double Simulation<Dim>::localLoad() const {
 }
 
 template <int Dim>
+void Simulation<Dim>::rebalanceNow() {
+  if (!decomp_) return;
+  const auto t0 = Clock::now();
+  std::vector<double> w(P_.n_real);
+  for (std::size_t i = 0; i < P_.n_real; ++i) w[i] = costWeight(i);
+  migrated_ += long(decomp_->rebalance(P_, w));
+  ++rebalances_;
+  timings_.migrate += secondsSince(t0);
+}
+
+template <int Dim>
 void Simulation<Dim>::redistribute() {
   const auto t0 = Clock::now();
   const auto& comm = reduce_.communicator();
@@ -124,13 +137,10 @@ void Simulation<Dim>::redistribute() {
   for (double l : loads) most = std::max(most, l), total += l;
   const double mean = total / comm.size();
   if (most > num_.rebalance_imbalance * mean) {
-    std::vector<double> w(P_.n_real);
-    for (std::size_t i = 0; i < P_.n_real; ++i) w[i] = costWeight(i);
-    migrated_ += long(decomp_->rebalance(P_, w));
-    ++rebalances_;
-  } else {
-    migrated_ += long(decomp_->migrate(P_));
+    rebalanceNow();
+    return;
   }
+  migrated_ += long(decomp_->migrate(P_));
   timings_.migrate += secondsSince(t0);
 }
 
@@ -193,8 +203,25 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
   // The kernel support 2 h; with a consistent solid gradient (sph/solid_stress.hpp) a ghost within
   // the support of a real particle needs its own fit, which reaches another 2 h.
   const double reach = num_.solid_gradient == SolidGradient::Kernel ? 2.0 : 4.0;
-  if (decomp_) {  // other ranks' particles first: the mirror ghosts are built from them too
-    halos_ = decomp_->appendHalos(P_, reach * hmax, halo_margin_m_);
+  // MPI: the cell grid every rank bins into is the one a single process would build, from the
+  // lowest corner of all real particles and their mirror ghosts (found with this rank's own
+  // ghosts, then dropped); whole cells of the other ranks' particles come in as halos, and the
+  // mirror ghosts are then built from real and halo particles. One process: ghosts, then the grid
+  // from their lowest corner.
+  std::optional<typename parallel::Decomposition<Dim>::CellLattice> cells;
+  if (decomp_) {
+    ghosts_.build(P_, reach * hmax);
+    Vec<Dim> lo = Vec<Dim>::Constant(std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < P_.size(); ++i) lo = lo.cwiseMin(P_.x[i]);
+    P_.resize(nr);
+    const auto& comm = reduce_.communicator();
+    const std::vector<double> all = comm.allGather(lo.data(), Dim);
+    for (int r = 0; r < comm.size(); ++r)
+      for (int d = 0; d < Dim; ++d) lo[d] = std::min(lo[d], all[std::size_t(r) * Dim + d]);
+    cells = typename parallel::Decomposition<Dim>::CellLattice{lo, 2.0 * hmax};
+    timings_.ghosts += secondsSince(t0);
+    t0 = Clock::now();
+    halos_ = decomp_->appendHalos(P_, reach * hmax, halo_margin_m_, &*cells);
     timings_.halos += secondsSince(t0);
     t0 = Clock::now();
   }
@@ -204,7 +231,7 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
   typename PairRates<Dim>::Result result{std::numeric_limits<double>::infinity(), 0};
   if (n > 0) {  // a rank whose region holds no particle has nothing to evaluate
     t0 = Clock::now();
-    grid_.build(P_.x, n, 2.0 * hmax);
+    grid_.build(P_.x, n, 2.0 * hmax, cells ? &cells->origin : nullptr);
     timings_.grid += secondsSince(t0);
     t0 = Clock::now();
     result = rates_.evaluate(P_, grid_, integrator_, revert_hdt);
@@ -371,10 +398,18 @@ std::size_t Simulation<Dim>::memoryBytes() const {
 }
 
 template <int Dim>
+const Particles<Dim>& Simulation<Dim>::gathered(bool to_all) {
+  if (!decomp_) return P_;
+  decomp_->gather(P_, gathered_, to_all);
+  return gathered_;
+}
+
+template <int Dim>
 ParticleView Simulation<Dim>::view(const std::string& case_name,
-                                   const std::vector<std::string>& body_names) {
+                                   const std::vector<std::string>& body_names, Scope scope) {
   releaseScratch();
-  const std::size_t n = P_.n_real;
+  const Particles<Dim>& Q = scope == Scope::Gathered ? gathered() : P_;
+  const std::size_t n = Q.n_real;
   vb_pos_.assign(3 * n, 0.0);
   vb_vel_.assign(3 * n, 0.0);
   vb_disp_.assign(3 * n, 0.0);
@@ -382,16 +417,16 @@ ParticleView Simulation<Dim>::view(const std::string& case_name,
   vb_vm_.resize(n);
   if (geom_.axisymmetric()) {
     vb_mpair_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) vb_mpair_[i] = geom_.pairMass(P_.m[i], P_.x[i][0]);
+    for (std::size_t i = 0; i < n; ++i) vb_mpair_[i] = geom_.pairMass(Q.m[i], Q.x[i][0]);
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (int d = 0; d < Dim; ++d) {
-      vb_pos_[3 * i + d] = P_.x[i][d];
-      vb_vel_[3 * i + d] = P_.v[i][d];
-      vb_disp_[3 * i + d] = P_.x[i][d] - P_.x0[i][d];
+      vb_pos_[3 * i + d] = Q.x[i][d];
+      vb_vel_[3 * i + d] = Q.v[i][d];
+      vb_disp_[3 * i + d] = Q.x[i][d] - Q.x0[i][d];
     }
-    const Mat<Dim>& S = P_.S[i];
-    const double p = P_.p[i];
+    const Mat<Dim>& S = Q.S[i];
+    const double p = Q.p[i];
     const double s_out = Dim < 3 ? -S.trace() / (3 - Dim) : 0.0;
     // 6 components xx yy zz xy yz xz; out-of-plane diagonal from tr S = 0.
     vb_sig_[6 * i + 0] = S(0, 0) - p;
@@ -411,26 +446,28 @@ ParticleView Simulation<Dim>::view(const std::string& case_name,
   pv.step = step_;
   pv.position_m = vb_pos_.data();
   // Scalars and integers straight from the particle arrays (no copy).
-  pv.fields = {{"pressure_Pa", 1, P_.p.data()},
-               {"density_kg_m3", 1, P_.rho.data()},
+  pv.fields = {{"pressure_Pa", 1, Q.p.data()},
+               {"density_kg_m3", 1, Q.rho.data()},
                {"velocity_m_s", 3, vb_vel_.data()},
                {"displacement_m", 3, vb_disp_.data()},
-               {"internal_energy_J_kg", 1, P_.e.data()},
-               {"plastic_strain", 1, P_.eps_p.data()},
+               {"internal_energy_J_kg", 1, Q.e.data()},
+               {"plastic_strain", 1, Q.eps_p.data()},
                {"von_mises_Pa", 1, vb_vm_.data()},
                {"stress_Pa", 6, vb_sig_.data()},
-               {"damage", 1, P_.damage.data()},
-               {"smoothing_length_m", 1, P_.h.data()},
+               {"damage", 1, Q.damage.data()},
+               {"smoothing_length_m", 1, Q.h.data()},
                // m per unit depth in 2D (kg/m): with the density, each particle's area (the
                // frames size their splats by it; render/poly_data.hpp point_arrays::kMass). In
                // r–z the pair mass ρA (the ring's mass over 2π r); the ring's own mass follows.
                {Dim == 2   ? "mass_kg_m"
                 : Dim == 1 ? "mass_kg_m2"
                            : "mass_kg",
-                1, geom_.axisymmetric() ? vb_mpair_.data() : P_.m.data()}};
-  if (geom_.axisymmetric()) pv.fields.push_back({"ring_mass_kg", 1, P_.m.data()});
-  pv.int_fields = {
-      {"material_id", P_.mat.data()}, {"body_id", P_.body.data()}, {"failed", P_.failed.data()}};
+                1, geom_.axisymmetric() ? vb_mpair_.data() : Q.m.data()}};
+  if (geom_.axisymmetric()) pv.fields.push_back({"ring_mass_kg", 1, Q.m.data()});
+  pv.int_fields = {{"material_id", Q.mat.data()},
+                   {"body_id", Q.body.data()},
+                   {"failed", Q.failed.data()},
+                   {"particle_id", Q.id.data()}};  // render/poly_data.hpp kParticleId
   for (const auto& m : mats_) pv.material_names.push_back(m.name);
   pv.body_names = body_names;
   pv.particle_spacing_m = num_.dx_m;

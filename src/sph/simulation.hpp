@@ -91,6 +91,17 @@ class Simulation {
   long migratedCount() const { return migrated_; }  // particles this rank sent to others so far
   // Σ cost weight of this rank's particles (the load the decomposition balances).
   double localLoad() const;
+  // MPI: cut the regions again now (collective; between steps): after a resume on another
+  // number of ranks.
+  void rebalanceNow();
+  // MPI: the regions of the ranks (6 numbers each; empty in one process), which a checkpoint
+  // keeps, and their restoration on as many ranks (then the run continues bit for bit).
+  std::vector<double> regions() const {
+    return decomp_ ? decomp_->regions() : std::vector<double>{};
+  }
+  void restoreRegions(const std::vector<double>& boxes) {
+    if (decomp_) decomp_->restoreRegions(boxes);
+  }
 
   // --- checkpoint/restart (src/io/checkpoint) ---
   // Besides the particle arrays (all of them, including the previous evaluation's rates that the
@@ -114,7 +125,19 @@ class Simulation {
   // integer fields point straight at the particle arrays; positions, vectors and the stress tensor
   // (padded to 3D) live in buffers of this object. Frees the pair working set first (see
   // releaseScratch), so an output frame costs no more than a pair-loop evaluation does.
-  ParticleView view(const std::string& case_name, const std::vector<std::string>& body_names);
+  // Under MPI the view holds this rank's particles (`scope` Local: its piece of the .pvtp) or, on
+  // rank 0, every rank's particles in id order (Gathered: frames, damage metrics; empty on the
+  // other ranks; collective). In one process both are the particles themselves.
+  enum class Scope { Local, Gathered };
+  ParticleView view(const std::string& case_name, const std::vector<std::string>& body_names,
+                    Scope scope = Scope::Local);
+  // Every particle: in one process the particles themselves; under MPI (collective) a copy of
+  // all ranks' particles in id order on rank 0 (`to_all`: on every rank), valid until the next
+  // call.
+  const Particles<Dim>& gathered(bool to_all = false);
+  // What the last gathered() (or Gathered view) collected; the particles themselves in one
+  // process.
+  const Particles<Dim>& lastGathered() const { return decomp_ ? gathered_ : P_; }
 
   // Frees the pair-loop working set and the cell grid (about 230 B per particle in 2D); the next
   // evaluation rebuilds both. For output and checkpoint times, not for every step.
@@ -165,6 +188,7 @@ class Simulation {
   // view buffers (3D-padded positions, velocity, displacement, stress; von Mises)
   std::vector<double> vb_pos_, vb_vel_, vb_disp_, vb_sig_, vb_vm_;
   std::vector<double> vb_mpair_;  // r–z: the pair mass ρA per particle (mass_kg_m)
+  Particles<Dim> gathered_;       // MPI: gathered() and Scope::Gathered views
 };
 
 extern template class Simulation<1>;

@@ -167,9 +167,7 @@ Numerics halfModelNumerics(bool axisymmetric) {
   // r–z: the axis r = 0 (kept side r ≥ 0); plane strain: the half model's plane x = 0 (x ≤ 0).
   num.symmetry = {SymmetryPlane{0, 0.0, axisymmetric}};
   if (axisymmetric) num.geometry = GeometryKind::Axisymmetric;
-  // Off unless a test says so: the quiescent skip drops terms of relative size 1e-9 where both
-  // cells of a pair are at rest, and which cells those are depends on the cell layout, which
-  // differs between the runs (the next test measures what that does).
+  // Off unless a test says so, so that each test checks the rest of the pair loop on its own.
   num.skip_quiescent = false;
   return num;
 }
@@ -203,19 +201,16 @@ TEST(Distributed, PlaneStrainHalfModelMatchesOneProcessToRoundOff) {
                                           chargeCentre(), 120));
 }
 
-// The default quiescent skip (numerics.skip_quiescent): measured 6e-10 (v), 1e-10 (x in dx)
-// after 120 steps on 2 ranks, the size of the terms it drops (tolerance 1e-9 of each material's
-// scale) — not round-off, but within the approximation the option already makes in one process.
-TEST(Distributed, QuiescentSkipAgreesToItsOwnTolerance) {
+// The default quiescent skip (numerics.skip_quiescent) drops the pairs of cells in which every
+// particle is at rest; which those are depends on the cells, so the ranks bin into the grid one
+// process would build and receive whole cells as halos (Decomposition::CellLattice). Before that
+// the runs differed by 1e-10 (x in dx) after 120 steps: the size of the dropped terms; now by
+// round-off like the rest.
+TEST(Distributed, QuiescentSkipMatchesOneProcessToRoundOff) {
   Numerics num = halfModelNumerics(false);
   num.skip_quiescent = true;
-  const Agreement a = compareWithOneProcess<2>(
-      tntWaterSteel(), num, halfModelScene(num.dx_m, false), chargeCentre(), 120);
-  EXPECT_LT(a.energy, 1e-8);
-  EXPECT_LT(a.x, 1e-7);
-  EXPECT_LT(a.v, 1e-7);
-  EXPECT_LT(a.rho, 1e-7);
-  EXPECT_LT(a.e, 1e-7);
+  expectRoundOff(compareWithOneProcess<2>(tntWaterSteel(), num, halfModelScene(num.dx_m, false),
+                                          chargeCentre(), 120));
 }
 
 // r–z: the axis ghosts of halo particles, ring masses and hoop terms across ranks.
