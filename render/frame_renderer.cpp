@@ -165,7 +165,16 @@ vtkSmartPointer<vtkPolyData> subsetInRegion(vtkPolyData* particles, const Region
   vtkNew<vtkDoubleArray> half_widths;
   half_widths->SetName(kSplatArray);
   max_half_width_m = 0.0;
-  for (vtkIdType i = 0; i < n; ++i) {
+  // Overlapping splats: the later one shows. Drawn in particle id order when the ids are there,
+  // so that a frame does not depend on how the solver happened to order its arrays (cell sorts,
+  // MPI ranks); else in array order.
+  std::vector<vtkIdType> order(static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  if (vtkDataArray* ids = particles->GetPointData()->GetArray(point_arrays::kParticleId))
+    std::stable_sort(order.begin(), order.end(), [ids](vtkIdType a, vtkIdType b) {
+      return ids->GetComponent(a, 0) < ids->GetComponent(b, 0);
+    });
+  for (const vtkIdType i : order) {
     double p[3];
     particles->GetPoint(i, p);
     const double half_width = half_width_dx * extent(i);

@@ -31,6 +31,9 @@ namespace point_arrays {
 inline constexpr const char* kMass = "mass_kg_m";
 // A 3D particle's mass [kg] (cutPlaneSlice turns it into kMass of the cut).
 inline constexpr const char* kMass3d = "mass_kg";
+// Each particle's id (its index in the scene, the same at every output and on any number of MPI
+// ranks): to follow a particle in ParaView; the frames draw the splats in id order.
+inline constexpr const char* kParticleId = "particle_id";
 }  // namespace point_arrays
 
 // Points (double precision, z = 0 in 2D) with one vertex cell each; every view field becomes a

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
+#include <vtkXMLPPolyDataReader.h>
 #include <vtkXMLPolyDataReader.h>
 
 #include "render/atomic_file.hpp"
@@ -93,18 +94,23 @@ int frameHeight(const RenderSettings& s, const Region& region) {
 }
 
 vtkSmartPointer<vtkPolyData> readVtp(const fs::path& path) {
-  if (!fs::is_regular_file(path)) throw std::runtime_error("missing series file " + path.string());
-  vtkNew<vtkXMLPolyDataReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  if (reader->GetErrorCode() != 0 || reader->GetOutput() == nullptr) {
-    throw std::runtime_error("cannot read " + path.string());
-  }
-  vtkSmartPointer<vtkPolyData> particles = reader->GetOutput();
-  return particles;
+  return readParticleFile(path);
 }
 
 }  // namespace
+
+vtkSmartPointer<vtkPolyData> readParticleFile(const fs::path& path) {
+  if (!fs::is_regular_file(path)) throw std::runtime_error("missing series file " + path.string());
+  auto read = [&](auto reader) -> vtkSmartPointer<vtkPolyData> {
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    if (reader->GetErrorCode() != 0 || reader->GetOutput() == nullptr)
+      throw std::runtime_error("cannot read " + path.string());
+    return reader->GetOutput();
+  };
+  if (path.extension() == ".pvtp") return read(vtkSmartPointer<vtkXMLPPolyDataReader>::New());
+  return read(vtkSmartPointer<vtkXMLPolyDataReader>::New());
+}
 
 std::vector<std::filesystem::path> renderFrame(vtkPolyData* input, std::size_t index,
                                                const fs::path& frames_dir,

@@ -7,6 +7,8 @@
 
 #include "render/frame_renderer.hpp"
 
+#include <vtkSmartPointer.h>
+
 class vtkPolyData;
 
 namespace undex::render {
@@ -64,6 +66,10 @@ struct RenderSeriesResult {
 // `frames_exist`: the frames were rendered during the run (renderFrame); only make montages.
 RenderSeriesResult renderSeries(const std::filesystem::path& case_output_dir,
                                 const RenderSettings& settings = {}, bool frames_exist = false);
+
+// One file of a series: a .vtp, or a .pvtp with its pieces (an MPI run's output) read as one
+// data set. Throws std::runtime_error naming the file if it is missing or unreadable.
+vtkSmartPointer<vtkPolyData> readParticleFile(const std::filesystem::path& path);
 
 // Renders the frames of one particle state (series index `index`) into `frames_dir`: what
 // `undex run` calls at each output time. Returns the PNG paths (field frames, then material).

@@ -8,7 +8,10 @@
 #include <vtkCommand.h>
 #include <vtkErrorCode.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkType.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include "render/atomic_file.hpp"
@@ -39,7 +42,61 @@ long indexOf(const std::string& file) {
   }
 }
 
+// VTK XML's name of an array's value type.
+const char* xmlTypeName(int vtk_type) {
+  switch (vtk_type) {
+    case VTK_DOUBLE:
+      return "Float64";
+    case VTK_FLOAT:
+      return "Float32";
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      return "Int8";
+    case VTK_UNSIGNED_CHAR:
+      return "UInt8";
+    case VTK_SHORT:
+      return "Int16";
+    case VTK_UNSIGNED_SHORT:
+      return "UInt16";
+    case VTK_INT:
+      return "Int32";
+    case VTK_UNSIGNED_INT:
+      return "UInt32";
+    case VTK_LONG:
+    case VTK_LONG_LONG:
+    case VTK_ID_TYPE:
+      return "Int64";
+    case VTK_UNSIGNED_LONG:
+    case VTK_UNSIGNED_LONG_LONG:
+      return "UInt64";
+    default:
+      throw std::runtime_error("pvtp: an array of a type VTK XML cannot name");
+  }
+}
+
 }  // namespace
+
+std::string pvtpText(vtkPolyData* like, const std::vector<std::string>& pieces) {
+  std::string t =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n"
+      "  <PPolyData GhostLevel=\"0\">\n    <PPointData>\n";
+  vtkPointData* pd = like->GetPointData();
+  for (int a = 0; a < pd->GetNumberOfArrays(); ++a) {
+    vtkAbstractArray* arr = pd->GetAbstractArray(a);
+    t += fmt::format("      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n",
+                     xmlTypeName(arr->GetDataType()), arr->GetName(), arr->GetNumberOfComponents());
+  }
+  const int points_type = like->GetPoints() ? like->GetPoints()->GetDataType() : VTK_DOUBLE;
+  t += fmt::format(
+      "    </PPointData>\n    <PPoints>\n      <PDataArray type=\"{}\" Name=\"Points\" "
+      "NumberOfComponents=\"3\"/>\n    </PPoints>\n",
+      xmlTypeName(points_type));
+  for (const std::string& p : pieces) t += fmt::format("    <Piece Source=\"{}\"/>\n", p);
+  t += "  </PPolyData>\n</VTKFile>\n";
+  return t;
+}
 
 void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding) {
   writeFileAtomically(path, [&](const fs::path& temp) {
@@ -99,7 +156,28 @@ fs::path VtpSeriesWriter::write(vtkPolyData* particles) {
   return path;
 }
 
-void VtpSeriesWriter::dropEntriesAfter(double time_s) {
+fs::path VtpSeriesWriter::writePiece(vtkPolyData* piece, int rank) {
+  const fs::path path = dir_ / fmt::format("vtp/particles_{:05d}_p{:04d}.vtp", next_index_, rank);
+  writeVtp(piece, path, options_.encoding);
+  return path;
+}
+
+void VtpSeriesWriter::commitPieces(vtkPolyData* piece, int ranks, double time_s, bool write_files) {
+  const std::string relative = fmt::format("vtp/particles_{:05d}.pvtp", next_index_);
+  std::vector<PvdEntry> updated = entries_;
+  updated.push_back({time_s, relative});
+  if (write_files) {
+    std::vector<std::string> pieces;
+    for (int r = 0; r < ranks; ++r)
+      pieces.push_back(fmt::format("particles_{:05d}_p{:04d}.vtp", next_index_, r));
+    writeTextAtomically(dir_ / relative, pvtpText(piece, pieces));
+    writePvd(pvdPath(), updated);  // only now does the series list the new output
+  }
+  entries_ = std::move(updated);
+  ++next_index_;
+}
+
+void VtpSeriesWriter::dropEntriesAfter(double time_s, bool write_file) {
   std::vector<PvdEntry> kept;
   long next = 0;
   for (const PvdEntry& e : entries_) {
@@ -108,7 +186,7 @@ void VtpSeriesWriter::dropEntriesAfter(double time_s) {
       next = std::max(next, indexOf(e.file) + 1);
     }
   }
-  writePvd(pvdPath(), kept);
+  if (write_file) writePvd(pvdPath(), kept);
   entries_ = std::move(kept);
   next_index_ = std::max<long>(next, static_cast<long>(entries_.size()));
 }

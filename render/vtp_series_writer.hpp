@@ -32,9 +32,14 @@ enum class VtpEncoding {
 void writeVtp(vtkPolyData* particles, const std::filesystem::path& path,
               VtpEncoding encoding = VtpEncoding::InlineBinary);
 
+// The .pvtp text for `pieces` (file names relative to the .pvtp) whose arrays are those of
+// `like`: ParaView's PPolyData summary of one parallel output.
+std::string pvtpText(vtkPolyData* like, const std::vector<std::string>& pieces);
+
 // Layout under the case output folder:
 //   particles.pvd               collection: every file with its time, rewritten after each file
 //   vtp/particles_NNNNN.vtp     one file per output time, NNNNN = output index from 0
+//   (under MPI: vtp/particles_NNNNN.pvtp listing vtp/particles_NNNNN_pRRRR.vtp, one per rank)
 // Both are written atomically, so ParaView can open the series at any moment of a run.
 class VtpSeriesWriter {
  public:
@@ -57,9 +62,18 @@ class VtpSeriesWriter {
   // The same from an already built vtkPolyData (its TimeValue field data gives the time).
   std::filesystem::path write(vtkPolyData* particles);
 
+  // Under MPI (one piece per rank, ParaView's parallel format), instead of write():
+  //   writePiece    every rank: its particles as vtp/particles_NNNNN_pRRRR.vtp;
+  //   commitPieces  every rank, once all pieces are written (the caller makes sure): rank 0
+  //                 (`write_files`) writes vtp/particles_NNNNN.pvtp, which lists the `ranks` pieces
+  //                 with the arrays of its own `piece`, then rewrites particles.pvd; every rank
+  //                 moves the series on to the next index.
+  std::filesystem::path writePiece(vtkPolyData* piece, int rank);
+  void commitPieces(vtkPolyData* piece, int ranks, double time_s, bool write_files);
+
   // On resume from a checkpoint at time t: forget entries later than t (their files are
-  // overwritten by the next writes) and rewrite particles.pvd.
-  void dropEntriesAfter(double time_s);
+  // overwritten by the next writes) and rewrite particles.pvd (`write_file`; under MPI rank 0).
+  void dropEntriesAfter(double time_s, bool write_file = true);
 
   const std::vector<PvdEntry>& entries() const { return entries_; }
   std::filesystem::path pvdPath() const { return dir_ / "particles.pvd"; }

@@ -34,6 +34,9 @@ class DamageTracker {
   // Peak pressure of every shell particle (for the σ_A/σ_B partition): call after every step,
   // since the shock crosses a shell in microseconds, far less than an output interval.
   void afterStep(const Particles<2>& P);
+  // The peak pressure of each tracked particle so far (MPI: each rank follows the particles it
+  // holds; the driver combines them by maximum before observe()).
+  std::vector<double>& peakPressures() { return p_peak_; }
 
   // Appends one row of metrics at time t.
   void observe(double t_s, const Particles<2>& P);

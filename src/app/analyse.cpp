@@ -22,6 +22,7 @@
 #include "core/error.hpp"
 #include "render/poly_data.hpp"
 #include "render/pvd.hpp"
+#include "render/render_series.hpp"
 
 namespace undex::app {
 namespace fs = std::filesystem;
@@ -65,11 +66,12 @@ int analyseSeries(const fs::path& folder) {
   Particles<2> P;
   for (std::size_t f = 0; f < entries.size(); ++f) {
     const fs::path file = folder / entries[f].file;
-    vtkNew<vtkXMLPolyDataReader> reader;
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    vtkPolyData* poly = reader->GetOutput();
-    if (reader->GetErrorCode() != 0 || !poly || poly->GetNumberOfPoints() == 0)
+    vtkSmartPointer<vtkPolyData> poly;  // a .vtp, or an MPI run's .pvtp and its pieces
+    try {
+      poly = render::readParticleFile(file);
+    } catch (const std::runtime_error&) {
+    }
+    if (!poly || poly->GetNumberOfPoints() == 0)
       throw InputError(file.string(), 0, "", "cannot read this series file");
     vtkDataArray* disp = requireArray(poly, "displacement_m", file);
     vtkDataArray* pres = requireArray(poly, "pressure_Pa", file);

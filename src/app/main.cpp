@@ -11,8 +11,20 @@
 #include "app/run_case.hpp"
 #include "app/study.hpp"
 #include "core/error.hpp"
+#include "parallel/communicator.hpp"
 
 int main(int argc, char** argv) {
+  // Under mpirun/srun: MPI for the whole command (README, "Running on several processes").
+  const undex::parallel::MpiSession mpi(argc, argv);
+  const auto world = undex::parallel::Communicator::world();
+  // Errors: rank 0 says them; another rank only its own (not the "stopped with another rank").
+  auto say = [&](const char* prefix, const std::exception& e) {
+    const std::string what = e.what();
+    if (world.rank() == 0)
+      fmt::print(stderr, "undex: {}{}\n", prefix, what);
+    else if (what.find("stopped with another rank") == std::string::npos)
+      fmt::print(stderr, "undex [rank {}]: {}{}\n", world.rank(), prefix, what);
+  };
   CLI::App app{"undex: SPH for contact underwater explosions against hull structures"};
   app.require_subcommand(0, 1);
   undex::app::RunOptions opts;
@@ -75,6 +87,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"plane_strain", "axisymmetric", "3d"}))
       ->capture_default_str();
   bench->add_option("--output", bench_opts.output, "output folder")->capture_default_str();
+  bench->add_option("--ranks", bench_opts.ranks,
+                    "MPI scaling: run the sizes on these rank counts (mpirun, started by undex): "
+                    "particle-steps/s, halo bytes, load imbalance, communication share");
   undex::app::ReportOptions report_opts;
   auto* rep = app.add_subcommand(
       "report", "compare finished runs with the paper: report.md and comparison figures");
@@ -130,9 +145,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   opts.frames = !no_frames;
   try {
+    if (world.distributed() && *bench) return undex::app::runBenchOnRanks(bench_opts);
+    if (world.distributed() && (*check || *study || *analyse || *rep || *rend))
+      throw undex::InputError(
+          "command line", 0, "",
+          "only `undex run` runs on several processes "
+          "(mpirun -np N undex run ...); run the other commands without mpirun");
     if (*check) return undex::app::checkCase(undex::app::loadScene(case_path, opts), opts);
     if (*study) return undex::app::runStudy(study_opts);
     if (*analyse) return undex::app::analyseSeries(analyse_dir);
+    if (*bench && !bench_opts.ranks.empty()) return undex::app::runBenchRanks(bench_opts);
     if (*bench) return undex::app::runBench(bench_opts);
     if (*rep) return undex::app::writeReport(report_opts);
     if (*rend) return undex::app::renderRun(render_dir);
@@ -140,13 +162,13 @@ int main(int argc, char** argv) {
     // `undex` alone behaves as `undex run`.
     return undex::app::runCase(undex::app::loadScene(case_path, opts), opts);
   } catch (const undex::OutputError& e) {
-    fmt::print(stderr, "undex: cannot write output: {}\n", e.what());
+    say("cannot write output: ", e);
     return undex::app::kExitOutputError;
   } catch (const undex::InputError& e) {
-    fmt::print(stderr, "undex: error: {}\n", e.what());
+    say("error: ", e);
     return 2;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "undex: error: {}\n", e.what());
+    say("error: ", e);
     return 1;
   }
 }

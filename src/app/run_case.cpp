@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -26,6 +27,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_folder.hpp"
+#include "parallel/communicator.hpp"
 #include "render/atomic_file.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/line_plot.hpp"
@@ -132,6 +134,56 @@ std::string fmtDuration(double s) {
   if (s < 90) return fmt::format("{:.0f} s", s);
   if (s < 5400) return fmt::format("{:.1f} min", s / 60);
   return fmt::format("{:.1f} h", s / 3600);
+}
+
+// Under MPI the ranks leave the time loop together: `f` runs on every rank (collectives inside it
+// must not be skipped by a throw on one rank only), and if it threw on any rank, every rank
+// throws: its own error where it failed, elsewhere an error of the same kind that points at it,
+// so that every rank ends with the exit code one process would give.
+template <class F>
+void allOrNone(const parallel::Communicator& comm, F&& f) {
+  if (!comm.distributed()) {
+    f();
+    return;
+  }
+  std::exception_ptr mine;
+  int kind = 0;  // 1 solver, 2 output, 3 input, 4 anything else
+  try {
+    f();
+  } catch (const SolverError&) {
+    mine = std::current_exception(), kind = 1;
+  } catch (const OutputError&) {
+    mine = std::current_exception(), kind = 2;
+  } catch (const InputError&) {
+    mine = std::current_exception(), kind = 3;
+  } catch (const std::exception&) {
+    mine = std::current_exception(), kind = 4;
+  }
+  const int worst = static_cast<int>(comm.max(kind));
+  if (mine) std::rethrow_exception(mine);
+  const std::string note = "stopped with another rank (its message says why)";
+  switch (worst) {
+    case 1:
+      throw SolverError(note);
+    case 2:
+      throw OutputError(note);
+    case 3:
+      throw InputError("", 0, "", note);
+    case 4:
+      throw std::runtime_error(note);
+    default:
+      return;
+  }
+}
+
+// The tracked particle's displacement over all ranks (the one that holds it answers).
+template <int Dim>
+double trackedDisplacementAll(ProbeTrack<Dim>& t, const Simulation<Dim>& sim) {
+  const auto& comm = sim.communicator();
+  if (!comm.distributed()) return trackedDisplacement(t, sim.particles());
+  const double here = trackedDisplacement(t, sim.particles());  // NaN where it is not held
+  const double d = comm.max(std::isnan(here) ? -1.0 : here);
+  return d < 0.0 ? NAN : d;
 }
 
 }  // namespace
@@ -258,6 +310,14 @@ std::vector<ProbeTrack<Dim>> makeProbes(const Scene& scene, const Simulation<Dim
         const double d = (P.x0[i] - point).norm();
         if (d < best) best = d, t.particle_id = P.id[i];
       }
+      const auto& comm = sim.communicator();
+      if (comm.distributed()) {  // the nearest over all ranks; a tie goes to the lower id
+        const double mine[2] = {best, double(t.particle_id)};
+        const std::vector<double> all = comm.allGather(mine, 2);
+        for (std::size_t r = 0; r < all.size(); r += 2)
+          if (all[r] < best || (all[r] == best && all[r + 1] < t.particle_id))
+            best = all[r], t.particle_id = int(all[r + 1]);
+      }
     }
     probes.push_back(t);
   }
@@ -375,202 +435,164 @@ void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulat
   progress.checkpoint_step = sim.stepCount();
 }
 
-// The time loop and the outputs, for a fresh run (`resume` null) or from a checkpoint.
-// Plane strain and r–z (Dim 2) have damage metrics; 3D (Dim 3) records the series, frames of the
-// cut plane and of the structure, probes and energy (README, 3D). Both checkpoint and resume.
+// Under MPI: every rank writes its particles to
+//   <out>/checkpoint_ranks/step_SSSSSSSSS/rank_RRRR.h5 (the checkpoint format, driver state empty),
+// then rank 0 writes checkpoint.h5 with the clock, the driver state and the index of those files
+// (integers mpi.ranks and mpi.step, series mpi.counts), without particles, and removes the older
+// step folders. Every file is written atomically and the index names the new folder only once
+// all of it is complete, so a failure at any point leaves the previous checkpoint whole. The index
+// also keeps the ranks' regions (series mpi.regions): a resume on as many ranks continues with
+// them, bit for bit.
 template <int Dim>
-int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
-            Simulation<Dim>& sim, const DomainBox<Dim>& domain, const io::Checkpoint* resume) {
-  constexpr bool kPlane = Dim == 2;
-  render::VtpSeriesWriter series(
-      out, {.mirror_full_model = scene.outputs.mirror_full_model, .resume = resume != nullptr});
-  // r–z with output.revolve_sectors: a second series of the scene revolved into 3D,
-  // <out>/revolved/particles.pvd and revolved/vtp/particles_NNNNN.vtp (README, ParaView).
-  std::optional<render::VtpSeriesWriter> revolved;
-  if (scene.outputs.vtp && scene.outputs.revolve_sectors > 0)
-    revolved.emplace(
-        out / "revolved",
-        render::VtpSeriesWriter::Options{.mirror_full_model = false, .resume = resume != nullptr});
-  const auto names = bodyNames(scene);
-  DriverState<Dim> st;
-  st.probes = makeProbes(scene, sim);
-  // K, N, H (README "Damage metrics"): plane strain and r–z.
-  DamageOf<Dim> damage(scene, sim.particles());
-  Progress progress{out};
-  const CheckpointSettings& ck = scene.checkpoint;
-  const char* energy_unit = scene.numerics.geometry == GeometryKind::PlaneStrain ? "J/m" : "J";
-  if (resume) {
-    loadDriver(*resume, out / "checkpoint.h5", sim.time(), scene.outputs.probe_interval_s, st,
-               damage);
-    // Outputs written after the checkpoint (before the interruption) are written again.
-    series.dropEntriesAfter(sim.time());
-    if (revolved) revolved->dropEntriesAfter(sim.time());
-    progress.have_checkpoint = true;
-    progress.checkpoint_time = sim.time();
-    progress.checkpoint_step = sim.stepCount();
-  } else {
-    // Plane strain: J per metre of depth; r–z (the rings' energy) and 3D: J.
-    st.energy_csv = scene.numerics.geometry == GeometryKind::PlaneStrain
-                        ? "time_s,step,kinetic_J_per_m,internal_J_per_m,total_J_per_m\n"
-                        : "time_s,step,kinetic_J,internal_J,total_J\n";
-    st.energy = EnergyGuard(sim.energy(),
-                            energyScaleFloor(sim.particles(), sim.materials(), sim.reduction()));
-    st.next_checkpoint_sim = ck.every_sim_s > 0.0 ? ck.every_sim_s : INFINITY;
-  }
-  std::vector<ProbeTrack<Dim>>& probes = st.probes;
-  std::string& energy_csv = st.energy_csv;
-
-  const bool frames = options.frames && scene.outputs.frames;
-  const render::RenderSettings render_settings = renderSettingsFor(scene);
-  std::size_t frame_index = static_cast<std::size_t>(st.frame_index);
-  auto observe = [&]() {
-    const ParticleView view = sim.view(scene.name, names);
-    if (scene.outputs.vtp || frames) {
-      // One VTK pipeline per output: the view becomes vtkPolyData once, for the file and frames.
-      auto poly =
-          render::toPolyData(view, false, render::ViewData::Borrow);  // used in this block only
-      if (scene.outputs.vtp) series.write(poly);
-      if (revolved)  // particles within dx/2 of the axis: one copy
-        revolved->write(render::revolveAboutAxis(poly, scene.outputs.revolve_sectors,
-                                                 0.5 * scene.numerics.dx_m));
-      if (frames) render::renderFrame(poly, frame_index, out / "frames", render_settings);
-      ++frame_index;
-    }
-    damage.observe(sim.time(), sim.particles());
-    const EnergyBudget e = sim.energy();
-    energy_csv += fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
-                              e.kinetic_J, e.internal_J, e.total());
-    // An unstable run can stay finite: its energy tells (numerics.energy_drift_limit).
-    st.energy.observe(e);
-    const double drift = st.energy.drift(e);
-    if (!(std::abs(drift) <= scene.numerics.energy_drift_limit))
-      throw SolverError(fmt::format(
-          "total energy drifted by {:.3g} of its scale {:.4g} {} (README, energy guard) at step "
-          "{}, t = {:.6g} s (limit {:.3g}, numerics.energy_drift_limit): the run is unstable; "
-          "reduce numerics.cfl or dx",
-          drift, st.energy.scale(), energy_unit, sim.stepCount(), sim.time(),
-          scene.numerics.energy_drift_limit));
+void saveCheckpointDistributed(const Scene& scene, const RunOptions& options, Simulation<Dim>& sim,
+                               const DriverState<Dim>& d, const DamageOf<Dim>& damage,
+                               Progress& progress) {
+  const auto& comm = sim.communicator();
+  auto identity = [&](io::Checkpoint& c) {
+    c.case_file = scene.source_file;
+    c.case_text = scene.source_text;
+    c.case_hash = io::caseHash(c.case_text);
+    c.resolution_factor = options.resolution_factor;
+    c.threads = omp_get_max_threads();
+    io::captureState(sim, c);
   };
-  // Output failures (disk full, unwritable folder) stop the run as OutputError.
-  auto observeOrFail = [&]() {
+  const fs::path folder = progress.out / "checkpoint_ranks";
+  const std::string step_dir = fmt::format("step_{:09d}", sim.stepCount());
+  allOrNone(comm, [&] {
+    io::Checkpoint c;
+    identity(c);
     try {
-      observe();
-    } catch (const SolverError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
+      fs::create_directories(folder / step_dir);
+      io::writeCheckpoint(folder / step_dir / fmt::format("rank_{:04d}.h5", comm.rank()), c);
+    } catch (const std::exception& e) {
       throw OutputError(e.what());
     }
-  };
-  // Probes: one samplePressure or one tracked particle each; after every step by default.
-  auto sampleProbes = [&]() {
-    for (ProbeTrack<Dim>& t : probes) {
-      t.t_s.push_back(sim.time());
-      t.value.push_back(t.quantity == "pressure" ? sim.samplePressure(t.point)
-                                                 : trackedDisplacement(t, sim.particles()));
-    }
-  };
-  const double probe_interval = scene.outputs.probe_interval_s;
-  auto probesDue = [&]() {
-    return probe_interval <= 0.0 || sim.time() >= st.next_probe * probe_interval * (1 - 1e-9) ||
-           sim.time() >= scene.numerics.end_time_s;
-  };
-  auto checkpoint = [&]() {
-    st.frame_index = static_cast<long>(frame_index);
-    sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
-    saveCheckpoint(scene, options, sim, st, damage, progress);
-  };
-
-  const double t_end = scene.numerics.end_time_s, interval = scene.outputs.interval_s;
-  const auto wall0 = std::chrono::steady_clock::now();
-  auto last_print = wall0, last_checkpoint = wall0;
-  const double t_start = sim.time();
-  const long step_start = sim.stepCount();
-  int code = 0;
-  StopSignals stop_signals;
-  try {
-    if (!resume) {
-      sampleProbes();
-      observeOrFail();
-    }
-    while (sim.time() < t_end * (1 - 1e-12) && sim.stepCount() < scene.numerics.max_steps) {
-      sim.step();
-      damage.afterStep(sim.particles());  // peak pressures for the σ_A/σ_B partition
-      checkInsideDomain(sim, domain);
-      if (probesDue()) {
-        sampleProbes();
-        if (probe_interval > 0.0)
-          st.next_probe = static_cast<long>(std::floor(sim.time() / probe_interval + 1e-9)) + 1;
-      }
-      if (sim.time() >= st.next_output * interval * (1 - 1e-9) || sim.time() >= t_end) {
-        observeOrFail();
-        st.next_output = static_cast<long>(std::floor(sim.time() / interval + 1e-9)) + 1;
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (g_signal != 0) {
-        const int signo = g_signal;
-        checkpoint();
-        fmt::print(stderr,
-                   "undex: stopped by {} at t = {:.6g} s (step {}); checkpoint written to {}\n"
-                   "undex: continue with: undex run --resume {}\n",
-                   signo == SIGINT ? "SIGINT" : "SIGTERM", sim.time(), sim.stepCount(),
-                   (out / "checkpoint.h5").string(), out.string());
-        return 128 + signo;
-      }
-      const bool wall_due =
-          ck.every_wall_s > 0.0 &&
-          std::chrono::duration<double>(now - last_checkpoint).count() >= ck.every_wall_s;
-      const bool sim_due = sim.time() >= st.next_checkpoint_sim * (1 - 1e-9);
-      if (sim_due)
-        st.next_checkpoint_sim =
-            (std::floor(sim.time() / ck.every_sim_s + 1e-9) + 1) * ck.every_sim_s;
-      if (wall_due || sim_due) {
-        checkpoint();
-        last_checkpoint = std::chrono::steady_clock::now();
-      }
-      if (std::chrono::duration<double>(now - last_print).count() > 2.0) {
-        last_print = now;
-        const double wall = std::chrono::duration<double>(now - wall0).count();
-        const double rate = double(sim.particles().n_real) * (sim.stepCount() - step_start) / wall;
-        const double eta = wall * (t_end - sim.time()) / std::max(sim.time() - t_start, 1e-30);
-        fmt::print(
-            "  t = {:8.2f} us  step {:7d}  dt = {:.3e} s  {:.3g} particle-steps/s  "
-            "ETA {}\n",
-            sim.time() * 1e6, sim.stepCount(), sim.dt(), rate, fmtDuration(eta));
-        std::fflush(stdout);
-      }
-    }
-  } catch (const SolverError& e) {
-    // Dump the neighbourhood of the particle the blow-up is blamed on, then keep what was written.
-    const std::size_t i = offendingParticle(sim, domain);
-    const fs::path dump = out / "blowup_neighbourhood.csv";
-    std::string dumped = "written to " + dump.string();
+  });
+  const std::vector<long> counts = comm.allGather(long(sim.particles().n_real));
+  allOrNone(comm, [&] {
+    if (comm.rank() != 0) return;
+    io::Checkpoint c;
+    identity(c);
+    if constexpr (Dim == 2)
+      c.particles = {};
+    else
+      c.particles3d = {};
+    storeDriver(d, damage, c);
+    c.integers["mpi.ranks"] = comm.size();
+    c.integers["mpi.step"] = sim.stepCount();
+    c.series["mpi.counts"] = std::vector<double>(counts.begin(), counts.end());
+    c.series["mpi.regions"] = sim.regions();
     try {
-      io::writeTextAtomically(dump, neighbourhoodCsv(sim, i, 4.0 * sim.particles().h[i]));
-    } catch (const std::exception& w) {
-      dumped = std::string("could not be written: ") + w.what();
+      io::writeCheckpoint(progress.out / "checkpoint.h5", c);
+      writeSeriesCsv(progress.out, d);
+      for (const auto& entry : fs::directory_iterator(folder))
+        if (entry.path().filename() != step_dir) fs::remove_all(entry.path());
+    } catch (const std::exception& e) {
+      throw OutputError(e.what());
     }
-    fmt::print(stderr,
-               "undex: run stopped: {}\nundex: the neighbourhood (4h) of particle {} is {}\n"
-               "undex: the output up to t = {:.4g} s is kept in {}; {}\n",
-               e.what(), sim.particles().id[i], dumped, sim.time(), out.string(),
-               progress.lastGood());
-    code = 3;
-  } catch (const OutputError& e) {
-    fmt::print(stderr,
-               "undex: cannot write output, run stopped at t = {:.6g} s (step {}): {}\n"
-               "undex: {}; free some space (or fix the folder) and {}\n",
-               sim.time(), sim.stepCount(), e.what(), progress.lastGood(), progress.resumeHint());
-    return 4;
+  });
+  progress.have_checkpoint = true;
+  progress.checkpoint_time = sim.time();
+  progress.checkpoint_step = sim.stepCount();
+}
+
+// The particles of a checkpoint into `sim` (every rank; collective under MPI): a one-process
+// checkpoint's particles, each rank an equal slice of them; an MPI checkpoint's rank files
+// (saveCheckpointDistributed), rank r of M reading the files r, r + M, ...; on as many ranks as
+// wrote it each rank reads its own file and takes back the regions it was written with (bit for
+// bit); on another number of ranks the regions are cut afresh and the run continues from the same
+// particles in another order and decomposition (to round-off).
+template <int Dim>
+void restoreParticles(const io::Checkpoint& c, const fs::path& path, Simulation<Dim>& sim,
+                      std::size_t scene_count) {
+  const auto& comm = sim.communicator();
+  const auto ranks = c.integers.find("mpi.ranks");
+  if (ranks == c.integers.end() && !comm.distributed()) {
+    io::restoreState(c, path, sim);
+    return;
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const EnergyBudget E1 = sim.energy();
-  fmt::print(
-      "undex: {} steps to t = {:.4g} s in {:.1f} s wall ({:.3g} particle-steps/s); energy "
-      "drift {:.3e}\n",
-      sim.stepCount(), sim.time(), wall,
-      double(sim.particles().n_real) * (sim.stepCount() - step_start) / std::max(wall, 1e-9),
-      st.energy.drift(E1));
+  Particles<Dim> mine;
+  // Particles [first, first + count) of `from` after those already in `mine`, field by field
+  // (both sets list their fields in the same order).
+  auto append = [&](const Particles<Dim>& from, std::size_t first, std::size_t count) {
+    const std::size_t at = mine.n_real;
+    mine.resize(at + count);
+    std::vector<const void*> sources;
+    from.forEachField([&](const auto& b, const FieldInfo&) { sources.push_back(&b); });
+    std::size_t field = 0;
+    mine.forEachField([&](auto& a, const FieldInfo&) {
+      using A = std::decay_t<decltype(a)>;
+      const A& b = *static_cast<const A*>(sources[field++]);
+      std::copy(b.begin() + long(first), b.begin() + long(first + count), a.begin() + long(at));
+    });
+    mine.n_real = at + count;
+  };
+  typename Simulation<Dim>::ClockState clock{c.clock.time, c.clock.dt, c.clock.step,
+                                             c.clock.have_rates};
+  if (ranks == c.integers.end()) {  // a one-process checkpoint: an equal slice each
+    if (c.dimension != Dim)
+      throw InputError(path.string(), 0, "particles/dimension", "another dimension than the case");
+    const Particles<Dim>& all = [&]() -> const Particles<Dim>& {
+      if constexpr (Dim == 2)
+        return c.particles;
+      else
+        return c.particles3d;
+    }();
+    const std::size_t n = all.n_real, r = std::size_t(comm.rank()), m = std::size_t(comm.size());
+    append(all, n * r / m, n * (r + 1) / m - n * r / m);
+  } else {
+    const long written_by = ranks->second;
+    const auto step = c.integers.find("mpi.step");
+    if (step == c.integers.end())
+      throw InputError(path.string(), 0, "driver/integers/mpi.step", "missing from the checkpoint");
+    const fs::path folder =
+        path.parent_path() / "checkpoint_ranks" / fmt::format("step_{:09d}", step->second);
+    for (long r = comm.rank(); r < written_by; r += comm.size()) {
+      const fs::path file = folder / fmt::format("rank_{:04d}.h5", r);
+      const io::Checkpoint part = io::readCheckpoint(file);
+      if (part.dimension != Dim)
+        throw InputError(file.string(), 0, "particles/dimension",
+                         "another dimension than the case");
+      if constexpr (Dim == 2)
+        append(part.particles, 0, part.particles.n_real);
+      else
+        append(part.particles3d, 0, part.particles3d.n_real);
+    }
+  }
+  long total = 0;
+  for (long k : comm.allGather(long(mine.n_real))) total += k;
+  if (std::size_t(total) != scene_count)
+    throw InputError(path.string(), 0, "particles/n_real",
+                     fmt::format("holds {} particles but the case builds {} (another resolution "
+                                 "or case?)",
+                                 total, scene_count));
+  const int nmat = static_cast<int>(sim.materials().size());
+  for (std::size_t i = 0; i < mine.n_real; ++i)
+    if (mine.mat[i] < 0 || mine.mat[i] >= nmat)
+      throw InputError(path.string(), 0, "particles/mat", "material index out of range");
+  sim.mutableParticles() = std::move(mine);
+  sim.restoreClock(clock);
+  const auto regions = c.series.find("mpi.regions");
+  if (ranks != c.integers.end() && ranks->second == comm.size() && regions != c.series.end()) {
+    try {
+      sim.restoreRegions(regions->second);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path.string(), 0, "driver/series/mpi.regions", e.what());
+    }
+  } else {
+    sim.rebalanceNow();
+  }
+}
+
+// After the time loop: the CSV series, the damage figures, the probe plots and the montages
+// (rank 0 under MPI). Returns `code`, or 4 when the series cannot be written.
+template <int Dim>
+int writeFinalOutputs(const Scene& scene, const fs::path& out, DriverState<Dim>& st,
+                      const DamageOf<Dim>& damage, bool frames,
+                      const render::RenderSettings& render_settings, int code,
+                      const Progress& progress) {
+  constexpr bool kPlane = Dim == 2;
+  const std::vector<ProbeTrack<Dim>>& probes = st.probes;
   try {
     writeSeriesCsv(out, st);
     writeDamageOutputs(out, scene, damage, frames);
@@ -616,6 +638,277 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
   return code;
 }
 
+// The time loop and the outputs, for a fresh run (`resume` null) or from a checkpoint.
+// Plane strain and r–z (Dim 2) have damage metrics; 3D (Dim 3) records the series, frames of the
+// cut plane and of the structure, probes and energy (README, 3D). Both checkpoint and resume.
+template <int Dim>
+int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
+            Simulation<Dim>& sim, const DomainBox<Dim>& domain, const io::Checkpoint* resume) {
+  constexpr bool kPlane = Dim == 2;
+  // MPI (README, "Running on several processes"): every rank writes its piece of each output,
+  // rank 0 the .pvtp, the .pvd, the frames (from every rank's particles, gathered), the damage
+  // metrics, the CSV series and the messages.
+  const parallel::Communicator& comm = sim.communicator();
+  const bool distributed = comm.distributed(), root = comm.rank() == 0;
+  render::VtpSeriesWriter series(
+      out, {.mirror_full_model = scene.outputs.mirror_full_model, .resume = resume != nullptr});
+  // r–z with output.revolve_sectors: a second series of the scene revolved into 3D,
+  // <out>/revolved/particles.pvd and revolved/vtp/particles_NNNNN.vtp (README, ParaView).
+  std::optional<render::VtpSeriesWriter> revolved;
+  if (scene.outputs.vtp && scene.outputs.revolve_sectors > 0)
+    revolved.emplace(
+        out / "revolved",
+        render::VtpSeriesWriter::Options{.mirror_full_model = false, .resume = resume != nullptr});
+  const auto names = bodyNames(scene);
+  DriverState<Dim> st;
+  st.probes = makeProbes(scene, sim);
+  // K, N, H (README "Damage metrics"): plane strain and r–z.
+  DamageOf<Dim> damage(scene, sim.gathered(/*to_all=*/true));  // every rank follows its peaks
+  Progress progress{out};
+  const CheckpointSettings& ck = scene.checkpoint;
+  const char* energy_unit = scene.numerics.geometry == GeometryKind::PlaneStrain ? "J/m" : "J";
+  if (resume) {
+    loadDriver(*resume, out / "checkpoint.h5", sim.time(), scene.outputs.probe_interval_s, st,
+               damage);
+    // Outputs written after the checkpoint (before the interruption) are written again.
+    series.dropEntriesAfter(sim.time(), root);
+    if (revolved) revolved->dropEntriesAfter(sim.time(), root);
+    progress.have_checkpoint = true;
+    progress.checkpoint_time = sim.time();
+    progress.checkpoint_step = sim.stepCount();
+  } else {
+    // Plane strain: J per metre of depth; r–z (the rings' energy) and 3D: J.
+    st.energy_csv = scene.numerics.geometry == GeometryKind::PlaneStrain
+                        ? "time_s,step,kinetic_J_per_m,internal_J_per_m,total_J_per_m\n"
+                        : "time_s,step,kinetic_J,internal_J,total_J\n";
+    st.energy = EnergyGuard(sim.energy(),
+                            energyScaleFloor(sim.particles(), sim.materials(), sim.reduction()));
+    st.next_checkpoint_sim = ck.every_sim_s > 0.0 ? ck.every_sim_s : INFINITY;
+  }
+  std::vector<ProbeTrack<Dim>>& probes = st.probes;
+  std::string& energy_csv = st.energy_csv;
+
+  const bool frames = options.frames && scene.outputs.frames;
+  const render::RenderSettings render_settings = renderSettingsFor(scene);
+  std::size_t frame_index = static_cast<std::size_t>(st.frame_index);
+  auto observe = [&]() {
+    if (!distributed) {
+      const ParticleView view = sim.view(scene.name, names);
+      if (scene.outputs.vtp || frames) {
+        // One VTK pipeline per output: the view becomes vtkPolyData once, for the file and frames.
+        auto poly =
+            render::toPolyData(view, false, render::ViewData::Borrow);  // used in this block only
+        if (scene.outputs.vtp) series.write(poly);
+        if (revolved)  // particles within dx/2 of the axis: one copy
+          revolved->write(render::revolveAboutAxis(poly, scene.outputs.revolve_sectors,
+                                                   0.5 * scene.numerics.dx_m));
+        if (frames) render::renderFrame(poly, frame_index, out / "frames", render_settings);
+        ++frame_index;
+      }
+      damage.observe(sim.time(), sim.particles());
+    } else {
+      if (scene.outputs.vtp) {  // each rank its piece, then rank 0 the .pvtp and the .pvd
+        const ParticleView piece_view = sim.view(scene.name, names, Simulation<Dim>::Scope::Local);
+        auto piece = render::toPolyData(piece_view, false, render::ViewData::Borrow);
+        vtkSmartPointer<vtkPolyData> revolved_piece;
+        allOrNone(comm, [&] {
+          series.writePiece(piece, comm.rank());
+          if (revolved) {
+            revolved_piece = render::revolveAboutAxis(piece, scene.outputs.revolve_sectors,
+                                                      0.5 * scene.numerics.dx_m);
+            revolved->writePiece(revolved_piece, comm.rank());
+          }
+        });
+        allOrNone(comm, [&] {
+          series.commitPieces(piece, comm.size(), sim.time(), root);
+          if (revolved) revolved->commitPieces(revolved_piece, comm.size(), sim.time(), root);
+        });
+      }
+      // Every rank's particles on rank 0: the frames and the damage metrics.
+      const ParticleView all = sim.view(scene.name, names, Simulation<Dim>::Scope::Gathered);
+      if constexpr (kPlane) comm.maxInPlace(damage.peakPressures());
+      allOrNone(comm, [&] {
+        if (!root) return;
+        if (frames)
+          render::renderFrame(render::toPolyData(all, false, render::ViewData::Borrow), frame_index,
+                              out / "frames", render_settings);
+        damage.observe(sim.time(), sim.lastGathered());
+      });
+      if (scene.outputs.vtp || frames) ++frame_index;
+    }
+    const EnergyBudget e = sim.energy();
+    energy_csv += fmt::format("{:.9e},{},{:.9e},{:.9e},{:.9e}\n", sim.time(), sim.stepCount(),
+                              e.kinetic_J, e.internal_J, e.total());
+    // An unstable run can stay finite: its energy tells (numerics.energy_drift_limit).
+    st.energy.observe(e);
+    const double drift = st.energy.drift(e);
+    if (!(std::abs(drift) <= scene.numerics.energy_drift_limit))
+      throw SolverError(fmt::format(
+          "total energy drifted by {:.3g} of its scale {:.4g} {} (README, energy guard) at step "
+          "{}, t = {:.6g} s (limit {:.3g}, numerics.energy_drift_limit): the run is unstable; "
+          "reduce numerics.cfl or dx",
+          drift, st.energy.scale(), energy_unit, sim.stepCount(), sim.time(),
+          scene.numerics.energy_drift_limit));
+  };
+  // Output failures (disk full, unwritable folder) stop the run as OutputError.
+  auto observeOrFail = [&]() {
+    try {
+      observe();
+    } catch (const SolverError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
+  };
+  // Probes: one samplePressure or one tracked particle each; after every step by default.
+  auto sampleProbes = [&]() {
+    for (ProbeTrack<Dim>& t : probes) {
+      t.t_s.push_back(sim.time());
+      t.value.push_back(t.quantity == "pressure" ? sim.samplePressure(t.point)
+                                                 : trackedDisplacementAll(t, sim));
+    }
+  };
+  const double probe_interval = scene.outputs.probe_interval_s;
+  auto probesDue = [&]() {
+    return probe_interval <= 0.0 || sim.time() >= st.next_probe * probe_interval * (1 - 1e-9) ||
+           sim.time() >= scene.numerics.end_time_s;
+  };
+  auto checkpoint = [&]() {
+    st.frame_index = static_cast<long>(frame_index);
+    sim.releaseScratch();  // the file is built in memory (~350 B/particle): make room first
+    if (distributed)
+      saveCheckpointDistributed(scene, options, sim, st, damage, progress);
+    else
+      saveCheckpoint(scene, options, sim, st, damage, progress);
+  };
+
+  const double t_end = scene.numerics.end_time_s, interval = scene.outputs.interval_s;
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_print = wall0, last_checkpoint = wall0;
+  const double t_start = sim.time();
+  const long step_start = sim.stepCount();
+  int code = 0;
+  long n_total = 0;  // particles over all ranks
+  for (long n : comm.allGather(long(sim.particles().n_real))) n_total += n;
+  StopSignals stop_signals;
+  try {
+    if (!resume) {
+      sampleProbes();
+      observeOrFail();
+    }
+    while (sim.time() < t_end * (1 - 1e-12) && sim.stepCount() < scene.numerics.max_steps) {
+      sim.step();
+      damage.afterStep(sim.particles());  // peak pressures for the σ_A/σ_B partition
+      allOrNone(comm, [&] { checkInsideDomain(sim, domain); });
+      if (probesDue()) {
+        sampleProbes();
+        if (probe_interval > 0.0)
+          st.next_probe = static_cast<long>(std::floor(sim.time() / probe_interval + 1e-9)) + 1;
+      }
+      if (sim.time() >= st.next_output * interval * (1 - 1e-9) || sim.time() >= t_end) {
+        observeOrFail();
+        st.next_output = static_cast<long>(std::floor(sim.time() / interval + 1e-9)) + 1;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      // Under MPI the launcher forwards the signal to every rank, not necessarily within one step.
+      const int signo = distributed ? static_cast<int>(comm.max(double(g_signal))) : int(g_signal);
+      if (signo != 0) {
+        checkpoint();
+        if (root)
+          fmt::print(stderr,
+                     "undex: stopped by {} at t = {:.6g} s (step {}); checkpoint written to {}\n"
+                     "undex: continue with: {}undex run --resume {}\n",
+                     signo == SIGINT ? "SIGINT" : "SIGTERM", sim.time(), sim.stepCount(),
+                     (out / "checkpoint.h5").string(), distributed ? "mpirun -np N " : "",
+                     out.string());
+        return 128 + signo;
+      }
+      bool wall_due =
+          ck.every_wall_s > 0.0 &&
+          std::chrono::duration<double>(now - last_checkpoint).count() >= ck.every_wall_s;
+      if (distributed) wall_due = comm.max(wall_due ? 1.0 : 0.0) > 0.0;  // the ranks' clocks differ
+      const bool sim_due = sim.time() >= st.next_checkpoint_sim * (1 - 1e-9);
+      if (sim_due)
+        st.next_checkpoint_sim =
+            (std::floor(sim.time() / ck.every_sim_s + 1e-9) + 1) * ck.every_sim_s;
+      if (wall_due || sim_due) {
+        checkpoint();
+        last_checkpoint = std::chrono::steady_clock::now();
+      }
+      if (root && std::chrono::duration<double>(now - last_print).count() > 2.0) {
+        last_print = now;
+        const double wall = std::chrono::duration<double>(now - wall0).count();
+        const double rate = double(n_total) * double(sim.stepCount() - step_start) / wall;
+        const double eta = wall * (t_end - sim.time()) / std::max(sim.time() - t_start, 1e-30);
+        fmt::print(
+            "  t = {:8.2f} us  step {:7d}  dt = {:.3e} s  {:.3g} particle-steps/s  "
+            "ETA {}\n",
+            sim.time() * 1e6, sim.stepCount(), sim.dt(), rate, fmtDuration(eta));
+        std::fflush(stdout);
+      }
+    }
+  } catch (const SolverError& e) {
+    // Dump the neighbourhood of the particle the blow-up is blamed on, then keep what was written.
+    // Under MPI every rank that holds particles dumps its own worst one
+    // (blowup_neighbourhood_rank<R>.csv); rank 0 says so.
+    const bool dumps = !distributed || sim.particles().n_real > 0;
+    const std::size_t i = dumps ? offendingParticle(sim, domain) : 0;
+    const fs::path dump =
+        out / (distributed ? fmt::format("blowup_neighbourhood_rank{}.csv", comm.rank())
+                           : std::string("blowup_neighbourhood.csv"));
+    std::string dumped = "written to " + dump.string();
+    if (dumps) {
+      try {
+        io::writeTextAtomically(dump, neighbourhoodCsv(sim, i, 4.0 * sim.particles().h[i]));
+      } catch (const std::exception& w) {
+        dumped = std::string("could not be written: ") + w.what();
+      }
+    }
+    if (!distributed)
+      fmt::print(stderr,
+                 "undex: run stopped: {}\nundex: the neighbourhood (4h) of particle {} is {}\n"
+                 "undex: the output up to t = {:.4g} s is kept in {}; {}\n",
+                 e.what(), sim.particles().id[i], dumped, sim.time(), out.string(),
+                 progress.lastGood());
+    else if (dumps)
+      fmt::print(stderr,
+                 "undex [rank {}]: run stopped: {}\nundex [rank {}]: the neighbourhood (4h) of "
+                 "its particle {} is {}\n",
+                 comm.rank(), e.what(), comm.rank(), sim.particles().id[i], dumped);
+    if (distributed && root)
+      fmt::print(stderr, "undex: the output up to t = {:.4g} s is kept in {}; {}\n", sim.time(),
+                 out.string(), progress.lastGood());
+    code = 3;
+  } catch (const OutputError& e) {
+    if (root || std::string(e.what()).find("another rank") == std::string::npos)
+      fmt::print(stderr,
+                 "undex: cannot write output, run stopped at t = {:.6g} s (step {}): {}\n"
+                 "undex: {}; free some space (or fix the folder) and {}\n",
+                 sim.time(), sim.stepCount(), e.what(), progress.lastGood(), progress.resumeHint());
+    return 4;
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const EnergyBudget E1 = sim.energy();
+  if (root)
+    fmt::print(
+        "undex: {} steps to t = {:.4g} s in {:.1f} s wall ({:.3g} particle-steps/s); energy "
+        "drift {:.3e}\n",
+        sim.stepCount(), sim.time(), wall,
+        double(n_total) * double(sim.stepCount() - step_start) / std::max(wall, 1e-9),
+        st.energy.drift(E1));
+  if (distributed && root)
+    fmt::print("undex: {} ranks; {} rebalances, {} halo copies on rank 0 at the last step\n",
+               comm.size(), sim.rebalanceCount(), sim.haloCount());
+  // What only rank 0 writes (the series, damage figures, plots, montages); its exit code is
+  // every rank's.
+  int final_code = code;
+  if (root)
+    final_code = writeFinalOutputs(scene, out, st, damage, frames, render_settings, code, progress);
+  if (distributed) final_code = static_cast<int>(comm.max(double(final_code)));
+  return final_code;
+}
+
 }  // namespace
 
 namespace {
@@ -625,7 +918,18 @@ int startRun(const Scene& scene, const RunOptions& options, const fs::path& out,
 }  // namespace
 
 int runCase(const Scene& scene, const RunOptions& options) {
-  const fs::path out = io::checkNewRunFolder(options.output_root, scene.name, options.overwrite);
+  // Under MPI rank 0 checks (and later replaces) the output folder and tells the others where it
+  // is; an error there stops every rank.
+  const auto comm = parallel::Communicator::world();
+  std::vector<char> folder;
+  allOrNone(comm, [&] {
+    if (comm.rank() != 0) return;
+    const std::string dir =
+        io::checkNewRunFolder(options.output_root, scene.name, options.overwrite).string();
+    folder.assign(dir.begin(), dir.end());
+  });
+  comm.broadcast(folder);
+  const fs::path out(std::string(folder.begin(), folder.end()));
   checkParticleBudget(scene, options.force);
   if (scene.numerics.threads > 0) omp_set_num_threads(scene.numerics.threads);
   if (scene.numerics.geometry == GeometryKind::ThreeD)
@@ -637,14 +941,21 @@ namespace {
 template <class Lattice>
 int startRun(const Scene& scene, const RunOptions& options, const fs::path& out,
              const Lattice& lat) {
-  io::replaceRunFolder(out, options.overwrite);
-  render::writeTextAtomically(out / "case.toml", scene.source_text);
-  writeRunInfo(out, scene, options.resolution_factor, lat.size());
-  fmt::print(
-      "undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, {} threads, output {}\n",
-      scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s, omp_get_max_threads(),
-      out.string());
-  auto sim = makeSimulation(scene, lat);
+  const auto comm = parallel::Communicator::world();
+  allOrNone(comm, [&] {
+    if (comm.rank() != 0) return;
+    io::replaceRunFolder(out, options.overwrite);
+    render::writeTextAtomically(out / "case.toml", scene.source_text);
+    writeRunInfo(out, scene, options.resolution_factor, lat.size());
+    fmt::print(
+        "undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, {} threads{}, output "
+        "{}\n",
+        scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s,
+        omp_get_max_threads(),
+        comm.distributed() ? fmt::format(" on each of {} ranks", comm.size()) : std::string(),
+        out.string());
+  });
+  auto sim = makeSimulation(scene, lat, comm);
   return execute(scene, options, out, sim, domainBox(scene.domain, lat.position_m), nullptr);
 }
 }  // namespace
@@ -667,11 +978,15 @@ namespace {
 template <class Lattice>
 int resumeBuilt(const Scene& scene, const RunOptions& opts, const fs::path& out,
                 const io::Checkpoint& c, const fs::path& path, const Lattice& lat) {
-  auto sim = makeSimulation(scene, lat);
-  io::restoreState(c, path, sim);
-  fmt::print(
-      "undex: resuming case '{}' at t = {:.6g} s (step {}), {} particles, {} threads, in {}\n",
-      scene.name, sim.time(), sim.stepCount(), lat.size(), omp_get_max_threads(), out.string());
+  const auto comm = parallel::Communicator::world();
+  auto sim = makeSimulation(scene, lat, comm);
+  restoreParticles(c, path, sim, lat.size());
+  if (comm.rank() == 0)
+    fmt::print(
+        "undex: resuming case '{}' at t = {:.6g} s (step {}), {} particles, {} threads{}, in {}\n",
+        scene.name, sim.time(), sim.stepCount(), lat.size(), omp_get_max_threads(),
+        comm.distributed() ? fmt::format(" on each of {} ranks", comm.size()) : std::string(),
+        out.string());
   return execute(scene, opts, out, sim, domainBox(scene.domain, lat.position_m), &c);
 }
 }  // namespace
@@ -688,11 +1003,20 @@ int resumeCase(const std::string& case_path, const RunOptions& options) {
                                  c.resolution_factor, options.resolution_factor));
   Scene scene = parseCase(c.case_text, c.case_file);
   scene.numerics.dx_m *= c.resolution_factor;
-  if (options.threads > 0 && options.threads != c.threads)
+  const auto comm = parallel::Communicator::world();
+  if (comm.rank() == 0 && options.threads > 0 && options.threads != c.threads)
     fmt::print(
         "undex: note: the run used {} threads, this continues with {}: the results may not be "
         "bit-identical to an uninterrupted run (README, Determinism)\n",
         c.threads, options.threads);
+  const auto written_by = c.integers.find("mpi.ranks");
+  const long ranks_before = written_by == c.integers.end() ? 1 : long(written_by->second);
+  if (comm.rank() == 0 && ranks_before != comm.size())
+    fmt::print(
+        "undex: note: the run used {} process(es), this continues on {}: the same particles in "
+        "another decomposition, so the results agree with an uninterrupted run to round-off, "
+        "not bit for bit (README, Running on several processes)\n",
+        ranks_before, comm.size());
   omp_set_num_threads(options.threads > 0 ? options.threads : c.threads);
   RunOptions opts = options;
   opts.resolution_factor = c.resolution_factor;

@@ -392,7 +392,9 @@ Checkpoint readCheckpoint(const fs::path& path) {
   {
     Hid g = r.group(f, "particles");
     const std::int64_t n = r.integer(g, "n_real", "particles/n_real");
-    if (n <= 0) r.fail("particles/n_real", "must be positive");
+    // Zero only in an MPI checkpoint's index (its particles are in the ranks' files) or in the
+    // file of a rank whose region was empty.
+    if (n < 0) r.fail("particles/n_real", "must not be negative");
     c.dimension = H5Lexists(g, "dimension", H5P_DEFAULT) > 0
                       ? static_cast<int>(r.integer(g, "dimension", "particles/dimension"))
                       : 2;

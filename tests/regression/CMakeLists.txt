@@ -69,3 +69,9 @@ undex_regression_test(study_smoke_test study_smoke_test.cpp)
 target_compile_definitions(study_smoke_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
   UNDEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(study_smoke_test undex)
+# `mpirun -np N undex run` end to end: against one process, signal and resume, other rank counts.
+undex_regression_test(mpi_run_test mpi_run_test.cpp)
+target_link_libraries(mpi_run_test PRIVATE undex_solver)
+target_compile_definitions(mpi_run_test PRIVATE UNDEX_EXE="$<TARGET_FILE:undex>"
+  UNDEX_MPIEXEC="${MPIEXEC_EXECUTABLE}" UNDEX_RESTART_CASES="${CMAKE_CURRENT_SOURCE_DIR}/cases")
+add_dependencies(mpi_run_test undex)
