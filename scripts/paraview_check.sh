@@ -11,8 +11,9 @@
 # Env:   PV_ROOT   where the Debian root lives (default /tmp/pv-root)
 #
 # For the folder it prints the ParaView, VTK and expat versions, then for
-# particles.pvd (at its last time step) and for the last .vtp on its own the
-# number of points and the range of pressure_Pa, or the reader's error.
+# particles.pvd (at its last time step), for the last .vtp on its own and (an
+# MPI run) for the last .pvtp the number of points and the range of
+# pressure_Pa, or the reader's error.
 # Exit status 0 when both read, 1 when either fails, 2 on wrong use.
 # shellcheck disable=SC2016  # the dpkg-query formats are meant literally
 set -euo pipefail
@@ -109,6 +110,10 @@ report(f"particles.pvd at t = {late}", pvd, late)
 vtps = sorted(glob.glob("/tmp/pvcheck/vtp/*.vtp"))
 one = XMLPolyDataReader(FileName=[vtps[-1]])
 report(os.path.basename(vtps[-1]), one)
+# An MPI run's outputs: one .pvtp each (ParaView's parallel PolyData), a .vtp piece per rank.
+pvtps = sorted(glob.glob("/tmp/pvcheck/vtp/*.pvtp"))
+if pvtps:
+    report(os.path.basename(pvtps[-1]), XMLPPolyDataReader(FileName=[pvtps[-1]]))
 sys.exit(0 if ok else 1)
 EOF
 

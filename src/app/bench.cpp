@@ -6,6 +6,8 @@
 
 #include <malloc.h>
 #include <omp.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,6 +25,7 @@
 #include "case/case_file.hpp"
 #include "core/error.hpp"
 #include "geometry/lattice.hpp"
+#include "parallel/communicator.hpp"
 #include "render/atomic_file.hpp"
 #include "render/poly_data.hpp"
 #include "render/vtp_series_writer.hpp"
@@ -102,7 +105,7 @@ Scene asAxisymmetric(Scene scene) {
 // is the 3D one (about 37 at h/dx 1.3 against 10 in 2D); the scene's physics is the 2D scene's,
 // which keeps the quiescent share comparable with the plane-strain rows.
 constexpr int kSlabLayers = 10;
-std::unique_ptr<Simulation<3>> makeSlab(const Scene& scene) {
+std::unique_ptr<Simulation<3>> makeSlab(const Scene& scene, parallel::Communicator comm = {}) {
   const InitialParticles<2> plane = initialParticles(buildParticles(scene));
   const double dx = scene.numerics.dx_m;
   InitialParticles<3> init;
@@ -123,7 +126,7 @@ std::unique_ptr<Simulation<3>> makeSlab(const Scene& scene) {
   det.mode = plane_det.mode;
   det.point = Vec<3>(plane_det.point.x(), plane_det.point.y(), 0.0);
   det.burn_width_h = plane_det.burn_width_h;
-  return std::make_unique<Simulation<3>>(scene.materials, num, init, det);
+  return std::make_unique<Simulation<3>>(scene.materials, num, init, det, comm);
 }
 
 // Machine floor: STREAM-like triad bandwidth [B/s] and a scalar multiply–add rate [flop/s].
@@ -305,7 +308,157 @@ Row measure(const Scene& scaled, long target, int threads, const std::string& pr
   return row;
 }
 
+// Under mpirun (`undex bench --ranks` starts it): one configuration on every rank of the launch.
+// Rank 0 prints and returns the JSON object of the row. Communication time: halo exchange and
+// migration (with rebalancing) of each rank, the largest rank's share of the wall time; the
+// waits inside the reductions (dt, h_max, energy) are the load imbalance and count with the
+// pairs.
+template <int Dim>
+std::string measureRanks(const Scene& scene, long target, int threads, const std::string& kernel,
+                         bool skip, const BenchOptions& options) {
+  const auto comm = parallel::Communicator::world();
+  omp_set_num_threads(threads);
+  Scene g = scene;
+  g.numerics.pair_kernel = kernel == "vector" ? PairKernel::Vector : PairKernel::Scalar;
+  g.numerics.skip_quiescent = skip;
+  std::unique_ptr<Simulation<Dim>> sim;
+  if constexpr (Dim == 3)
+    sim = makeSlab(g, comm);
+  else
+    sim = std::make_unique<Simulation<2>>(makeSimulation(g, buildParticles(g), comm));
+  sim->step();  // set-up outside the timing
+  const StepTimings t_before = sim->timings();
+  double halo_bytes = 0.0;
+  comm.barrier();
+  const auto t0 = Clock::now();
+  for (int s = 0; s < options.steps; ++s) {
+    sim->step();
+    halo_bytes += double(sim->haloBytesSent());
+  }
+  comm.barrier();
+  const double wall = since(t0);
+  const StepTimings& ta = sim->timings();
+  const double comm_s = (ta.halos - t_before.halos) + (ta.migrate - t_before.migrate);
+  const double share = comm.max(comm_s / wall);
+  double halo_total = 0.0;
+  for (double b : comm.allGather(&halo_bytes, 1)) halo_total += b;
+  const double load = sim->localLoad();
+  const std::vector<double> loads = comm.allGather(&load, 1);
+  double most = 0.0, sum = 0.0;
+  for (double l : loads) most = std::max(most, l), sum += l;
+  const double imbalance = most / (sum / comm.size());
+  long particles = 0;
+  for (long n : comm.allGather(long(sim->particles().n_real))) particles += n;
+  const double rate = double(particles) * options.steps / wall;
+  const std::string geometry = Dim == 3 ? "3d" : "plane_strain";
+  if (comm.rank() == 0)
+    fmt::print(
+        "{:>8} particles  {} rank(s) x {} thread(s)  {} {} {:<14} {:6.3f} s/step  {:6.3g} "
+        "particle-steps/s  halo {:.3g} B/step  load imbalance {:.3f}  communication {:.1f} % "
+        "(largest rank)  {} rebalances\n",
+        particles, comm.size(), threads, geometry, kernel, skip ? "skip quiescent" : "all pairs",
+        wall / options.steps, rate, halo_total / options.steps, imbalance, 100.0 * share,
+        sim->rebalanceCount());
+  std::fflush(stdout);
+  return fmt::format(
+      "{{\"target\": {}, \"particles\": {}, \"ranks\": {}, \"threads\": {}, \"geometry\": "
+      "\"{}\", \"pair_kernel\": \"{}\", \"skip_quiescent\": {}, \"s_per_step\": {:.6f}, "
+      "\"particle_steps_per_s\": {:.4g}, \"halo_bytes_per_step\": {:.4g}, "
+      "\"load_imbalance\": {:.4f}, \"communication_share\": {:.4f}}}",
+      target, particles, comm.size(), threads, geometry, kernel, skip ? "true" : "false",
+      wall / options.steps, rate, halo_total / options.steps, imbalance, share);
+}
+
 }  // namespace
+
+int runBenchOnRanks(const BenchOptions& options) {
+  const auto comm = parallel::Communicator::world();
+  const std::string case_path = options.case_path.empty()
+                                    ? std::string(UNDEX_SOURCE_DIR) + "/cases/single_hull.toml"
+                                    : options.case_path;
+  const Scene base = loadCase(case_path);
+  const auto trimmedTo = [&](long count) {
+    Scene scene = base;
+    scaleTrim(scene, trimRadiusFor(scene, count));
+    return scene;
+  };
+  std::vector<std::string> rows;
+  for (long target : options.sizes)
+    for (const std::string& geometry : options.geometries) {
+      if (geometry == "axisymmetric")
+        throw InputError("command line", 0, "--geometry",
+                         "the rank bench runs plane_strain and 3d");
+      const bool slab = geometry == "3d";
+      const Scene g = trimmedTo(slab ? target / kSlabLayers : target);
+      for (int threads : options.threads)
+        for (const std::string& kernel : options.kernels)
+          for (bool skip : {false, true})
+            rows.push_back(slab ? measureRanks<3>(g, target, threads, kernel, skip, options)
+                                : measureRanks<2>(g, target, threads, kernel, skip, options));
+    }
+  if (comm.rank() == 0) {
+    fs::create_directories(options.output);
+    std::string js;
+    for (const std::string& r : rows) js += r + "\n";
+    render::writeTextAtomically(options.output / fmt::format("bench_ranks_{}.jsonl", comm.size()),
+                                js);
+  }
+  return 0;
+}
+
+int runBenchRanks(const BenchOptions& options) {
+  // One mpirun per rank count, this executable as the program, the bench's own options; rows
+  // collected from the files each launch's rank 0 writes.
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  fs::create_directories(options.output);
+  fmt::print("undex bench --ranks {}: {} steps per run, sizes {}, threads {} per rank\n",
+             fmt::join(options.ranks, "/"), options.steps, fmt::join(options.sizes, "/"),
+             fmt::join(options.threads, "/"));
+  std::fflush(stdout);
+  std::string all;
+  for (int n : options.ranks) {
+    std::vector<std::string> args = {UNDEX_MPIEXEC, "-np", std::to_string(n)};
+    if (n > omp_get_num_procs())
+      args.push_back("--oversubscribe");  // honest: more ranks than cores
+    args.insert(args.end(), {self, "bench", "--rank-worker", "--steps",
+                             std::to_string(options.steps), "--output", options.output.string()});
+    if (!options.case_path.empty()) args.insert(args.end(), {"--case", options.case_path});
+    args.push_back("--sizes");
+    for (long s : options.sizes) args.push_back(std::to_string(s));
+    args.push_back("--threads");
+    for (int t : options.threads) args.push_back(std::to_string(t));
+    args.push_back("--pair-kernel");
+    for (const auto& k : options.kernels) args.push_back(k);
+    args.push_back("--geometry");
+    for (const auto& g : options.geometries) args.push_back(g);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      if (getuid() == 0) {  // OpenMPI refuses root unless told (containers, CI)
+        setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+        setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+      }
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      throw std::runtime_error(fmt::format("the {}-rank bench failed ({})", n, args[0]));
+    const fs::path part = options.output / fmt::format("bench_ranks_{}.jsonl", n);
+    std::ifstream in(part);
+    std::string line;
+    while (std::getline(in, line)) all += (all.empty() ? "    " : ",\n    ") + line;
+    fs::remove(part);
+  }
+  render::writeTextAtomically(options.output / "bench_ranks.json",
+                              "{\n  \"steps\": " + std::to_string(options.steps) +
+                                  ",\n  \"runs\": [\n" + all + "\n  ]\n}\n");
+  fmt::print("undex bench: wrote {}\n", (options.output / "bench_ranks.json").string());
+  return 0;
+}
 
 int runBench(const BenchOptions& options) {
   const std::string case_path = options.case_path.empty()

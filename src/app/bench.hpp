@@ -24,8 +24,16 @@ struct BenchOptions {
   // case extruded into a slab of 10 particle layers between mirror planes z = 0 and z = 10 dx)
   std::vector<std::string> geometries = {"plane_strain"};
   std::filesystem::path output = "output/bench";
+  // `--ranks 1 2 4`: the MPI scaling bench instead (each count under mpirun, started by undex).
+  std::vector<int> ranks;
 };
 
 int runBench(const BenchOptions& options);
+// Under mpirun: the scaling bench's rows on this launch's ranks (rank 0 prints them and writes
+// <output>/bench_ranks_<N>.jsonl). `undex bench --ranks` runs it once per rank count.
+int runBenchOnRanks(const BenchOptions& options);
+// `undex bench --ranks N...` (one process): runBenchOnRanks under mpirun for each N, then
+// <output>/bench_ranks.json with every row.
+int runBenchRanks(const BenchOptions& options);
 
 }  // namespace undex::app

@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"plane_strain", "axisymmetric", "3d"}))
       ->capture_default_str();
   bench->add_option("--output", bench_opts.output, "output folder")->capture_default_str();
+  bool rank_worker = false;  // set by `--ranks` for the runs it starts (also on one rank)
+  bench->add_flag("--rank-worker", rank_worker)->group("");
   bench->add_option("--ranks", bench_opts.ranks,
                     "MPI scaling: run the sizes on these rank counts (mpirun, started by undex): "
                     "particle-steps/s, halo bytes, load imbalance, communication share");
@@ -145,7 +147,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   opts.frames = !no_frames;
   try {
-    if (world.distributed() && *bench) return undex::app::runBenchOnRanks(bench_opts);
+    if ((world.distributed() || rank_worker) && *bench)
+      return undex::app::runBenchOnRanks(bench_opts);
     if (world.distributed() && (*check || *study || *analyse || *rep || *rend))
       throw undex::InputError(
           "command line", 0, "",
