@@ -445,9 +445,12 @@ void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulat
 // them, bit for bit.
 template <int Dim>
 void saveCheckpointDistributed(const Scene& scene, const RunOptions& options, Simulation<Dim>& sim,
-                               const DriverState<Dim>& d, const DamageOf<Dim>& damage,
+                               const DriverState<Dim>& d, DamageOf<Dim>& damage,
                                Progress& progress) {
   const auto& comm = sim.communicator();
+  // The shell particles' peak pressures so far, from every rank (rank 0 saves them; a maximum
+  // taken early changes nothing later).
+  if constexpr (Dim == 2) comm.maxInPlace(damage.peakPressures());
   auto identity = [&](io::Checkpoint& c) {
     c.case_file = scene.source_file;
     c.case_text = scene.source_text;
