@@ -113,7 +113,7 @@ report(os.path.basename(vtps[-1]), one)
 # An MPI run's outputs: one .pvtp each (ParaView's parallel PolyData), a .vtp piece per rank.
 pvtps = sorted(glob.glob("/tmp/pvcheck/vtp/*.pvtp"))
 if pvtps:
-    report(os.path.basename(pvtps[-1]), XMLPPolyDataReader(FileName=[pvtps[-1]]))
+    report(os.path.basename(pvtps[-1]), OpenDataFile(pvtps[-1]))
 sys.exit(0 if ok else 1)
 EOF
 

@@ -310,3 +310,24 @@ TEST(MpiRun, OtherCommandsRefuseSeveralProcesses) {
             std::string::npos)
       << readFile(root / "log.txt");
 }
+
+// A write that fails on one rank only (its piece of an output cannot replace what is in the way,
+// as on a full disk there): every rank stops with exit code 4 and the last checkpoint stays whole.
+TEST(MpiRun, AWriteFailingOnOneRankStopsEveryRankWithCode4) {
+  const fs::path root = freshDir("one_rank_cannot_write");
+  const fs::path out = root / "mpi_tiny";
+  const pid_t mpirun =
+      spawnRanks(2, {"run", kCase.string(), "--output", root.string()}, root / "log.txt");
+  ASSERT_TRUE(waitForFile(mpirun, out / "vtp" / "particles_00001.pvtp"))
+      << readFile(root / "log.txt");
+  // A folder where rank 1's piece of output 4 goes: the atomic rename onto it fails there only.
+  fs::create_directories(out / "vtp" / "particles_00004_p0001.vtp" / "in_the_way");
+  const int rc = waitFor(mpirun);
+  const std::string log = readFile(root / "log.txt");
+  EXPECT_EQ(rc, 4) << log;
+  EXPECT_NE(log.find("cannot write output"), std::string::npos) << log;
+  const auto kept = undex::io::readCheckpoint(out / "checkpoint.h5");
+  EXPECT_EQ(kept.integers.at("mpi.ranks"), 2);
+  EXPECT_LT(kept.clock.time, 20e-6);  // the output at 20 us was never completed
+  EXPECT_FALSE(fs::exists(out / "vtp" / "particles_00004.pvtp"));
+}
