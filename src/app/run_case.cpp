@@ -502,9 +502,9 @@ void saveCheckpointDistributed(const Scene& scene, const RunOptions& options, Si
 // The particles of a checkpoint into `sim` (every rank; collective under MPI): a one-process
 // checkpoint's particles, each rank an equal slice of them; an MPI checkpoint's rank files
 // (saveCheckpointDistributed), rank r of M reading the files r, r + M, ...; on as many ranks as
-// wrote it each rank reads its own file and takes back the regions it was written with (bit for
-// bit); on another number of ranks the regions are cut afresh and the run continues from the same
-// particles in another order and decomposition (to round-off).
+// wrote it each rank reads its own file and takes back the regions it was written with; on another
+// number of ranks the regions are cut afresh. Either way every particle's state continues bit for
+// bit (the decomposition does not change a particle's pair order; README).
 template <int Dim>
 void restoreParticles(const io::Checkpoint& c, const fs::path& path, Simulation<Dim>& sim,
                       std::size_t scene_count) {
@@ -1017,8 +1017,8 @@ int resumeCase(const std::string& case_path, const RunOptions& options) {
   if (comm.rank() == 0 && ranks_before != comm.size())
     fmt::print(
         "undex: note: the run used {} process(es), this continues on {}: the same particles in "
-        "another decomposition, so the results agree with an uninterrupted run to round-off, "
-        "not bit for bit (README, Running on several processes)\n",
+        "another decomposition; their states continue bit for bit, sums such as the energy "
+        "may differ in the last bits (README, Running on several processes)\n",
         ranks_before, comm.size());
   omp_set_num_threads(options.threads > 0 ? options.threads : c.threads);
   RunOptions opts = options;

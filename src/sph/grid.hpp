@@ -16,11 +16,24 @@ class CellGrid {
  public:
   static_assert(Dim >= 1 && Dim <= 3, "the grid is written for 1D, 2D and 3D");
 
-  // Bin particles [0, n) of `x` into cells of edge `cell_size`. The cells start at the particles'
-  // lowest corner, or (`origin`, at or below every particle; MPI) on the lattice origin + k·cell,
-  // so that the ranks' grids are pieces of one grid: the one a single process would build.
+  // How the cells are laid out beyond the particles' own extent (all optional).
+  struct Layout {
+    // The cells start on the lattice origin + k·cell (origin at or below every particle) instead
+    // of at the particles' lowest corner, and the 3D rows run along the longest axis of
+    // [origin, extent_hi]: under MPI the ranks' grids are then pieces of the one grid a single
+    // process builds from all particles.
+    const Vec<Dim>* origin = nullptr;
+    const Vec<Dim>* extent_hi = nullptr;
+    // Each cell's particles in increasing key (then index) order instead of index order: with
+    // the particles' ids, the pair loop's order no longer depends on how the arrays happen to be
+    // ordered (cell sorts, MPI migration), only on the positions.
+    const int* key = nullptr;
+  };
+
+  // Bin particles [0, n) of `x` into cells of edge `cell_size`.
   void build(const std::vector<Vec<Dim>>& x, std::size_t n, double cell_size,
-             const Vec<Dim>* origin = nullptr) {
+             const Layout& layout = {}) {
+    const Vec<Dim>* origin = layout.origin;
     cell_size_ = cell_size;
     lo_ = x[0];
     Vec<Dim> hi = x[0];
@@ -43,9 +56,13 @@ class CellGrid {
     // along the physical axis with the most cells, so that a thin slab or plate still has many
     // stripes; the other two keep their order. 1D and 2D: the natural order (rows along y).
     if constexpr (Dim == 3) {
+      std::int64_t extent[3] = {cells[0], cells[1], cells[2]};
+      if (origin && layout.extent_hi)
+        for (int d = 0; d < Dim; ++d)
+          extent[d] = std::int64_t(((*layout.extent_hi)[d] - lo_[d]) / cell_size) + 1;
       int longest = 2;
       for (int d = 1; d >= 0; --d)
-        if (cells[d] > cells[longest]) longest = d;
+        if (extent[d] > extent[longest]) longest = d;
       int k = 0;
       for (int d = 0; d < 3; ++d)
         if (d != longest) axis_[k++] = d;
@@ -67,6 +84,15 @@ class CellGrid {
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    if (const int* key = layout.key)  // a few particles per cell: insertion sort, stable
+      for (std::size_t c = 0; c < ncell; ++c)
+        for (std::uint32_t k = cell_start_[c] + 1; k < cell_start_[c + 1]; ++k) {
+          const std::uint32_t moving = order_[k];
+          std::uint32_t j = k;
+          for (; j > cell_start_[c] && key[order_[j - 1]] > key[moving]; --j)
+            order_[j] = order_[j - 1];
+          order_[j] = moving;
+        }
   }
 
   // Visit each unordered pair of slots (k, l) — positions in `order()`, i.e. particles
@@ -128,6 +154,8 @@ class CellGrid {
   // Cell rows (along the last grid axis: 2D y, 3D the physical axis with the most cells; 1D: 1)
   // and cells.
   std::int64_t rows() const { return Dim >= 2 ? dims_[Dim - 1] : 1; }
+  // The row of the origin's lattice that is this grid's row 0 (0 unless Layout::origin).
+  std::int64_t firstRow() const { return Dim >= 2 ? skip_[axis_[Dim - 1]] : 0; }
   std::size_t cellCount() const { return cell_start_.size() - 1; }
   // Slots [cellBegin(c), cellBegin(c + 1)) of `order()` hold the particles of cell c.
   std::uint32_t cellBegin(std::size_t c) const { return cell_start_[c]; }

@@ -216,7 +216,7 @@ void PairRates<Dim>::pairLoop() {
   if (conj)
     solid_.begin(
         slot_in.size(), [&](std::size_t k) { return bool(slot_in[k].flags & kStrength); },
-        std::size_t((grid_->rows() + kStripeRows - 1) / kStripeRows));
+        std::size_t(stripeCount()));
   // One pair (slots k, l) within the kernel support: returns whether it interacted.
   auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij) -> bool {
     const SlotIn<R>& A = slot_in[k];
@@ -333,20 +333,32 @@ std::size_t PairRates<Dim>::overStripes(StripeBody&& body) {
   // Stripes of kStripeRows cell rows; a stripe writes to its rows and the first row of the next,
   // so the even stripes are disjoint and run in parallel, then the odd ones. The partition does
   // not depend on the thread count: results are identical for any number of threads.
-  const std::int64_t stripes = (grid_->rows() + kStripeRows - 1) / kStripeRows;
+  // Stripes and their phases are counted on the grid's lattice (CellGrid::firstRow; 0 in one
+  // process), so that an MPI rank's grid, a piece of the one-process grid, cuts its rows into the
+  // same stripes in the same phases: every particle then receives its pairs in the same order.
+  const std::int64_t stripes = stripeCount(), first = grid_->firstRow() / kStripeRows;
   std::size_t pairs = 0;
   for (std::int64_t phase = 0; phase < 2; ++phase) {
+    const std::int64_t start = (first + phase) % 2;  // the first local stripe of this phase
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : pairs)
-    for (std::int64_t s = phase; s < stripes; s += 2) pairs += body(s);
+    for (std::int64_t s = start; s < stripes; s += 2) pairs += body(s);
   }
   return pairs;
+}
+
+template <int Dim>
+std::int64_t PairRates<Dim>::stripeCount() const {
+  const std::int64_t offset = grid_->firstRow() % kStripeRows;
+  return (grid_->rows() + offset + kStripeRows - 1) / kStripeRows;
 }
 
 template <int Dim>
 template <class PairFn>
 void PairRates<Dim>::forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const {
   const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
-  grid_->forEachSlotPair(stripe * kStripeRows, (stripe + 1) * kStripeRows, active,
+  const std::int64_t offset = grid_->firstRow() % kStripeRows;  // local row of lattice row 0
+  grid_->forEachSlotPair(std::max<std::int64_t>(0, stripe * kStripeRows - offset),
+                         (stripe + 1) * kStripeRows - offset, active,
                          [&](std::uint32_t k, std::uint32_t l) {
                            const Vec<Dim> dx = slot_x_[k] - slot_x_[l];
                            const double r2 = dx.squaredNorm();

@@ -60,6 +60,7 @@ class PairRates {
   static constexpr std::int64_t kStripeRows = 2;
   template <class StripeBody>
   std::size_t overStripes(StripeBody&& body);
+  std::int64_t stripeCount() const;  // stripes of this evaluation's grid
   template <class PairFn>
   void forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const;
   template <class R>

@@ -75,7 +75,8 @@ struct Particles {
     f(damage, FieldInfo{"damage", "1", No}), f(x0, FieldInfo{"x0", "m", No});
     f(m, FieldInfo{"m", "kg/m^(3-D)", Plain}), f(h0, FieldInfo{"h0", "m", Plain});
     f(mat, FieldInfo{"mat", "", Plain}), f(body, FieldInfo{"body", "", No});
-    f(light_time, FieldInfo{"light_time", "s", No}), f(id, FieldInfo{"id", "", No});
+    // Ghosts and halos carry the id: the cell grid orders each cell's particles by it.
+    f(light_time, FieldInfo{"light_time", "s", No}), f(id, FieldInfo{"id", "", Plain});
     f(h, FieldInfo{"h", "m", Plain}), f(p, FieldInfo{"p", "Pa", Plain});
     f(c, FieldInfo{"c", "m/s", Plain}), f(failed, FieldInfo{"failed", "", Plain});
     f(dv, FieldInfo{"dv", "m/s2", No}), f(drho, FieldInfo{"drho", "kg/m3/s", No});

@@ -209,15 +209,25 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
   // mirror ghosts are then built from real and halo particles. One process: ghosts, then the grid
   // from their lowest corner.
   std::optional<typename parallel::Decomposition<Dim>::CellLattice> cells;
+  Vec<Dim> hi_all = Vec<Dim>::Zero();  // MPI: the upper corner of the same set
   if (decomp_) {
     ghosts_.build(P_, reach * hmax);
-    Vec<Dim> lo = Vec<Dim>::Constant(std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < P_.size(); ++i) lo = lo.cwiseMin(P_.x[i]);
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double box[2 * Dim];  // this rank's lowest corner, then minus its highest
+    for (int d = 0; d < Dim; ++d) box[d] = inf, box[Dim + d] = inf;
+    for (std::size_t i = 0; i < P_.size(); ++i)
+      for (int d = 0; d < Dim; ++d)
+        box[d] = std::min(box[d], P_.x[i][d]), box[Dim + d] = std::min(box[Dim + d], -P_.x[i][d]);
     P_.resize(nr);
     const auto& comm = reduce_.communicator();
-    const std::vector<double> all = comm.allGather(lo.data(), Dim);
+    const std::vector<double> all = comm.allGather(box, 2 * Dim);
+    Vec<Dim> lo = Vec<Dim>::Constant(inf);
+    hi_all = Vec<Dim>::Constant(-inf);
     for (int r = 0; r < comm.size(); ++r)
-      for (int d = 0; d < Dim; ++d) lo[d] = std::min(lo[d], all[std::size_t(r) * Dim + d]);
+      for (int d = 0; d < Dim; ++d) {
+        lo[d] = std::min(lo[d], all[std::size_t(r) * 2 * Dim + d]);
+        hi_all[d] = std::max(hi_all[d], -all[std::size_t(r) * 2 * Dim + Dim + d]);
+      }
     cells = typename parallel::Decomposition<Dim>::CellLattice{lo, 2.0 * hmax};
     timings_.ghosts += secondsSince(t0);
     t0 = Clock::now();
@@ -231,7 +241,11 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
   typename PairRates<Dim>::Result result{std::numeric_limits<double>::infinity(), 0};
   if (n > 0) {  // a rank whose region holds no particle has nothing to evaluate
     t0 = Clock::now();
-    grid_.build(P_.x, n, 2.0 * hmax, cells ? &cells->origin : nullptr);
+    // Each cell's particles in id order; under MPI on the one-process grid's lattice.
+    typename CellGrid<Dim>::Layout layout;
+    layout.key = P_.id.data();
+    if (cells) layout.origin = &cells->origin, layout.extent_hi = &hi_all;
+    grid_.build(P_.x, n, 2.0 * hmax, layout);
     timings_.grid += secondsSince(t0);
     t0 = Clock::now();
     result = rates_.evaluate(P_, grid_, integrator_, revert_hdt);

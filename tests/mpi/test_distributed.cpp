@@ -5,11 +5,11 @@
 // What is checked, at every step: the particle count summed over the ranks stays the scene's,
 // and total mass, momentum and energy agree with the one-process run; at the end every id is
 // present exactly once, with its own mass, and every particle's state agrees with the
-// one-process run. The two runs sum each particle's pairs in a different order (the cell grid
-// differs where halos sit), so they agree to round-off, not bit for bit; the tolerances below are
-// a few orders of magnitude above the differences measured (stated in each test) and far below
-// any physical error a lost or wrong halo particle makes (a missing neighbour changes a
-// particle's density rate by O(1/N_neighbours) ≈ 5 %).
+// one-process run: bit for bit, since the decomposition reproduces the one-process grid and the
+// order of every particle's pair sums; only the totals, summed in another order (each rank's
+// particles, then the ranks), differ by round-off. Their bound is a few orders above what was
+// measured and far below what a lost or wrong halo particle does (a missing neighbour changes a
+// density rate by about 1/N_neighbours).
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -179,16 +179,18 @@ DetonationSetup<2> chargeCentre() {
   return det;
 }
 
-// Round-off agreement: the only difference between the runs is the order of each particle's pair
-// sums, 1e-16 per addition; measured after 120 steps on 2–4 ranks ≤ 5e-15 in every field.
+// Every particle's state bit for bit: the ranks bin into the one-process grid, receive whole
+// cells, order each cell by id and count stripes on the same lattice, so each particle sums the
+// same pairs in the same order. Only the totals (energy, momentum) are summed in another order
+// (each rank's particles, then the ranks): measured ≤ 3.6e-15 after 120 steps on 2–4 ranks.
 void expectRoundOff(const Agreement& a) {
   EXPECT_LT(a.energy, 1e-12);
   EXPECT_LT(a.momentum, 1e-12);
-  EXPECT_LT(a.x, 1e-12);
-  EXPECT_LT(a.v, 1e-12);
-  EXPECT_LT(a.rho, 1e-12);
-  EXPECT_LT(a.e, 1e-12);
-  EXPECT_LT(a.eps_p, 1e-12);
+  EXPECT_EQ(a.x, 0.0);
+  EXPECT_EQ(a.v, 0.0);
+  EXPECT_EQ(a.rho, 0.0);
+  EXPECT_EQ(a.e, 0.0);
+  EXPECT_EQ(a.eps_p, 0.0);
 }
 
 }  // namespace

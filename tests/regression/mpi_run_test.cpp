@@ -2,10 +2,11 @@
 // many ranks (bit for bit), resumes on other rank counts, a rank that dies. The ranks run
 // oversubscribed on this 2-core machine with one thread each.
 //
-// Tolerances: with the grid and halos of parallel/decomposition.hpp the N-rank solver differs from
-// one process only in the order of each particle's pair sums (tests/mpi: 5e-15 in every field
-// after 120 steps); the CSV files print 10 significant digits, so the series must agree to the
-// last digit but for rounding at a digit boundary: 1e-9 of each column's largest magnitude.
+// Tolerances: with the grid, halos and cell order of parallel/decomposition.hpp every particle's
+// state is bit for bit the one-process state (tests/mpi); only totals (energy, a probe's kernel
+// sum) are summed in another order, 1e-15 apart. The CSV files print 10 significant digits, so
+// the series must agree to the last digit but for rounding at a digit boundary: 1e-9 of each
+// column's largest magnitude.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +21,8 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
 
 #include "io/checkpoint.hpp"
@@ -183,6 +186,23 @@ TEST(MpiRun, TwoAndFourRanksWriteWhatOneProcessWrites) {
     EXPECT_EQ(fs::path(series.back().file).extension(), ".pvtp");
     EXPECT_EQ(last->GetNumberOfPoints(), last1->GetNumberOfPoints());
     EXPECT_TRUE(fs::exists(out / fmt::format("vtp/particles_00006_p{:04d}.vtp", ranks - 1)));
+    // Every particle's state at the end, found by its particle_id: bit for bit the one-process
+    // run's (the decomposition keeps each particle's pair order; tests/mpi).
+    auto byId = [](vtkPolyData* poly, const char* array) {
+      vtkDataArray* ids = poly->GetPointData()->GetArray("particle_id");
+      vtkDataArray* a = poly->GetPointData()->GetArray(array);
+      std::vector<std::vector<double>> v(std::size_t(poly->GetNumberOfPoints()));
+      for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+        auto& row = v.at(std::size_t(ids->GetComponent(i, 0)));
+        double p[3];
+        poly->GetPoint(i, p);
+        row.assign(p, p + 3);
+        for (int c = 0; c < a->GetNumberOfComponents(); ++c) row.push_back(a->GetComponent(i, c));
+      }
+      return v;
+    };
+    for (const char* array : {"pressure_Pa", "velocity_m_s", "stress_Pa", "plastic_strain"})
+      EXPECT_TRUE(byId(last, array) == byId(last1, array)) << array;
     // Frames from the gathered particles, byte for byte what one process draws (the splats go
     // in particle id order, whatever order the ranks hold them in).
     int frames = 0;
@@ -235,7 +255,8 @@ TEST(MpiRun, SigtermAndResumeOnTwoRanksIsBitIdentical) {
 }
 
 // The 2-rank checkpoint continued in one process and on 3 ranks; a one-process checkpoint on 2
-// ranks: the same run to round-off (another decomposition orders the sums differently).
+// ranks: the same run (the states do not depend on the decomposition; the CSV totals to their
+// printed digits).
 TEST(MpiRun, ResumeOnAnotherNumberOfRanks) {
   const fs::path one = oneProcessRun();
   struct Case {
