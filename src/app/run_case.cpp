@@ -412,10 +412,10 @@ struct Progress {
   }
 };
 
-// Writes checkpoint.h5 and the CSV series (all atomically). Failures become OutputError.
+// A checkpoint of the run's identity (case, settings) and this process's solver state.
 template <int Dim>
-void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulation<Dim>& sim,
-                    const DriverState<Dim>& d, const DamageOf<Dim>& damage, Progress& progress) {
+io::Checkpoint checkpointOf(const Scene& scene, const RunOptions& options,
+                            const Simulation<Dim>& sim) {
   io::Checkpoint c;
   c.case_file = scene.source_file;
   c.case_text = scene.source_text;
@@ -423,6 +423,21 @@ void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulat
   c.resolution_factor = options.resolution_factor;
   c.threads = omp_get_max_threads();
   io::captureState(sim, c);
+  return c;
+}
+
+template <int Dim>
+void markSaved(Progress& progress, const Simulation<Dim>& sim) {
+  progress.have_checkpoint = true;
+  progress.checkpoint_time = sim.time();
+  progress.checkpoint_step = sim.stepCount();
+}
+
+// Writes checkpoint.h5 and the CSV series (all atomically). Failures become OutputError.
+template <int Dim>
+void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulation<Dim>& sim,
+                    const DriverState<Dim>& d, const DamageOf<Dim>& damage, Progress& progress) {
+  io::Checkpoint c = checkpointOf(scene, options, sim);
   storeDriver(d, damage, c);
   try {
     io::writeCheckpoint(progress.out / "checkpoint.h5", c);
@@ -430,9 +445,7 @@ void saveCheckpoint(const Scene& scene, const RunOptions& options, const Simulat
   } catch (const std::exception& e) {
     throw OutputError(e.what());
   }
-  progress.have_checkpoint = true;
-  progress.checkpoint_time = sim.time();
-  progress.checkpoint_step = sim.stepCount();
+  markSaved(progress, sim);
 }
 
 // Under MPI: every rank writes its particles to
@@ -451,19 +464,10 @@ void saveCheckpointDistributed(const Scene& scene, const RunOptions& options, Si
   // The shell particles' peak pressures so far, from every rank (rank 0 saves them; a maximum
   // taken early changes nothing later).
   if constexpr (Dim == 2) comm.maxInPlace(damage.peakPressures());
-  auto identity = [&](io::Checkpoint& c) {
-    c.case_file = scene.source_file;
-    c.case_text = scene.source_text;
-    c.case_hash = io::caseHash(c.case_text);
-    c.resolution_factor = options.resolution_factor;
-    c.threads = omp_get_max_threads();
-    io::captureState(sim, c);
-  };
   const fs::path folder = progress.out / "checkpoint_ranks";
   const std::string step_dir = fmt::format("step_{:09d}", sim.stepCount());
   allOrNone(comm, [&] {
-    io::Checkpoint c;
-    identity(c);
+    const io::Checkpoint c = checkpointOf(scene, options, sim);
     try {
       fs::create_directories(folder / step_dir);
       io::writeCheckpoint(folder / step_dir / fmt::format("rank_{:04d}.h5", comm.rank()), c);
@@ -474,8 +478,7 @@ void saveCheckpointDistributed(const Scene& scene, const RunOptions& options, Si
   const std::vector<long> counts = comm.allGather(long(sim.particles().n_real));
   allOrNone(comm, [&] {
     if (comm.rank() != 0) return;
-    io::Checkpoint c;
-    identity(c);
+    io::Checkpoint c = checkpointOf(scene, options, sim);
     if constexpr (Dim == 2)
       c.particles = {};
     else
@@ -494,9 +497,7 @@ void saveCheckpointDistributed(const Scene& scene, const RunOptions& options, Si
       throw OutputError(e.what());
     }
   });
-  progress.have_checkpoint = true;
-  progress.checkpoint_time = sim.time();
-  progress.checkpoint_step = sim.stepCount();
+  markSaved(progress, sim);
 }
 
 // The particles of a checkpoint into `sim` (every rank; collective under MPI): a one-process
@@ -676,9 +677,7 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
     // Outputs written after the checkpoint (before the interruption) are written again.
     series.dropEntriesAfter(sim.time(), root);
     if (revolved) revolved->dropEntriesAfter(sim.time(), root);
-    progress.have_checkpoint = true;
-    progress.checkpoint_time = sim.time();
-    progress.checkpoint_step = sim.stepCount();
+    markSaved(progress, sim);
   } else {
     // Plane strain: J per metre of depth; r–z (the rings' energy) and 3D: J.
     st.energy_csv = scene.numerics.geometry == GeometryKind::PlaneStrain
