@@ -347,6 +347,11 @@ std::string measureRanks(const Scene& scene, long target, int threads, const std
   double most = 0.0, sum = 0.0;
   for (double l : loads) most = std::max(most, l), sum += l;
   const double imbalance = most / (sum / comm.size());
+  // What the weights stand for, measured: the busiest rank's pair-loop time over the mean.
+  const double pair_s = ta.pairs - t_before.pairs;
+  double pair_most = 0.0, pair_sum = 0.0;
+  for (double t : comm.allGather(&pair_s, 1)) pair_most = std::max(pair_most, t), pair_sum += t;
+  const double time_imbalance = pair_sum > 0 ? pair_most / (pair_sum / comm.size()) : 1.0;
   long particles = 0;
   for (long n : comm.allGather(long(sim->particles().n_real))) particles += n;
   const double rate = double(particles) * options.steps / wall;
@@ -354,19 +359,20 @@ std::string measureRanks(const Scene& scene, long target, int threads, const std
   if (comm.rank() == 0)
     fmt::print(
         "{:>8} particles  {} rank(s) x {} thread(s)  {} {} {:<14} {:6.3f} s/step  {:6.3g} "
-        "particle-steps/s  halo {:.3g} B/step  load imbalance {:.3f}  communication {:.1f} % "
-        "(largest rank)  {} rebalances\n",
+        "particle-steps/s  halo {:.3g} B/step  load imbalance {:.3f} (weights) {:.3f} (pair-loop "
+        "time)  communication {:.1f} % (largest rank)  {} rebalances\n",
         particles, comm.size(), threads, geometry, kernel, skip ? "skip quiescent" : "all pairs",
-        wall / options.steps, rate, halo_total / options.steps, imbalance, 100.0 * share,
-        sim->rebalanceCount());
+        wall / options.steps, rate, halo_total / options.steps, imbalance, time_imbalance,
+        100.0 * share, sim->rebalanceCount());
   std::fflush(stdout);
   return fmt::format(
       "{{\"target\": {}, \"particles\": {}, \"ranks\": {}, \"threads\": {}, \"geometry\": "
       "\"{}\", \"pair_kernel\": \"{}\", \"skip_quiescent\": {}, \"s_per_step\": {:.6f}, "
       "\"particle_steps_per_s\": {:.4g}, \"halo_bytes_per_step\": {:.4g}, "
-      "\"load_imbalance\": {:.4f}, \"communication_share\": {:.4f}}}",
+      "\"load_imbalance\": {:.4f}, \"pair_time_imbalance\": {:.4f}, \"communication_share\": "
+      "{:.4f}}}",
       target, particles, comm.size(), threads, geometry, kernel, skip ? "true" : "false",
-      wall / options.steps, rate, halo_total / options.steps, imbalance, share);
+      wall / options.steps, rate, halo_total / options.steps, imbalance, time_imbalance, share);
 }
 
 }  // namespace

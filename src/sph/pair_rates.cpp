@@ -151,9 +151,7 @@ void PairRates<Dim>::gatherSlots() {
     if (!(f & kArtStress) && (P_->S[i].array() == 0.0).all()) f |= kIsotropic;
     // Quiescent: (nearly) at rest and stress-free, so every term of a pair of two such particles
     // vanishes or is negligible: v_ij ≈ 0 (continuity, viscosity, L) and σ ≈ R ≈ 0 (force).
-    const bool quiet = v.cwiseAbs().maxCoeff() <= quiet_v_[P_->mat[i]] &&
-                       sigma.cwiseAbs().maxCoeff() <= quiet_sigma_[P_->mat[i]];
-    if (!quiet) f |= kActive;
+    if (!quiescent(*P_, i)) f |= kActive;
     s.flags = f;
     if (batched) {  // the same values in columns (batch::SlotRecords); the sums zeroed
       R* in = set.cols_in.data();

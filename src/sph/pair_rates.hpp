@@ -45,6 +45,14 @@ class PairRates {
                   double revert_hdt);
 
   void release();  // frees the working set (rebuilt by the next evaluation)
+  // Particle i is quiescent: (nearly) at rest and stress-free (numerics.quiescent_tolerance of
+  // its material's scales), so that with numerics.skip_quiescent its pairs with other such
+  // particles are skipped. Needs its p from the last evaluation.
+  bool quiescent(const Particles<Dim>& P, std::size_t i) const {
+    const Mat<Dim> sigma = P.S[i] - P.p[i] * Mat<Dim>::Identity();
+    return P.v[i].cwiseAbs().maxCoeff() <= quiet_v_[P.mat[i]] &&
+           sigma.cwiseAbs().maxCoeff() <= quiet_sigma_[P.mat[i]];
+  }
   std::size_t bytes() const;
 
  private:

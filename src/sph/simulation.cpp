@@ -100,12 +100,18 @@ void Simulation<Dim>::initialize(const InitialParticles<Dim>& init) {
 
 template <int Dim>
 double Simulation<Dim>::costWeight(std::size_t i) const {
-  // Relative pair-loop cost per particle: a particle with strength gathers and scatters a stress
-  // tensor, its artificial stress and the Jaumann rate and goes through the radial return, where
-  // water and products take the isotropic form (one pressure). 2 is an estimate, not a fit: the
-  // isotropic form alone made the vector loop 1.45x faster on the hull bench, and the strength
-  // terms add about as much again.
-  constexpr double kStrengthCost = 2.0;
+  // Relative cost per particle and step, a water particle in motion = 1.
+  // - Quiescent (with numerics.skip_quiescent): its pairs with other quiescent particles are
+  //   skipped; what is left (EOS, gather, scatter, integration) measured 0.23 of an active
+  //   particle on the 700 k hull bench (0.076 against 0.324 s/step, skip against all pairs, with
+  //   nearly all water still at rest: an upper bound).
+  // - With strength: it gathers and scatters a stress tensor, its artificial stress and the
+  //   Jaumann rate and goes through the radial return, where water and products take the
+  //   isotropic form (one pressure). 2 is an estimate, not a fit: the isotropic form alone made
+  //   the vector loop 1.45x faster on the hull bench, and the strength terms add about as much.
+  // The weights only move the cuts: the particles' states are the same on any decomposition.
+  constexpr double kQuiescentCost = 0.25, kStrengthCost = 2.0;
+  if (num_.skip_quiescent && rates_.quiescent(P_, i)) return kQuiescentCost;
   return mats_[P_.mat[i]].hasStrength() && !P_.failed[i] ? kStrengthCost : 1.0;
 }
 
