@@ -35,6 +35,10 @@ namespace {
 namespace fs = std::filesystem;
 using undex::test::readFile;
 using undex::test::waitFor;
+// An MPI launch on an oversubscribed machine starts slower: twice the one-process wait.
+bool waitForFile(pid_t pid, const fs::path& file) {
+  return undex::test::waitForFile(pid, file, std::chrono::seconds(120));
+}
 using namespace std::chrono_literals;
 
 const fs::path kCase = fs::path(UNDEX_RESTART_CASES) / "mpi_tiny.toml";
@@ -94,17 +98,6 @@ std::vector<pid_t> childrenOf(pid_t parent) {
       kids.push_back(std::stoi(name));
   }
   return kids;
-}
-
-bool waitForFile(pid_t pid, const fs::path& file) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < 120s) {
-    if (fs::exists(file)) return true;
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return false;
 }
 
 // Largest difference of two CSV files' numbers, relative to each column's largest magnitude;

@@ -26,6 +26,7 @@ using undex::test::readFile;
 using undex::test::run;
 using undex::test::spawn;
 using undex::test::waitFor;
+using undex::test::waitForFile;
 using namespace std::chrono_literals;
 
 const fs::path kCase = fs::path(UNDEX_RESTART_CASES) / "restart_tiny.toml";
@@ -35,18 +36,6 @@ fs::path freshDir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-// Waits until `file` exists while `pid` runs; false if the child ended first.
-bool waitForFile(pid_t pid, const fs::path& file) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < 60s) {
-    if (fs::exists(file)) return true;
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return false;
 }
 
 // The uninterrupted reference run, computed once per test process. CTest runs each test in its

@@ -6,11 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace undex::test {
@@ -52,6 +54,20 @@ inline int waitFor(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 200 + WTERMSIG(status);
+}
+
+// Waits until `file` exists while `pid` runs; false if the child ended first (it is then reaped)
+// or after `limit`.
+inline bool waitForFile(pid_t pid, const fs::path& file,
+                        std::chrono::seconds limit = std::chrono::seconds(60)) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < limit) {
+    if (fs::exists(file)) return true;
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
 }
 
 inline int run(const std::vector<std::string>& args, const fs::path& log,
