@@ -29,6 +29,7 @@
 #include "render/pvd.hpp"
 #include "render/render_series.hpp"
 #include "run_undex.hpp"
+#include "same_run_files.hpp"
 
 namespace {
 
@@ -233,18 +234,8 @@ TEST(MpiRun, SigtermAndResumeOnTwoRanksIsBitIdentical) {
 
   ASSERT_EQ(runRanks(2, {"run", "--resume", out.string()}, root / "log2.txt"), 0)
       << readFile(root / "log2.txt");
-  for (const char* f : {"energy.csv", "probes.csv", "damage.csv", "particles.pvd"}) {
-    SCOPED_TRACE(f);
-    EXPECT_FALSE(readFile(ref / f).empty());
-    EXPECT_EQ(readFile(ref / f), readFile(out / f));
-  }
-  int pieces = 0;
-  for (const auto& e : fs::directory_iterator(ref / "vtp")) {
-    SCOPED_TRACE(e.path().filename().string());
-    EXPECT_EQ(readFile(e.path()), readFile(out / "vtp" / e.path().filename()));
-    ++pieces;
-  }
-  EXPECT_EQ(pieces, 7 * 3);  // 7 outputs: a .pvtp and two pieces each
+  // 7 outputs: a .pvtp and two pieces each.
+  EXPECT_EQ(undex::test::expectSameRunFiles(ref, out), 7 * 3);
 }
 
 // The 2-rank checkpoint continued in one process and on 3 ranks; a one-process checkpoint on 2

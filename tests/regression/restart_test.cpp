@@ -18,6 +18,7 @@
 
 #include "io/checkpoint.hpp"
 #include "run_undex.hpp"
+#include "same_run_files.hpp"
 
 namespace {
 
@@ -50,23 +51,6 @@ const fs::path& referenceRun() {
     return root / "restart_tiny";
   }();
   return dir;
-}
-
-void expectSameSeries(const fs::path& a, const fs::path& b, bool vtp) {
-  for (const char* f : {"energy.csv", "probes.csv", "damage.csv", "particles.pvd"}) {
-    SCOPED_TRACE(f);
-    const std::string ta = readFile(a / f);
-    EXPECT_FALSE(ta.empty());
-    EXPECT_EQ(ta, readFile(b / f));
-  }
-  if (!vtp) return;
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(a / "vtp")) {
-    SCOPED_TRACE(e.path().filename().string());
-    EXPECT_EQ(readFile(e.path()), readFile(b / "vtp" / e.path().filename()));
-    ++n;
-  }
-  EXPECT_GE(n, 10);
 }
 
 // Every particle array of two checkpoints, bit for bit.
@@ -123,7 +107,7 @@ TEST(Restart, SigintWritesCheckpointAndResumeIsBitIdentical) {
   const int rc = run({"run", "--resume", out.string()}, root / "log3.txt");
   EXPECT_EQ(rc, 0) << readFile(root / "log3.txt");
   EXPECT_NE(readFile(root / "log3.txt").find("resuming case 'restart_tiny'"), std::string::npos);
-  expectSameSeries(ref, out, /*vtp=*/true);
+  EXPECT_GE(undex::test::expectSameRunFiles(ref, out), 10);
   expectSameCheckpoint(ref / "checkpoint.h5", out / "checkpoint.h5");
 }
 
@@ -151,18 +135,7 @@ TEST(Restart, ThreeDimensionalSigintAndResumeIsBitIdentical) {
   EXPECT_LT(stopped.clock.time, 60e-6);
   const int rc = run({"run", "--resume", out.string()}, root / "log2.txt");
   EXPECT_EQ(rc, 0) << readFile(root / "log2.txt");
-  for (const char* f : {"energy.csv", "probes.csv", "damage.csv", "particles.pvd"}) {
-    SCOPED_TRACE(f);
-    EXPECT_FALSE(readFile(ref / f).empty());
-    EXPECT_EQ(readFile(ref / f), readFile(out / f));
-  }
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(ref / "vtp")) {
-    SCOPED_TRACE(e.path().filename().string());
-    EXPECT_EQ(readFile(e.path()), readFile(out / "vtp" / e.path().filename()));
-    ++n;
-  }
-  EXPECT_EQ(n, 13);  // 0, 5, ..., 60 us
+  EXPECT_EQ(undex::test::expectSameRunFiles(ref, out), 13);  // 0, 5, ..., 60 us
   expectSameCheckpoint(ref / "checkpoint.h5", out / "checkpoint.h5");
   EXPECT_TRUE(fs::exists(out / "frames" / "solid_00012.png"));
 }
