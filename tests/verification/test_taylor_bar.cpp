@@ -50,7 +50,7 @@ TaylorRun measuredRun(const char* label, int across, const std::vector<Vec2>& rz
   return out;
 }
 
-// The case at `across` particles over the radius (3, 6, 9, 12 fit L0 and D0 exactly), run to
+// The case at `across` particles over the radius (any multiple of 3 fits L0 and D0 exactly), run to
 // t = 50 µs: the bar has stopped (shortest at 20–30 µs, unchanged after 30 µs).
 TaylorRun runTaylor(int across) {
   Scene scene = loadCase(std::string(UNDEX_SOURCE_DIR) + "/cases/taylor_bar_4340.toml");
@@ -72,8 +72,10 @@ TaylorRun runTaylor(int across) {
 TEST(Verification, TaylorBar4340MatchesJohnsonCook1983) {
   const char* env = std::getenv("UNDEX_TAYLOR_ACROSS");
   const analysis::TaylorTest ref = analysis::johnsonCook4340Taylor();
-  const TaylorRun coarse = runTaylor(env ? std::atoi(env) : 6);
-  const TaylorRun fine = runTaylor(env ? 2 * std::atoi(env) : 12);
+  // 12 and 48 particles across the radius (960 and 15 360 rings; about 3 min on 2 cores, nearly
+  // all of it the fine run: 4× the rings, 4× the steps).
+  const TaylorRun coarse = runTaylor(env ? std::atoi(env) : 12);
+  const TaylorRun fine = runTaylor(env ? 2 * std::atoi(env) : 48);
   for (const TaylorRun* r : {&coarse, &fine}) {
     RecordProperty("L_f_error_" + std::to_string(r->across),
                    std::to_string(r->shape.length_m / ref.final_length_m - 1.0));
@@ -81,26 +83,30 @@ TEST(Verification, TaylorBar4340MatchesJohnsonCook1983) {
                    std::to_string(r->shape.face_diameter_m / ref.face_diameter_m - 1.0));
   }
   if (env) return;  // a resolution study (UNDEX_TAYLOR_ACROSS=n runs n and 2n), not the test
-  // Measured (L_f, D_f, W_f error): 6 across +2.0 %, −15.5 %, +0.5 %; 12: +1.5 %, −8.6 %,
-  // −0.4 %; 24: +1.0 %, −6.2 %, −1.0 % (3840 particles, 25 s; UNDEX_TAYLOR_ACROSS=12).
-  // Final length: within the 5 % at both resolutions, and closer at the finer.
-  for (const TaylorRun* r : {&coarse, &fine})
+  // Measured (L_f, D_f, W_f error against the specimen):
+  //   6 across +2.0 %, −15.5 %, +0.5 %;   12: +1.5 %, −8.6 %, −0.4 %;
+  //   24: +1.0 %, −6.2 %, −1.0 %;         48: +0.8 %, −3.7 %, −1.5 % (energy drift −5e-5).
+  // Final length and the bulge behind the face (W_f at 0.2 L0; read off a figure to ±0.1 mm =
+  // 1.2 %): within the 5 % at both resolutions, the length closer at the finer.
+  for (const TaylorRun* r : {&coarse, &fine}) {
     EXPECT_LT(std::abs(r->shape.length_m / ref.final_length_m - 1.0), 0.05) << r->across;
+    EXPECT_LT(std::abs(r->width_at_fifth_m / ref.width_at_fifth_m - 1.0), 0.05) << r->across;
+  }
   EXPECT_LT(std::abs(fine.shape.length_m / ref.final_length_m - 1.0),
             std::abs(coarse.shape.length_m / ref.final_length_m - 1.0));
-  // The bulge behind the face (W_f at 0.2 L0) within 5 % (read off a figure to ±0.1 mm = 1.2 %).
-  EXPECT_LT(std::abs(fine.width_at_fifth_m / ref.width_at_fifth_m - 1.0), 0.05);
-  // The mushroom converges from below, the error shrinking by 0.35 per doubling (6.9 then 2.4
-  // points from 6 to 12 to 24 across); Richardson from 12/24 puts the converged D_f near −4.9 %,
-  // but no run here reaches the 5 % (24 across: −6.2 %). The cause of the slow
-  // convergence is not established (candidates: the few particles in the curled lip, the
-  // frictionless anvil, the constants' fit to other tests than this one).
-  // Bound at 12 across: 10 % (measured 8.6 %, the
-  // figure's reading error ±0.1 mm = 0.9 %); the coarse run must be further off (convergence).
-  EXPECT_LT(std::abs(fine.shape.face_diameter_m / ref.face_diameter_m - 1.0), 0.10);
+  // The mushroom converges from below (−15.5, −8.6, −6.2, −3.7 % from 6 to 48 across) and is
+  // within the 5 % at 48 across (measured −3.7 %; the figure's reading error ±0.1 mm =
+  // 0.9 %, so the bound leaves 0.4 % for round-off and the reading). What holds it back at
+  // coarse spacing is the artificial viscosity in the plastic flow: Monaghan's pair form acts on
+  // every approaching pair, also in the isochoric spreading of the mushroom, and at 12 across
+  // av_alpha 0.5 instead of 1 gives −4.2 % instead of −8.6 % (below 0.5 the bar rings and the
+  // energy drifts by > 1 %); the viscosity's share shrinks with h, hence the convergence. The
+  // coarse run must be further off (convergence), and within 10 % (measured 8.6 %).
+  EXPECT_LT(std::abs(fine.shape.face_diameter_m / ref.face_diameter_m - 1.0), 0.05);
+  EXPECT_LT(std::abs(coarse.shape.face_diameter_m / ref.face_diameter_m - 1.0), 0.10);
   EXPECT_GT(fine.shape.face_diameter_m, coarse.shape.face_diameter_m);
   // Energy: a plastic impact turns kinetic into internal energy; the sum is kept to the
-  // predictor–corrector's time error (4e-4 and 5e-4 at 6 and 12 across, bound 1e-3 as for the
+  // predictor–corrector's time error (5e-4 and 5e-5 at 12 and 48 across, bound 1e-3 as for the
   // blasts).
   for (const TaylorRun* r : {&coarse, &fine}) EXPECT_LT(std::abs(r->energy_drift), 1e-3);
 }
