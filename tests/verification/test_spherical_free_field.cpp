@@ -15,14 +15,15 @@
 // The peak converges from below, the error shrinking by ~0.63 per halving of dx: the SPH shock is
 // smeared over ~3 h (at 5 mm ~10 µs of rise against a 62 µs decay) and the smeared front clips
 // the peak, as the 1D Lagrangian reference's own N = 25 run (dr = 2.1 mm) is 9 % low. The issue's
-// 5 % of the 1D peak is out of reach at a test's cost (extrapolated: dx ≈ 0.6 mm, ~2M rings);
-// the test checks what 5 mm reaches, with margins of a few % for the machine's round-off order
-// and the sampling: peak 15–27 % below the reference (never above: an overshoot would be a new
-// error), arrival within 2 % (the half-peak point of the smeared front; measured ≤ 1.1 %, one
-// sample is 0.45 %), θ within 10 % (measured ≤ 5.7 %). Axis against side at the same r: peaks
-// within 5 % (measured 2.6 %: the axis ring sees its mirror ghosts, the side the lattice), arrivals
-// within 1.5 % (measured 0.8 %). A plane-strain run of the same disk (a line charge, decaying as
-// r^(−1/2)) or an r–z formulation without the hoop terms fails these.
+// 5 % of the 1D peak takes R0/dx ≈ 78 (the 51.2 kg test below: dx = 2.5 mm; for 1 kg that is
+// dx ≈ 0.7 mm, ~0.7 M rings, beyond a test's cost); this test checks what 5 mm reaches, with
+// margins of a few % for the machine's round-off order and the sampling: peak 15–27 % below the
+// reference (never above: an overshoot would be a new error), arrival within 2 % (the half-peak
+// point of the smeared front; measured ≤ 1.1 %, one sample is 0.45 %), θ within 10 % (measured
+// ≤ 5.7 %). Axis against side at the same r: peaks within 5 % (measured 2.6 %: the axis ring sees
+// its mirror ghosts, the side the lattice), arrivals within 1.5 % (measured 0.8 %). A plane-strain
+// run of the same disk (a line charge, decaying as r^(−1/2)) or an r–z formulation without the hoop
+// terms fails these.
 //
 // DISABLED_Measure: the measurement driver behind the numbers (environment: UNDEX_FF_CASE case
 // file, UNDEX_FF_DX [m], UNDEX_FF_END [s, 0: the case's], UNDEX_FF_RMAX [m], UNDEX_FF_WATER [m];
@@ -112,7 +113,11 @@ TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
 // ms) has been read. 384 843 particles, 4 717 steps, about 8 min on 2 cores. Measured (axis /
 // side): peak 170.3 / 169.8 MPa (−2.2 / −2.5 %), arrival −0.6 / −0.8 %, θ −6.0 / −3.3 %. At 5 mm
 // (R0/dx 39, same trims): peak −6.2 / −5.9 %, θ −4.1 / −4.3 %; at 20 mm −22 / −20 %: the peak
-// converges from below, the smeared front clipping it.
+// converges from below, the smeared front clipping it. The 2.0 m probes at 2.5 mm (water to 2.3 m,
+// end 1.2 ms; 664 767 particles, 18 min, not run here for its cost; DISABLED_Measure with
+// UNDEX_FF_DX=0.0025 UNDEX_FF_RMAX=2.05 UNDEX_FF_WATER=2.3 UNDEX_FF_END=1.2e-3 and the case):
+// peak −3.6 / −3.9 / −4.2 % (axis / side / 45°), arrival −0.9 / −1.0 / −1.3 %, θ −3.3 / −3.1 /
+// −1.4 % of 121.2 MPa, 0.9078 ms, 0.2362 ms.
 // Bounds: the peak within the 5 % (2.5 points of margin: the peaks differ by 0.3 points
 // between the axis and the side, and are sampled every 1 µs on a 10 µs rise). Arrival within 2 %
 // (the 1 kg test's bound). θ within 8 % at both probes and 5 % at the side: the axis probe's θ
