@@ -72,7 +72,7 @@ TaylorRun runTaylor(int across) {
 TEST(Verification, TaylorBar4340MatchesJohnsonCook1983) {
   const char* env = std::getenv("UNDEX_TAYLOR_ACROSS");
   const analysis::TaylorTest ref = analysis::johnsonCook4340Taylor();
-  // 12 and 48 particles across the radius (960 and 15 360 rings; about 3 min on 2 cores, nearly
+  // 12 and 48 particles across the radius (960 and 15 360 rings; 228 s on 2 cores measured, nearly
   // all of it the fine run: 4× the rings, 4× the steps).
   const TaylorRun coarse = runTaylor(env ? std::atoi(env) : 12);
   const TaylorRun fine = runTaylor(env ? 2 * std::atoi(env) : 48);
