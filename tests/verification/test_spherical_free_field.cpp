@@ -78,6 +78,22 @@ Method caseMethod() {
   return m;
 }
 
+// What every r–z run of this file must show before its probes are compared: it ran to the end,
+// its charge has the mass W [kg] to ±`mass_tol_kg`, energy is kept to 1e-3 (as the blasts'),
+// and it has `probes` probes, each r_m from the charge and past its peak.
+void expectFinishedRun(const SphericalFreeFieldResult& r, double mass_kg, double mass_tol_kg,
+                       std::size_t probes, double r_m) {
+  ASSERT_FALSE(r.run.blew_up);
+  EXPECT_NEAR(r.charge_mass_kg, mass_kg, mass_tol_kg);
+  EXPECT_LT(std::abs(r.run.energy_drift), 1e-3);
+  ASSERT_EQ(r.probes.size(), probes);
+  for (const SphericalFreeFieldProbe& q : r.probes) {
+    SCOPED_TRACE(q.name);
+    ASSERT_TRUE(q.peak_passed);
+    EXPECT_NEAR(q.r_m, r_m, 1e-9);
+  }
+}
+
 }  // namespace
 
 TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
@@ -85,14 +101,9 @@ TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
       freeFieldSphericalCharge(std::string(UNDEX_SOURCE_DIR) + "/cases/free_field_sphere_1kg.toml",
                                5e-3, caseMethod(), 3.4e-4, 0.55, 0.65);
   print(r);
-  ASSERT_FALSE(r.run.blew_up);
-  EXPECT_NEAR(r.charge_mass_kg, 1.0, 0.01);
-  EXPECT_LT(std::abs(r.run.energy_drift), 1e-3);
-  ASSERT_EQ(r.probes.size(), 2u);  // axis_0.5m, side_0.5m
+  ASSERT_NO_FATAL_FAILURE(expectFinishedRun(r, 1.0, 0.01, 2, 0.5));  // axis_0.5m, side_0.5m
   for (const SphericalFreeFieldProbe& q : r.probes) {
     SCOPED_TRACE(q.name);
-    ASSERT_TRUE(q.peak_passed);
-    EXPECT_NEAR(q.r_m, 0.5, 1e-9);
     EXPECT_LT(q.peakError(), -0.15);
     EXPECT_GT(q.peakError(), -0.27);
     EXPECT_LT(std::abs(q.arrivalError()), 0.02);
@@ -109,17 +120,17 @@ TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
 // ms, θ 0.2148 ms). The scene is symmetric about the charge's equator, so only z ≤ 0 is modelled
 // (the case's mirror plane y = 0: at 20 mm the probes read the same to every printed digit as
 // the whole half-disk's, with half the particles), the water is trimmed to 1.75 m and the run ends
-// at 0.9 ms: the free surface's rarefaction reaches the probes after that, and θ (p_peak/e at ~0.83
-// ms) has been read. 384 843 particles, 4 717 steps, about 8 min on 2 cores. Measured (axis /
-// side): peak 170.3 / 169.8 MPa (−2.2 / −2.5 %), arrival −0.6 / −0.8 %, θ −6.0 / −3.3 %. At 5 mm
-// (R0/dx 39, same trims): peak −6.2 / −5.9 %, θ −4.1 / −4.3 %; at 20 mm −22 / −20 %: the peak
-// converges from below, the smeared front clipping it. The 2.0 m probes at 2.5 mm (water to 2.3 m,
-// end 1.2 ms; 664 767 particles, 18 min, not run here for its cost; DISABLED_Measure with
-// UNDEX_FF_DX=0.0025 UNDEX_FF_RMAX=2.05 UNDEX_FF_WATER=2.3 UNDEX_FF_END=1.2e-3 and the case):
-// peak −3.6 / −3.9 / −4.2 % (axis / side / 45°), arrival −0.9 / −1.0 / −1.3 %, θ −3.3 / −3.1 /
-// −1.4 % of 121.2 MPa, 0.9078 ms, 0.2362 ms.
+// at 0.9 ms, once θ (p_peak/e at 0.83 ms) has been read: at 5 mm these trims gave the same
+// peaks to 4 digits as water to 1.95 m and an end at 1.1 ms, θ within 0.6 points. 384 843
+// particles, 4 717 steps, about 8 min on 2 cores. Measured (axis / side): peak 170.3 / 169.8 MPa
+// (−2.2 / −2.5 %), arrival −0.6 / −0.8 %, θ −6.0 / −3.3 %. At 5 mm (R0/dx 39, same trims): peak
+// −6.2 / −5.9 %, θ −4.1 / −4.3 %; at 20 mm −22 / −20 %: the peak converges from below, the smeared
+// front clipping it. The 2.0 m probes at 2.5 mm (water to 2.3 m, end 1.2 ms; 664 767 particles, 18
+// min, not run here for its cost; DISABLED_Measure with UNDEX_FF_DX=0.0025 UNDEX_FF_RMAX=2.05
+// UNDEX_FF_WATER=2.3 UNDEX_FF_END=1.2e-3 and the case): peak −3.6 / −3.9 / −4.2 % (axis / side /
+// 45°), arrival −0.9 / −1.0 / −1.3 %, θ −3.3 / −3.1 / −1.4 % of 121.2 MPa, 0.9078 ms, 0.2362 ms.
 // Bounds: the peak within the 5 % (2.5 points of margin: the peaks differ by 0.3 points
-// between the axis and the side, and are sampled every 1 µs on a 10 µs rise). Arrival within 2 %
+// between the axis and the side, and are sampled every 1 µs). Arrival within 2 %
 // (the 1 kg test's bound). θ within 8 % at both probes and 5 % at the side: the axis probe's θ
 // is 6.0 % short (its ring sees the mirror ghosts across the axis), so the 5 % for θ holds
 // at the side only (at 5 mm at both).
@@ -128,14 +139,9 @@ TEST(SphericalFreeField, FiftyOneKilogramAt15mWithin5PercentOf1DAtR0Over78) {
       freeFieldSphericalCharge(std::string(UNDEX_SOURCE_DIR) + "/cases/free_field_sphere_51kg.toml",
                                2.5e-3, caseMethod(), 0.9e-3, 1.55, 1.75);
   print(r);
-  ASSERT_FALSE(r.run.blew_up);
-  EXPECT_NEAR(r.charge_mass_kg, 51.2, 0.1);
-  EXPECT_LT(std::abs(r.run.energy_drift), 1e-3);
-  ASSERT_EQ(r.probes.size(), 2u);  // axis_1.5m, side_1.5m
+  ASSERT_NO_FATAL_FAILURE(expectFinishedRun(r, 51.2, 0.1, 2, 1.5));  // axis_1.5m, side_1.5m
   for (const SphericalFreeFieldProbe& q : r.probes) {
     SCOPED_TRACE(q.name);
-    ASSERT_TRUE(q.peak_passed);
-    EXPECT_NEAR(q.r_m, 1.5, 1e-9);
     EXPECT_LT(std::abs(q.peakError()), 0.05);
     EXPECT_LT(std::abs(q.arrivalError()), 0.02);
     EXPECT_LT(std::abs(q.thetaError()), 0.08);

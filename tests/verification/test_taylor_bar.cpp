@@ -100,8 +100,9 @@ TEST(Verification, TaylorBar4340MatchesJohnsonCook1983) {
   // coarse spacing is the artificial viscosity in the plastic flow: Monaghan's pair form acts on
   // every approaching pair, also in the isochoric spreading of the mushroom, and at 12 across
   // av_alpha 0.5 instead of 1 gives −4.2 % instead of −8.6 % (below 0.5 the bar rings and the
-  // energy drifts by > 1 %); the viscosity's share shrinks with h, hence the convergence. The
-  // coarse run must be further off (convergence), and within 10 % (measured 8.6 %).
+  // energy drifts by > 1 %). The viscous term scales with h, which would explain the slow
+  // convergence (not measured apart from the α sweep at 6 and 12 across). The coarse run must be
+  // further off (convergence), and within 10 % (measured 8.6 %).
   EXPECT_LT(std::abs(fine.shape.face_diameter_m / ref.face_diameter_m - 1.0), 0.05);
   EXPECT_LT(std::abs(coarse.shape.face_diameter_m / ref.face_diameter_m - 1.0), 0.10);
   EXPECT_GT(fine.shape.face_diameter_m, coarse.shape.face_diameter_m);
