@@ -7,11 +7,30 @@ namespace undex::analysis {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
+// Least-squares slope b of ln p against t over the samples [first, last) (p > 0 there); returns
+// the time constant −1/b, NaN for fewer than 3 samples or a slope that is not a decay.
+double decayFitTimeConstant(const std::vector<double>& ts, const std::vector<double>& ps,
+                            std::size_t first, std::size_t last) {
+  if (last < first + 3) return kNaN;
+  const double n = double(last - first);
+  double mt = 0.0, my = 0.0;
+  for (std::size_t k = first; k < last; ++k) mt += ts[k], my += std::log(ps[k]);
+  mt /= n, my /= n;
+  double stt = 0.0, sty = 0.0;
+  for (std::size_t k = first; k < last; ++k) {
+    const double dt = ts[k] - mt;
+    stt += dt * dt;
+    sty += dt * (std::log(ps[k]) - my);
+  }
+  const double b = sty / stt;
+  return b < 0.0 ? -1.0 / b : kNaN;
+}
+
 }  // namespace
 
 PulseMetrics measurePulse(const std::vector<double>& t, const std::vector<double>& p,
                           double arrival_fraction) {
-  PulseMetrics m{kNaN, kNaN, kNaN, kNaN, false};
+  PulseMetrics m{kNaN, kNaN, kNaN, kNaN, kNaN, false};
   std::vector<double> ts, ps;
   for (std::size_t k = 0; k < t.size() && k < p.size(); ++k)
     if (std::isfinite(t[k]) && std::isfinite(p[k])) ts.push_back(t[k]), ps.push_back(p[k]);
@@ -38,6 +57,7 @@ PulseMetrics measurePulse(const std::vector<double>& t, const std::vector<double
   for (std::size_t k = kp + 1; k < ps.size(); ++k)
     if (ps[k] <= decay) {
       m.theta_s = cross(k, decay) - m.t_peak_s;
+      m.theta_fit_s = decayFitTimeConstant(ts, ps, kp, k);
       break;
     }
   return m;

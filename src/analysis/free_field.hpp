@@ -23,6 +23,12 @@ struct PulseMetrics {
   // Decay constant: time from the peak until p first falls to p_peak/e (interpolated); NaN if the
   // history ends before that.
   double theta_s = 0.0;
+  // Decay constant as the time constant of the exponential p_peak e^(−(t − t_peak)/θ) fitted
+  // (least squares in ln p) to the samples from the peak to that first p_peak/e crossing: what
+  // an experimenter fits to a noisy record (Cole 1948, §7; the fit of a hydrophone record's
+  // initial decay). A ripple of ±δ on the decay moves the first crossing by about ±δθ, the fit
+  // by much less. NaN where theta_s is NaN or fewer than 3 samples lie in the window.
+  double theta_fit_s = 0.0;
   // A later sample has fallen below 0.9 p_peak: the peak is behind us, not the end of a history
   // cut off while the pulse still rises (or before it arrived). Without it p_peak and t_arrival
   // mean nothing.
@@ -39,9 +45,9 @@ struct EmpiricalPulse {
   double r_over_r0 = 0.0;  // R / R0, R0 = 0.053 W^(1/3) m the charge radius (TNT)
   bool in_range = true;    // within the range of R/R0 the fit is published for
 };
-// Zamyshlyayev & Yakovlev (1973), "Dynamic loads in underwater explosion": P_m = 44.1 (W^(1/3)/R)^1.5 MPa
-// for 6 ≤ R/R0 ≤ 12, 52.4 (W^(1/3)/R)^1.13 MPa for 12 < R/R0 ≤ 240; θ = 0.45 R0 (R/R0)^0.45 ms
-// (R0 in m) for R/R0 ≤ 30. W in kg of TNT, R in m from the charge centre.
+// Zamyshlyayev & Yakovlev (1973), "Dynamic loads in underwater explosion": P_m = 44.1
+// (W^(1/3)/R)^1.5 MPa for 6 ≤ R/R0 ≤ 12, 52.4 (W^(1/3)/R)^1.13 MPa for 12 < R/R0 ≤ 240; θ = 0.45 R0
+// (R/R0)^0.45 ms (R0 in m) for R/R0 ≤ 30. W in kg of TNT, R in m from the charge centre.
 EmpiricalPulse zamyshlyayev(double w_kg, double r_m);
 // Cole (1948) with the constants of Geers & Hunter, JASA 111 (2002) 1584: P_m = 52.4
 // (W^(1/3)/R)^1.13 MPa, θ = 0.084 W^(1/3) (W^(1/3)/R)^(−0.23) ms; published for about 3.4 to

@@ -29,7 +29,7 @@ SphericalPulse tabulatedSphericalChargeReference(double charge_mass_kg, double r
   if (std::abs(charge_mass_kg - 51.2) < 0.01 * 51.2) return paperSphericalChargeReference(r_m);
   if (std::abs(charge_mass_kg - 1.0) < 0.01) return oneKilogramSphericalChargeReference(r_m);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  return SphericalPulse{r_m, nan, nan, nan};
+  return SphericalPulse{r_m, nan, nan, nan, nan};
 }
 
 double sphereRadius(double mass_kg, double density_kg_m3) {
@@ -149,21 +149,21 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 SphericalPulse lookup(const SphericalPulse* table, std::size_t n, double r) {
   for (std::size_t k = 0; k < n; ++k)
     if (std::abs(r - table[k].r_m) < 1e-9) return table[k];
-  return {r, kNaN, kNaN, kNaN};
+  return {r, kNaN, kNaN, kNaN, kNaN};
 }
 }  // namespace
 
 SphericalPulse paperSphericalChargeReference(double r) {
-  static const SphericalPulse table[] = {{1.5, 174.1e6, 0.63018e-3, 0.21477e-3},
-                                         {2.0, 121.2e6, 0.90777e-3, 0.23619e-3}};
+  static const SphericalPulse table[] = {{1.5, 174.1e6, 0.63018e-3, 0.21477e-3, 0.21026e-3},
+                                         {2.0, 121.2e6, 0.90777e-3, 0.23619e-3, 0.23091e-3}};
   return lookup(table, 2, r);
 }
 
 SphericalPulse oneKilogramSphericalChargeReference(double r) {
-  static const SphericalPulse table[] = {{0.5, 133.0e6, 0.22281e-3, 0.06206e-3},
-                                         {1.0, 56.3e6, 0.51014e-3, 0.07704e-3},
-                                         {1.5, 34.5e6, 0.80484e-3, 0.08615e-3},
-                                         {2.0, 24.5e6, 1.10242e-3, 0.09254e-3}};
+  static const SphericalPulse table[] = {{0.5, 133.0e6, 0.22281e-3, 0.06206e-3, 0.06061e-3},
+                                         {1.0, 56.3e6, 0.51014e-3, 0.07704e-3, 0.07512e-3},
+                                         {1.5, 34.5e6, 0.80484e-3, 0.08615e-3, 0.08395e-3},
+                                         {2.0, 24.5e6, 1.10242e-3, 0.09254e-3, 0.09021e-3}};
   return lookup(table, 4, r);
 }
 

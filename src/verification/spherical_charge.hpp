@@ -96,6 +96,12 @@ struct SphericalPulse {
   double p_peak_pa;    // the "converged" column above
   double t_arrival_s;  // finest level (N = 800 / 400 for 51.2 / 1 kg)
   double theta_s;      // finest level
+  // The decay constant of the exponential fitted to the decay (analysis::PulseMetrics
+  // theta_fit_s) at N = 400 (51.2 kg) / 200 (1 kg), from SphericalReference.
+  // DISABLED_DecayFitConvergence: 51.2 kg 0.20946 / 0.20993 / 0.21026 ms at 1.5 m and 0.23015 /
+  // 0.23056 / 0.23091 ms at 2.0 m for N = 100 / 200 / 400 (rising 0.2 % per doubling, so
+  // ≤ 0.4 % below the limit); 1 kg within 0.2 % between N = 100 and 200 at every probe.
+  double theta_fit_s;
 };
 // The paper's charge as a sphere, W = 51.2 kg (R0 = 0.1957 m), programmed burn, at r = 1.5 m and
 // 2.0 m; any other radius gives NaN.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "analysis/damage.hpp"
 #include "analysis/damage3d.hpp"
@@ -749,6 +750,35 @@ TEST(FreeField, PulseMetricsOfAnAnalyticPulse) {
   const PulseMetrics rising = measurePulse(ts, ps);
   EXPECT_NEAR(rising.p_peak_pa, 0.5 * p0, 1e-6 * p0);
   EXPECT_FALSE(rising.peak_passed);
+}
+
+// θ_fit, the least-squares exponential over the decay to p_peak/e: exact for an exponential
+// (ln p is linear in t, so the fit reproduces θ to round-off), and robust where the first
+// crossing is not: the same decay with a ripple of ±2.5 % (period θ/7, as the r–z probes' post-
+// shock ripple near the axis) at eight phases moves the crossing by up to 3.3 % of θ and the fit
+// by at most 0.7 % (both computed beforehand for these phases; bounds 2 % and 1 %).
+TEST(FreeField, DecayFitIsExactForAnExponentialAndRobustToARipple) {
+  const double theta = 1e-3, dt = theta / 200;
+  std::vector<double> ts, ps;
+  for (int i = 0; i < 800; ++i) ts.push_back(i * dt), ps.push_back(1e8 * std::exp(-i * dt / theta));
+  const PulseMetrics exact = measurePulse(ts, ps);
+  EXPECT_NEAR(exact.theta_fit_s, theta, theta * 1e-9);
+  double worst_cross = 0.0, worst_fit = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const double phase = k * std::numbers::pi / 4;
+    for (int i = 0; i < 800; ++i)
+      ps[i] = 1e8 * std::exp(-ts[i] / theta) *
+              (1.0 + 0.025 * std::sin(2.0 * std::numbers::pi * ts[i] / (theta / 7) + phase));
+    const PulseMetrics m = measurePulse(ts, ps);
+    worst_cross = std::max(worst_cross, std::abs(m.theta_s / theta - 1.0));
+    worst_fit = std::max(worst_fit, std::abs(m.theta_fit_s / theta - 1.0));
+  }
+  EXPECT_GT(worst_cross, 0.02);
+  EXPECT_LT(worst_fit, 0.01);
+  // No decay to p_peak/e: no fit either.
+  ps.assign(ts.size(), 1e8);
+  ps[0] = 0.0;
+  EXPECT_TRUE(std::isnan(measurePulse(ts, ps).theta_fit_s));
 }
 
 // The published constants: at W^(1/3)/R = 1 Cole gives P_m = 52.4 MPa, θ = 0.084 W^(1/3) ms

@@ -234,3 +234,25 @@ TEST(SphericalReference, OneKilogramMeetsSimilitudeFitsAndSpreadsSpherically) {
   for (std::size_t k = 0; k + 1 < n.size(); ++k) EXPECT_LT(n[k + 1], n[k]) << k;
   EXPECT_GE(n.back(), 1.0);
 }
+
+// The measurement behind the decay-fit column of the tabulated reference (SphericalPulse
+// theta_fit_s): θ at first crossing and θ_fit (analysis::measurePulse on every step's sample) at
+// N = 100, 200, 400 cells per R0. Run with --gtest_also_run_disabled_tests
+// --gtest_filter='*DISABLED_DecayFitConvergence*' (about 10 min on one core, most of it 1 kg at
+// 400).
+TEST(SphericalReference, DISABLED_DecayFitConvergence) {
+  SphericalChargeOptions opt;
+  opt.keep_histories = true;
+  for (const SceneSpec& s : {kPaper, kOneKg})
+    for (int n : s.w_kg > 10 ? std::vector<int>{100, 200, 400} : std::vector<int>{100, 200}) {
+      const SphericalChargeReference r =
+          sphericalChargeReference(s.w_kg, s.probes_m, s.t_end_s, n, opt);
+      for (const SphericalProbe& p : r.probes) {
+        const analysis::PulseMetrics m = analysis::measurePulse(p.t_s, p.p_pa);
+        std::printf(
+            "W %.1f kg N %d r %.1f m: p_peak %.2f MPa theta %.5f ms theta_fit %.5f ms (%.0f s)\n",
+            s.w_kg, n, p.r_m, m.p_peak_pa * 1e-6, m.theta_s * 1e3, m.theta_fit_s * 1e3, r.wall_s);
+        std::fflush(stdout);
+      }
+    }
+}
