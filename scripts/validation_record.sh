@@ -2,6 +2,8 @@
 # The validation record, tests/validation/REPORT.md and its figures, in one command from run
 # folders (nothing here runs the scenes; scripts/paper_study.sh and `undex study damage` do):
 #   scripts/validation_record.sh --runs DIR [--fill-runs DIR] [--damage DIR] [--study DIR]
+#                                [--axisymmetric DIR] [--ctest-log FILE]
+#   scripts/validation_record.sh --axisymmetric DIR [--ctest-log FILE]   (update mode)
 #     --runs       output root of the paper-resolution runs: free_field, single_hull,
 #                  double_hull_0, double_hull_modelled_{25,50,75}, double_hull_100 (the fill of
 #                  the record: README, "The interlayer fill"); missing ones are "not run"
@@ -9,11 +11,19 @@
 #                  double_hull_{modelled,layer_inner,layer_outer}_{25,50,75}, _0, _100), any dx
 #     --damage     folder of `undex study damage` (damage.md, damage_*.png)
 #     --study      folder of `undex study speed-accuracy` and `undex study stability`
-# Also runs the verification tests of build/release (ctest -L verification) for their table.
+#     --axisymmetric  folder of `undex study axisymmetric` (the r–z spherical charges and the
+#                  Taylor bar: axisymmetric.md, axisymmetric_*.png)
+#     --ctest-log  a ctest output (e.g. .ci/run's or scripts/test.sh's) to read the verification
+#                  tests' table from, instead of running them here
+# The verification tests' table comes from running build/release's `ctest -L verification`
+# unless --ctest-log gives their results.
+# Update mode (no --runs): the existing record is kept but for the sections given here (the
+# r–z section and, with --ctest-log, the verification tests), which are replaced, and a line
+# under its header says which sections were regenerated when, from which commit.
 # tests/validation/reasons.md, the measured reasons for the differences, is kept by hand and
 # copied in as it is.
 set -euo pipefail
-runs="" fills="" damage="" study=""
+runs="" fills="" damage="" study="" axi="" ctest_log=""
 while [ $# -gt 1 ]; do
   # Absolute paths: the script works from the repository root.
   case "$1" in
@@ -21,11 +31,18 @@ while [ $# -gt 1 ]; do
     --fill-runs) fills="$(realpath -m "$2")"; shift 2 ;;
     --damage) damage="$(realpath -m "$2")"; shift 2 ;;
     --study) study="$(realpath -m "$2")"; shift 2 ;;
+    --axisymmetric) axi="$(realpath -m "$2")"; shift 2 ;;
+    --ctest-log) ctest_log="$(realpath -m "$2")"; shift 2 ;;
     *) break ;;
   esac
 done
 [ $# -eq 0 ] || { echo "validation_record.sh: unknown argument '$1' (see the script's header)" >&2; exit 2; }
-[ -n "$runs" ] || { echo "validation_record.sh: --runs DIR is needed" >&2; exit 2; }
+[ -n "$runs" ] || [ -n "$axi" ] ||
+  { echo "validation_record.sh: --runs DIR (or, to update the record, --axisymmetric DIR) is needed" >&2; exit 2; }
+[ -z "$axi" ] || [ -f "$axi/axisymmetric.md" ] ||
+  { echo "validation_record.sh: no axisymmetric.md in $axi (run \`undex study axisymmetric\`)" >&2; exit 1; }
+[ -z "$ctest_log" ] || [ -f "$ctest_log" ] ||
+  { echo "validation_record.sh: no ctest log $ctest_log" >&2; exit 1; }
 cd "$(dirname "$0")/.."
 B=./build/release/src/app/undex
 [ -x "$B" ] || { echo "build first: ./scripts/setup.sh" >&2; exit 1; }
@@ -41,6 +58,73 @@ section() {
   text="$(awk -v t="## $2" '$0 == t {on = 1; print; next} on && /^## / {exit} on {print}' "$1")"
   if [ -n "$text" ]; then printf '%s\n\n' "$text"; else printf '## %s\n\n(not in %s)\n\n' "$2" "$1"; fi
 }
+
+# The r–z section from `undex study axisymmetric`, its charts copied into the record's figures.
+axisymmetric_section() {
+  sed 's/](axisymmetric_/](figures\/axisymmetric_/' "$axi/axisymmetric.md"
+  echo
+  for f in "$axi"/axisymmetric_*.png; do [ -f "$f" ] && cp "$f" "$work/figures/"; done
+}
+
+# The verification tests' table: from --ctest-log, or by running them.
+verification_section() {
+  echo "## The verification tests"
+  echo
+  if [ -n "$ctest_log" ]; then
+    echo "From the ctest log \`$(basename "$ctest_log")\` (tests/verification: each compares with an"
+  else
+    echo "\`ctest -L verification\` in build/release (tests/verification: each compares with an"
+  fi
+  echo "exact solution, a published result or a conservation law; tolerances are justified"
+  echo "in the tests' comments):"
+  echo
+  echo "| test | result | time [s] |"
+  echo "|---|---|---|"
+  if [ -n "$ctest_log" ]; then
+    # The lines of the tests build/release labels `verification` (listed, not run).
+    (cd build/release && ctest -N -L verification) | sed -n 's/^ *Test *#[0-9]*: *//p' > "$work/names"
+    grep -F -f "$work/names" "$ctest_log" | grep -E ' Test +#[0-9]+: '
+  else
+    (cd build/release && ctest -L verification -j "$(nproc)" 2>&1 || true)
+  fi |
+    sed -n 's/^ *[0-9]*\/[0-9]* Test *#[0-9]*: \([^ ]*\) \.*\** *\([A-Za-z* ]*[A-Za-z]\).* \([0-9.]*\) sec$/| \1 | \2 | \3 |/p' |
+    sort -u
+  echo
+}
+
+if [ -z "$runs" ]; then
+  # Update mode: replace the given sections of the existing record.
+  [ -f "$dest/REPORT.md" ] || { echo "validation_record.sh: no $dest/REPORT.md to update" >&2; exit 1; }
+  new="$work/REPORT.md"
+  cp "$dest/REPORT.md" "$new"
+  replace_section() {  # title (without "## "), file with the new section; else before $3
+    awk -v t="## $1" -v f="$2" -v before="## $3" '
+      function emit() { while ((getline line < f) > 0) print line; done = 1 }
+      $0 == t { emit(); skip = 1; next }
+      skip && /^## / { skip = 0 }
+      skip { next }
+      !done && $0 == before { emit() }
+      { print }
+      END { if (!done) emit() }' "$new" > "$new.tmp" && mv "$new.tmp" "$new"
+  }
+  updated=()
+  axi_title="$(head -1 "$axi/axisymmetric.md" | sed 's/^## //')"
+  axisymmetric_section > "$work/axi.md"
+  replace_section "$axi_title" "$work/axi.md" "The verification tests"
+  updated+=("r–z verification")
+  if [ -n "$ctest_log" ]; then
+    verification_section > "$work/verif.md"
+    replace_section "The verification tests" "$work/verif.md" "Why ours differ, measured"
+    updated+=("the verification tests")
+  fi
+  note="Updated by \`scripts/validation_record.sh\` on $(date -u +%Y-%m-%d) from commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown): $(IFS=,; echo "${updated[*]}" | sed 's/,/, /g')."
+  awk -v n="$note" 'NR == 1 { print; print ""; print n; next } /^Updated by `scripts\/validation_record.sh`/ { getline; next } { print }' "$new" > "$new.tmp" && mv "$new.tmp" "$new"
+  rm -f "$dest"/figures/axisymmetric_*.png
+  for f in "$work"/figures/*.png; do [ -f "$f" ] && cp "$f" "$dest/figures/"; done
+  mv "$new" "$dest/REPORT.md"
+  echo "validation_record.sh: updated $dest/REPORT.md (${updated[*]})"
+  exit 0
+fi
 
 paper_cases=(free_field single_hull double_hull_0 double_hull_modelled_25 double_hull_modelled_50
   double_hull_modelled_75 double_hull_100)
@@ -110,18 +194,8 @@ for f in "$work"/paper/report_*.png; do [ -f "$f" ] && cp "$f" "$work/figures/";
     done
     echo
   fi
-  echo "## The verification tests"
-  echo
-  echo "\`ctest -L verification\` in build/release (tests/verification: each compares with an"
-  echo "exact solution, a published result or a conservation law; tolerances are justified"
-  echo "in the tests' comments):"
-  echo
-  echo "| test | result | time [s] |"
-  echo "|---|---|---|"
-  (cd build/release && ctest -L verification -j "$(nproc)" 2>&1 || true) |
-    sed -n 's/^ *[0-9]*\/[0-9]* Test *#[0-9]*: \([^ ]*\) \.*\** *\([A-Za-z* ]*[A-Za-z]\).* \([0-9.]*\) sec$/| \1 | \2 | \3 |/p' |
-    sort
-  echo
+  [ -z "$axi" ] || axisymmetric_section
+  verification_section
   if [ -f "$dest/reasons.md" ]; then cat "$dest/reasons.md"; else echo "(no $dest/reasons.md)"; fi
 } > "$work/REPORT.md"
 

@@ -1,5 +1,5 @@
 add_executable(undex main.cpp run_case.cpp bench.cpp report.cpp analysis_output.cpp analyse.cpp
-  run_results.cpp damage_study.cpp
+  run_results.cpp damage_study.cpp axisymmetric_study.cpp
   study.cpp)
 target_include_directories(undex PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(undex PRIVATE undex_solver undex_verification undex_render fmt::fmt)

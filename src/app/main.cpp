@@ -114,10 +114,11 @@ int main(int argc, char** argv) {
       "study",
       "speed-accuracy: error vs wall time over resolutions and methods; stability: map "
       "of stable settings (density ratio, CFL, artificial stress); damage: the hull scenes' "
-      "damage metrics over failure models, methods and dx");
-  study->add_option("which", study_opts.which, "speed-accuracy, stability or damage")
+      "damage metrics over failure models, methods and dx; axisymmetric: the r–z spherical charges "
+      "and the Taylor bar against their references");
+  study->add_option("which", study_opts.which, "speed-accuracy, stability, damage or axisymmetric")
       ->required()
-      ->check(CLI::IsMember({"speed-accuracy", "stability", "damage"}));
+      ->check(CLI::IsMember({"speed-accuracy", "stability", "damage", "axisymmetric"}));
   study->add_option("--output", study_opts.output, "output folder")->capture_default_str();
   study->add_flag("--quick", study_opts.quick, "fewer resolutions");
   study
@@ -125,7 +126,7 @@ int main(int argc, char** argv) {
                    "run only these problems (sod, water_gas, cj_water, free_field_2d) or sweeps "
                    "(density_ratio, cfl, tension, shell); damage: hulls (single_hull, "
                    "double_hull_100) and/or settings (ef0.3, ef0.1, ef0.2, ef0.5, jc_weldox, "
-                   "quadratic, wendland)")
+                   "quadratic, wendland); axisymmetric: sphere_1kg, sphere_51kg, taylor")
       ->delimiter(',');
   study
       ->add_option("--resolution", study_opts.resolution,
@@ -137,7 +138,8 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   study->add_option("--end-time", study_opts.end_time, "damage: replaces the cases' end time");
-  study->add_option("--threads", study_opts.threads, "damage: OpenMP threads per run (0: all)");
+  study->add_option("--threads", study_opts.threads,
+                    "damage, axisymmetric: OpenMP threads per run (0: all)");
   study->add_flag("--collect-only", study_opts.collect_only,
                   "damage: run nothing; the table and charts of the runs already finished");
   study->add_option("--reuse", study_opts.reuse,

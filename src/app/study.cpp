@@ -1,5 +1,6 @@
 // See study.hpp.
 #include "app/study.hpp"
+#include "app/axisymmetric_study.hpp"
 #include "app/damage_study.hpp"
 
 #include <omp.h>
@@ -310,8 +311,13 @@ int runStudy(const StudyOptions& options) {
     omp_set_num_threads(options.threads > 0 ? options.threads : omp_get_num_procs());
     return damageStudy(options);
   }
-  throw InputError("command line", 0, "study",
-                   "unknown study '" + options.which + "' (speed-accuracy, stability or damage)");
+  if (options.which == "axisymmetric") {
+    omp_set_num_threads(options.threads > 0 ? options.threads : omp_get_num_procs());
+    return axisymmetricStudy(options);
+  }
+  throw InputError(
+      "command line", 0, "study",
+      "unknown study '" + options.which + "' (speed-accuracy, stability, damage or axisymmetric)");
 }
 
 }  // namespace undex::app

@@ -2,7 +2,7 @@
 // (src/verification/problems.hpp) over resolutions and method choices; `undex study damage`: the
 // hull scenes' damage metrics over failure models, methods and dx (app/damage_study.hpp). Writes
 // CSV and PNG charts under the output folder (default output/study); measures, never fails on a
-// finding.
+// finding. `undex study axisymmetric`: the r–z verifications (app/axisymmetric_study.hpp).
 #pragma once
 #include <filesystem>
 #include <string>
@@ -11,7 +11,7 @@
 namespace undex::app {
 
 struct StudyOptions {
-  std::string which;  // "speed-accuracy", "stability" or "damage"
+  std::string which;  // "speed-accuracy", "stability", "damage" or "axisymmetric"
   std::filesystem::path output = "output/study";
   bool quick = false;             // fewer resolutions (for the smoke test)
   std::vector<std::string> only;  // problems (speed-accuracy) or sweeps (stability); empty: all

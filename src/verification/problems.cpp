@@ -244,6 +244,7 @@ SphericalFreeFieldResult freeFieldSphericalCharge(const std::string& case_path, 
     q.ref_p_peak_pa = ref.p_peak_pa;
     q.ref_t_arrival_s = ref.t_arrival_s;
     q.ref_theta_s = ref.theta_s;
+    q.ref_theta_fit_s = ref.theta_fit_s;
     const analysis::EmpiricalPulse c = analysis::cole(out.charge_mass_kg, r);
     const analysis::EmpiricalPulse z = analysis::zamyshlyayev(out.charge_mass_kg, r);
     q.cole_p_pa = c.p_m_pa, q.cole_theta_s = c.theta_s;
@@ -264,6 +265,7 @@ SphericalFreeFieldResult freeFieldSphericalCharge(const std::string& case_path, 
     q.p_peak_pa = m.p_peak_pa;
     q.t_arrival_s = m.t_arrival_s;
     q.theta_s = m.theta_s;
+    q.theta_fit_s = m.theta_fit_s;
     q.peak_passed = m.peak_passed;
     sum += std::abs(q.peakError());
   }
@@ -383,6 +385,26 @@ ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradien
   res.min_distance_dx = dmin / num.dx_m;
   res.max_gap_dx = gap / num.dx_m;
   return res;
+}
+
+TaylorBarResult taylorBar(const std::string& case_path, int across, double end_time_s) {
+  const analysis::TaylorTest ref = analysis::johnsonCook4340Taylor();
+  Scene scene = loadCase(case_path);
+  scene.numerics.dx_m = 0.5 * ref.diameter0_m / across;
+  Simulation<2> sim = makeSimulation(scene, buildParticles(scene));
+  TaylorBarResult out;
+  out.across = across;
+  if (!advance(sim, end_time_s, out.run)) return out;
+  const auto& P = sim.particles();
+  out.position_m.assign(P.x.begin(), P.x.begin() + static_cast<std::ptrdiff_t>(P.n_real));
+  out.spacing_m.resize(P.n_real);
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    out.spacing_m[i] = analysis::axisymmetricSpacing(P.m[i], P.rho[i], P.x[i].x());
+  out.shape = analysis::measureTaylorBar(out.position_m, out.spacing_m, 0.0);
+  out.width_at_fifth_m = analysis::diameterAtHeight(out.position_m, out.spacing_m,
+                                                    out.shape.face_z_m, 0.2 * ref.length0_m);
+  out.run.error = out.shape.face_diameter_m / ref.face_diameter_m - 1.0;
+  return out;
 }
 
 }  // namespace undex::verification

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/taylor_bar.hpp"
 #include "case/scene.hpp"
 #include "materials/material.hpp"
 
@@ -81,12 +82,15 @@ struct SphericalFreeFieldProbe {
   Vec2 position_m = Vec2::Zero();
   double r_m = NAN;  // from the charge centre
   double p_peak_pa = NAN, t_arrival_s = NAN, theta_s = NAN;
+  double theta_fit_s = NAN;  // the exponential fitted to the decay (analysis::PulseMetrics)
   bool peak_passed = false;
   double ref_p_peak_pa = NAN, ref_t_arrival_s = NAN, ref_theta_s = NAN;  // 1D spherical
+  double ref_theta_fit_s = NAN;
   double cole_p_pa = NAN, cole_theta_s = NAN, zam_p_pa = NAN, zam_theta_s = NAN;
   double peakError() const { return (p_peak_pa - ref_p_peak_pa) / ref_p_peak_pa; }  // signed
   double arrivalError() const { return (t_arrival_s - ref_t_arrival_s) / ref_t_arrival_s; }
   double thetaError() const { return (theta_s - ref_theta_s) / ref_theta_s; }
+  double thetaFitError() const { return (theta_fit_s - ref_theta_fit_s) / ref_theta_fit_s; }
   std::vector<double> t_s, p_pa;  // the sampled history
 };
 struct SphericalFreeFieldResult {
@@ -100,6 +104,23 @@ SphericalFreeFieldResult freeFieldSphericalCharge(const std::string& case_path, 
                                                   double max_probe_radius_m = INFINITY,
                                                   double water_radius_m = 0.0,
                                                   double sample_every_s = 1e-6);
+
+// Taylor bar impact in r–z (the r–z issue's verification 3): the case at `case_path`
+// (cases/taylor_bar_4340.toml) with `across` particles over the bar's radius, dx = R0 / across
+// (R0 = 3.81 mm; multiples of 3 fit L0 and D0 exactly, see the case), run to `end_time_s`
+// (50 µs: the bar has stopped, shortest at 20–30 µs) and measured as a recovered specimen:
+// analysis::measureTaylorBar with each particle's own r–z cell size (axisymmetricSpacing) and
+// the anvil at z = 0, the width W_f by diameterAtHeight at 0.2 L0. run.error: the relative
+// error of D_f against Johnson & Cook's specimen (analysis::johnsonCook4340Taylor).
+struct TaylorBarResult {
+  int across = 0;  // particles across the radius
+  ProblemResult run;
+  analysis::TaylorBarShape shape;
+  double width_at_fifth_m = NAN;
+  std::vector<Vec2> position_m;   // the bar's final (r, z) [m]
+  std::vector<double> spacing_m;  // each particle's r–z cell size at the end [m]
+};
+TaylorBarResult taylorBar(const std::string& case_path, int across, double end_time_s = 50e-6);
 
 // Elastic steel in uniform tension in a box of `across` × `across` particles with mirror walls
 // (10 % dilated: p ≈ −15 GPa, which cannot relax), positions jittered by 1 % dx, h/dx = 1.3,

@@ -2,6 +2,7 @@
 // resolution with finite errors for the stable methods, and the charts are written.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -180,4 +181,61 @@ TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
   ASSERT_EQ(collected.size(), 2u * 7u);
   for (const auto& r : collected) EXPECT_EQ(r[17], "not run");
   EXPECT_FALSE(fs::exists(out3 / "damage_runs"));
+}
+
+// `undex study axisymmetric --quick` end to end (about 5 s on one thread): the r–z section with a
+// table row per probe and per Taylor resolution, both CSVs with every cell, and the charts. The
+// numbers are coarse (R0/dx 5 and 10, 3 and 6 across the bar) and checked only for what holds at
+// any resolution: the peaks below the 1D reference (the smeared front clips them, never above),
+// the arrivals within 3 % of it (measured −2.0 … +0.1 % here), and the mushroom growing with
+// resolution towards the specimen's D_f from below.
+TEST(StudySmoke, AxisymmetricQuickWritesTablesCsvAndCharts) {
+  const fs::path out = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_axisymmetric";
+  fs::remove_all(out);
+  const std::string cmd =
+      std::string("env -u DISPLAY ") + UNDEX_EXE +
+      " study axisymmetric --quick --threads 1 --output " + out.string() + " > " +
+      (fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_axisymmetric.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream md_in(out / "axisymmetric.md");
+  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(md.rfind("## Axisymmetric (r–z) verification", 0), 0u);
+  for (const char* p : {"| axis_0.5m |", "| side_0.5m |", "| axis_1.5m |", "| side_1.5m |"})
+    EXPECT_NE(md.find(p), std::string::npos) << p;
+
+  std::ifstream sphere(out / "axisymmetric_sphere.csv");
+  std::string line;
+  std::getline(sphere, line);
+  const std::size_t sphere_cols = undex::io::splitCsvLine(line).size();
+  EXPECT_EQ(sphere_cols, 13u) << line;
+  int sphere_rows = 0;
+  while (std::getline(sphere, line)) {
+    const auto c = undex::io::splitCsvLine(line);
+    ASSERT_EQ(c.size(), sphere_cols) << line;
+    ++sphere_rows;
+    const double p = std::stod(c[5]), p_ref = std::stod(c[6]);
+    const double ta = std::stod(c[7]), ta_ref = std::stod(c[8]);
+    EXPECT_GT(p, 0.5 * p_ref) << line;
+    EXPECT_LT(p, p_ref) << line;
+    EXPECT_LT(std::abs(ta / ta_ref - 1.0), 0.03) << line;
+  }
+  EXPECT_EQ(sphere_rows, 4);  // 1 kg at 0.5 m, 51.2 kg at 1.5 m, axis and side
+
+  std::ifstream taylor(out / "axisymmetric_taylor.csv");
+  std::getline(taylor, line);
+  const std::size_t taylor_cols = undex::io::splitCsvLine(line).size();
+  EXPECT_EQ(taylor_cols, 10u) << line;
+  std::vector<double> face;
+  while (std::getline(taylor, line)) {
+    const auto c = undex::io::splitCsvLine(line);
+    ASSERT_EQ(c.size(), taylor_cols) << line;
+    face.push_back(std::stod(c[5]) / std::stod(c[6]));
+  }
+  ASSERT_EQ(face.size(), 2u);  // 3 and 6 across
+  EXPECT_LT(face[0], face[1]);
+  EXPECT_LT(face[1], 1.0);
+  for (const char* f : {"axisymmetric_free_field_sphere_1kg_0.5m.png",
+                        "axisymmetric_free_field_sphere_51kg_1.5m.png",
+                        "axisymmetric_taylor_convergence.png", "axisymmetric_taylor_profile.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
 }

@@ -17,6 +17,7 @@
 #include "geometry/lattice.hpp"
 #include "sph/scene_setup.hpp"
 #include "sph/simulation.hpp"
+#include "verification/problems.hpp"
 
 using namespace undex;
 
@@ -50,21 +51,13 @@ TaylorRun measuredRun(const char* label, int across, const std::vector<Vec2>& rz
   return out;
 }
 
-// The case at `across` particles over the radius (any multiple of 3 fits L0 and D0 exactly), run to
-// t = 50 µs: the bar has stopped (shortest at 20–30 µs, unchanged after 30 µs).
+// The case at `across` particles over the radius, run to t = 50 µs and measured
+// (verification::taylorBar, shared with `undex study axisymmetric`).
 TaylorRun runTaylor(int across) {
-  Scene scene = loadCase(std::string(UNDEX_SOURCE_DIR) + "/cases/taylor_bar_4340.toml");
-  scene.numerics.dx_m = 3.81e-3 / across;
-  const ParticleLattice lattice = buildParticles(scene);
-  Simulation<2> sim = makeSimulation(scene, lattice);
-  const double E0 = sim.energy().total();
-  sim.advanceTo(50e-6);
-  const auto& P = sim.particles();
-  std::vector<Vec2> x(P.x.begin(), P.x.begin() + P.n_real);
-  std::vector<double> s(P.n_real);
-  for (std::size_t i = 0; i < P.n_real; ++i)
-    s[i] = analysis::axisymmetricSpacing(P.m[i], P.rho[i], P.x[i].x());
-  return measuredRun("Taylor bar", across, x, s, (sim.energy().total() - E0) / E0);
+  const verification::TaylorBarResult r = verification::taylorBar(
+      std::string(UNDEX_SOURCE_DIR) + "/cases/taylor_bar_4340.toml", across);
+  EXPECT_FALSE(r.run.blew_up) << across;
+  return measuredRun("Taylor bar", across, r.position_m, r.spacing_m, r.run.energy_drift);
 }
 
 }  // namespace
