@@ -67,11 +67,13 @@ void sphereStudy(const StudyOptions& o, const SphereScene& sc, std::string& md, 
              r.run.steps, r.run.wall_s, r.run.blew_up ? ", BLEW UP" : "");
   std::fflush(stdout);
   md += fmt::format(
-      "### {} (W = {:.1f} kg, R0 = {:.4f} m), dx = {:g} mm (R0/dx = {:.0f})\n\n"
+      "### {} (W = {:.1f} kg, R0 = {:.4f} m), dx = {:g} mm (R0/dx = {:.1f})\n\n"
       "{} particles, {} steps, {:.0f} s; water {}, end {:g} ms; energy drift {:.1e}{}.\n\n",
       sc.case_name, r.charge_mass_kg, r.charge_radius_m, sc.dx_m * 1e3, r.charge_radius_m / sc.dx_m,
-      r.run.particles, r.run.steps, r.run.wall_s, sc.water_radius_m, sc.end_time_s * 1e3,
-      r.run.energy_drift, r.run.blew_up ? " — the run blew up" : "");
+      r.run.particles, r.run.steps, r.run.wall_s,
+      sc.water_radius_m > 0.0 ? fmt::format("trimmed to {:g} m", sc.water_radius_m)
+                              : std::string("as in the case"),
+      sc.end_time_s * 1e3, r.run.energy_drift, r.run.blew_up ? " — the run blew up" : "");
   md +=
       "| probe | r [m] | p_peak [MPa] | 1D | vs 1D | t_a [ms] | 1D | vs 1D | θ [ms] | 1D | vs 1D | "
       "θ_fit [ms] | 1D | vs 1D | Cole p [MPa] | vs Cole | Zamyshlyayev p [MPa] | vs Zam. |\n"

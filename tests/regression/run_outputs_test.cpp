@@ -196,12 +196,12 @@ TEST(RevolvedSeries, EndToEndOnASphereInWater) {
   const fs::path dir = freshDir("revolved");
   const std::string text =
       withLine(readFile(fs::path(UNDEX_SOURCE_DIR) / "cases" / "free_field_sphere_1kg.toml"),
-               "interval = \"5 us\"", "revolve_sectors = 12");
+               "interval = \"10 us\"", "revolve_sectors = 12");
   const fs::path out = runCase(dir, "sphere.toml", text, "free_field_sphere_1kg",
                                {"--resolution", "4", "--end-time", "40 us", "--no-frames"});
   const auto half = undex::render::readPvd(out / "particles.pvd");
   const auto rev = undex::render::readPvd(out / "revolved" / "particles.pvd");
-  ASSERT_EQ(half.size(), 9u);  // 0, 5, …, 40 us
+  ASSERT_EQ(half.size(), 5u);  // 0, 10, …, 40 us
   ASSERT_EQ(rev.size(), half.size());
   for (std::size_t k = 0; k < half.size(); ++k) EXPECT_EQ(rev[k].time_s, half[k].time_s);
   const auto h = readVtp(out / half.back().file);

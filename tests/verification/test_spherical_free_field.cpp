@@ -1,17 +1,19 @@
 // Spherical TNT charge in free-field water, axisymmetric (r–z) SPH against the converged 1D
 // spherical Lagrangian solution (src/verification/spherical_charge.hpp) — the issue's
 // verification 2. verification::freeFieldSphericalCharge runs cases/free_field_sphere_1kg.toml
-// (1 kg TNT, R0 = 0.0527 m) trimmed to its 0.5 m probes: water to 0.65 m (the shock reaches it at
-// ~0.31 ms, its echo the probes at ~0.41 ms, after the end time 0.34 ms; arrival at 0.5 m 0.223
-// ms, p_peak/e 0.285 ms), one probe on the axis (0, −0.5) and one at the side (0.5, 0).
+// (1 kg TNT, R0 = 0.0527 m, z ≤ 0 with the equator a mirror plane) trimmed to its 0.5 m probes:
+// water to 0.65 m (the shock reaches it at ~0.31 ms, its echo the probes at ~0.41 ms, after the
+// end time 0.34 ms; arrival at 0.5 m 0.223 ms, p_peak/e 0.285 ms), one probe on the axis
+// (0, −0.5) and one at the side (0.5, 0).
 //
 // Measured (this function, h/dx 1.3, 1 µs sampling; 1D: 133.0 MPa, t_a 0.2228 ms, θ 0.0621 ms):
 //   dx [mm] R0/dx particles  probe  p_peak [MPa] (vs 1D)  t_a [ms] (vs 1D)  θ [ms] (vs 1D)
-//   10       5.3    6632     axis    85.3 (−35.9 %)       0.2210 (−0.8 %)   0.0740 (+19 %)
-//                            side    91.6 (−31.1 %)       0.2183 (−2.0 %)   0.0707 (+14 %)
-//    5      10.5   26548     axis   102.6 (−22.8 %)       0.2221 (−0.3 %)   0.0621 (+0.1 %)
-//                            side   105.4 (−20.8 %)       0.2204 (−1.1 %)   0.0656 (+5.7 %)
-//   (2.5 mm and the 51.2 kg scene: README, "Spherical free field".)
+//   10       5.3    3316     axis    85.7 (−35.6 %)       0.2204 (−1.1 %)   0.0721 (+16 %)
+//                            side    91.7 (−31.0 %)       0.2183 (−2.0 %)   0.0698 (+12 %)
+//    5      10.5   13274     axis   102.6 (−22.8 %)       0.2220 (−0.4 %)   0.0629 (+1.3 %)
+//                            side   105.4 (−20.8 %)       0.2204 (−1.1 %)   0.0656 (+5.6 %)
+//   (2.5 mm and the 51.2 kg scene: README, "Spherical free field". Without the equator mirror,
+//   twice the particles, the 5 mm peaks were the same to every printed digit.)
 // The peak converges from below, the error shrinking by ~0.63 per halving of dx: the SPH shock is
 // smeared over ~3 h (at 5 mm ~10 µs of rise against a 62 µs decay) and the smeared front clips
 // the peak, as the 1D Lagrangian reference's own N = 25 run (dr = 2.1 mm) is 9 % low. The issue's
@@ -20,7 +22,7 @@
 // margins of a few % for the machine's round-off order and the sampling: peak 15–27 % below the
 // reference (never above: an overshoot would be a new error), arrival within 2 % (the half-peak
 // point of the smeared front; measured ≤ 1.1 %, one sample is 0.45 %), θ within 10 % (measured
-// ≤ 5.7 %). Axis against side at the same r: peaks within 5 % (measured 2.6 %: the axis ring sees
+// ≤ 5.6 %). Axis against side at the same r: peaks within 5 % (measured 2.6 %: the axis ring sees
 // its mirror ghosts, the side the lattice), arrivals within 1.5 % (measured 0.8 %). A plane-strain
 // run of the same disk (a line charge, decaying as r^(−1/2)) or an r–z formulation without the hoop
 // terms fails these.
@@ -80,17 +82,18 @@ Method caseMethod() {
 
 // What every r–z run of this file must show before its probes are compared: it ran to the end,
 // its charge has the mass W [kg] to ±`mass_tol_kg`, energy is kept to 1e-3 (as the blasts'),
-// and it has `probes` probes, each r_m from the charge and past its peak.
+// and it has one probe per entry of `r_m`, each that far from the charge and past its peak.
 void expectFinishedRun(const SphericalFreeFieldResult& r, double mass_kg, double mass_tol_kg,
-                       std::size_t probes, double r_m) {
+                       const std::vector<double>& r_m) {
   ASSERT_FALSE(r.run.blew_up);
   EXPECT_NEAR(r.charge_mass_kg, mass_kg, mass_tol_kg);
   EXPECT_LT(std::abs(r.run.energy_drift), 1e-3);
-  ASSERT_EQ(r.probes.size(), probes);
-  for (const SphericalFreeFieldProbe& q : r.probes) {
+  ASSERT_EQ(r.probes.size(), r_m.size());
+  for (std::size_t k = 0; k < r_m.size(); ++k) {
+    const SphericalFreeFieldProbe& q = r.probes[k];
     SCOPED_TRACE(q.name);
     ASSERT_TRUE(q.peak_passed);
-    EXPECT_NEAR(q.r_m, r_m, 1e-9);
+    EXPECT_NEAR(q.r_m, r_m[k], 1e-6);
   }
 }
 
@@ -101,7 +104,7 @@ TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
       freeFieldSphericalCharge(std::string(UNDEX_SOURCE_DIR) + "/cases/free_field_sphere_1kg.toml",
                                5e-3, caseMethod(), 3.4e-4, 0.55, 0.65);
   print(r);
-  ASSERT_NO_FATAL_FAILURE(expectFinishedRun(r, 1.0, 0.01, 2, 0.5));  // axis_0.5m, side_0.5m
+  ASSERT_NO_FATAL_FAILURE(expectFinishedRun(r, 1.0, 0.01, {0.5, 0.5}));  // axis, side
   for (const SphericalFreeFieldProbe& q : r.probes) {
     SCOPED_TRACE(q.name);
     EXPECT_LT(q.peakError(), -0.15);
@@ -115,38 +118,49 @@ TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
 }
 
 // The paper's charge mass as a sphere (51.2 kg, R0 = 0.1957 m; cases/free_field_sphere_51kg.toml)
-// at dx = 2.5 mm, R0/dx = 78, the resolution the 5 % needs: the probes at 1.5 m (one on
-// the axis, one at the side) against the converged 1D spherical reference (174.1 MPa, t_a 0.6302
-// ms, θ 0.2148 ms). The scene is symmetric about the charge's equator, so only z ≤ 0 is modelled
-// (the case's mirror plane y = 0: at 20 mm the probes read the same to every printed digit as
-// the whole half-disk's, with half the particles), the water is trimmed to 1.75 m and the run ends
-// at 0.9 ms, once θ (p_peak/e at 0.83 ms) has been read: at 5 mm these trims gave the same
-// peaks to 4 digits as water to 1.95 m and an end at 1.1 ms, θ within 0.6 points. 384 843
-// particles, 4 717 steps, about 8 min on 2 cores. Measured (axis / side): peak 170.3 / 169.8 MPa
-// (−2.2 / −2.5 %), arrival −0.6 / −0.8 %, θ −6.0 / −3.3 %. At 5 mm (R0/dx 39, same trims): peak
-// −6.2 / −5.9 %, θ −4.1 / −4.3 %; at 20 mm −22 / −20 %: the peak converges from below, the smeared
-// front clipping it. The 2.0 m probes at 2.5 mm (water to 2.3 m, end 1.2 ms; 664 767 particles, 18
-// min, not run here for its cost; DISABLED_Measure with UNDEX_FF_DX=0.0025 UNDEX_FF_RMAX=2.05
-// UNDEX_FF_WATER=2.3 UNDEX_FF_END=1.2e-3 and the case): peak −3.6 / −3.9 / −4.2 % (axis / side /
-// 45°), arrival −0.9 / −1.0 / −1.3 %, θ −3.3 / −3.1 / −1.4 % of 121.2 MPa, 0.9078 ms, 0.2362 ms.
-// Bounds: the peak within the 5 % (2.5 points of margin: the peaks differ by 0.3 points
-// between the axis and the side, and are sampled every 1 µs). Arrival within 2 %
-// (the 1 kg test's bound). θ within 8 % at both probes and 5 % at the side: the axis probe's θ
-// is 6.0 % short (its ring sees the mirror ghosts across the axis), so the 5 % for θ holds
-// at the side only (at 5 mm at both).
-TEST(SphericalFreeField, FiftyOneKilogramAt15mWithin5PercentOf1DAtR0Over78) {
+// at dx = 2.5 mm, R0/dx = 78, the resolution the 5 % needs: the probes at 1.5 m (on the
+// axis and at the side) and 2.0 m (axis, side, 45°) against the converged 1D spherical
+// reference (174.1 / 121.2 MPa, t_a 0.6302 / 0.9078 ms, θ 0.2148 / 0.2362 ms). The scene is
+// symmetric about the charge's equator, so only z ≤ 0 is modelled (the case's mirror plane
+// y = 0: at 20 mm the probes read the same to every printed digit as the whole half-disk's, with
+// half the particles); the water is trimmed to 2.3 m and the run ends at 1.2 ms, once θ at 2.0 m
+// (p_peak/e at 1.14 ms) has been read and before the free surface's echo arrives. 664 767
+// particles, 6 170 steps, 14–18 min on 2 cores (852 s measured alone). Measured:
+//   probe      p_peak [MPa] (vs 1D)   t_a (vs 1D)   θ (vs 1D)   θ_fit (vs 1D)
+//   axis 1.5 m 170.31 (−2.2 %)        −0.6 %        −6.0 %      −3.0 %
+//   side 1.5 m 169.82 (−2.5 %)        −0.8 %        −3.3 %      −2.1 %
+//   axis 2.0 m 116.82 (−3.6 %)        −0.9 %        −3.3 %      −3.7 %
+//   side 2.0 m 116.48 (−3.9 %)        −1.0 %        −3.1 %      −2.6 %
+//   45°  2.0 m 116.17 (−4.2 %)        −1.3 %        −1.4 %      −0.9 %
+// (θ_fit from the study's 1 µs histories; the 1D θ_fit at N = 400, spherical_charge.hpp.)
+// The 1.5 m probes read the same to every printed digit with the water trimmed to 1.75 m and the
+// end at 0.9 ms (384 843 particles). At 5 mm (R0/dx 39): 1.5 m peak −6.2 / −5.9 %, θ −4.1 /
+// −4.3 %; at 20 mm −22 / −20 %: the peak converges from below, the smeared front clipping it,
+// and the error grows with distance (−2.2 … −2.5 % at 1.5 m, −3.6 … −4.2 % at 2.0 m).
+// Why the axis θ at 1.5 m is off (measured on the histories): the pressure behind the front
+// carries a ripple of a few % with a period of ~25–40 µs, larger on the axis (its rings see the
+// mirror ghosts across it): axis − side spans −3.3 … +1.1 % between 0.80 and 0.90 ms, where the
+// decay crosses p_peak/e (0.84 ms). A ripple of ±δ moves the first crossing by about ±δθ; here
+// it falls on a trough, −2.7 points against the side. The exponential fitted to the decay
+// (analysis::PulseMetrics theta_fit_s, as one fits a hydrophone record) weighs every sample from
+// the peak to the crossing and is within 3.7 % at every probe, the axis at 1.5 m −3.0 %.
+// Bounds: the peak within the 5 % (the 45° probe has 0.8 points of margin: the peaks of
+// the three 2.0 m probes spread by 0.5 points, and are sampled every 1 µs). Arrival within 2 %
+// (the 1 kg test's bound). θ_fit within the 5 % at every probe. The first-crossing θ
+// within 5 % at every probe but the axis at 1.5 m, held to 8 % (its ripple, above).
+TEST(SphericalFreeField, FiftyOneKilogramAt15And20mWithin5PercentOf1DAtR0Over78) {
   const SphericalFreeFieldResult r =
       freeFieldSphericalCharge(std::string(UNDEX_SOURCE_DIR) + "/cases/free_field_sphere_51kg.toml",
-                               2.5e-3, caseMethod(), 0.9e-3, 1.55, 1.75);
+                               2.5e-3, caseMethod(), 1.2e-3, 2.05, 2.3);
   print(r);
-  ASSERT_NO_FATAL_FAILURE(expectFinishedRun(r, 51.2, 0.1, 2, 1.5));  // axis_1.5m, side_1.5m
+  ASSERT_NO_FATAL_FAILURE(expectFinishedRun(r, 51.2, 0.1, {1.5, 1.5, 2.0, 2.0, 2.0}));
   for (const SphericalFreeFieldProbe& q : r.probes) {
     SCOPED_TRACE(q.name);
     EXPECT_LT(std::abs(q.peakError()), 0.05);
     EXPECT_LT(std::abs(q.arrivalError()), 0.02);
-    EXPECT_LT(std::abs(q.thetaError()), 0.08);
+    EXPECT_LT(std::abs(q.thetaFitError()), 0.05);
+    EXPECT_LT(std::abs(q.thetaError()), q.name == "axis_1.5m" ? 0.08 : 0.05);
   }
-  EXPECT_LT(std::abs(r.probes[1].thetaError()), 0.05);  // the side probe
 }
 
 TEST(SphericalFreeField, DISABLED_Measure) {
@@ -166,7 +180,7 @@ TEST(SphericalFreeField, DISABLED_Measure) {
 // same dx. Measured at dx = 10 mm (143 849 particles, 338 steps, 2 min on 2 cores):
 //   3D peaks 93.4 / 93.4 / 95.9 MPa (z axis, x axis, diagonal: the cubic lattice's anisotropy,
 //   2.7 %), arrival 0.2246 / 0.2246 / 0.2262 ms, θ 0.085 ms;
-//   r–z 85.7 MPa on its axis, 91.7 MPa at its side, arrivals 0.2210 / 0.2183 ms;
+//   r–z 85.7 MPa on its axis, 91.7 MPa at its side, arrivals 0.2204 / 0.2183 ms;
 //   1D reference 133.0 MPa, 0.2228 ms.
 // The r–z axis probe is the low one (its ring sees the mirror ghosts across the axis; 6.5 % below
 // the side at this dx, 2.6 % at 5 mm): the 3D probes are compared with the r–z side probe, which
