@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -151,20 +153,25 @@ void sphereStudy(const StudyOptions& o, const SphereScene& sc, std::string& md, 
   }
 }
 
-// The bar's outline: the largest r + s/2 in each layer of thickness dx behind the impact face
-// [mm], the distance from the face [mm] at the layer's centre.
+// The bar's outline, row by row of the initial lattice (a row of particles stays a row): each
+// row's largest r + s/2 [mm] against its mean distance behind the impact face [mm]. Binning the
+// final positions instead mixes rows where the face is flattened.
 render::PlotSeries taylorOutline(const verification::TaylorBarResult& t, double dx_m) {
-  std::map<long, double> outer;
+  struct Row {
+    double outer_m = 0.0, distance_sum_m = 0.0;
+    int n = 0;
+  };
+  std::map<long, Row> rows;
   for (std::size_t i = 0; i < t.position_m.size(); ++i) {
-    const double d = t.shape.face_z_m - t.position_m[i].y();
-    const long layer = static_cast<long>(std::floor(d / dx_m));
-    double& o = outer[layer];
-    o = std::max(o, t.position_m[i].x() + 0.5 * t.spacing_m[i]);
+    Row& row = rows[std::lround(-t.initial_position_m[i].y() / dx_m - 0.5)];
+    row.outer_m = std::max(row.outer_m, t.position_m[i].x() + 0.5 * t.spacing_m[i]);
+    row.distance_sum_m += t.shape.face_z_m - t.position_m[i].y();
+    ++row.n;
   }
   render::PlotSeries s{fmt::format("SPH r-z, {} across R0", t.across), {}, {}};
-  for (const auto& [layer, rmax] : outer) {
-    s.x.push_back((double(layer) + 0.5) * dx_m * 1e3);
-    s.y.push_back(rmax * 1e3);
+  for (const auto& [index, row] : rows) {
+    s.x.push_back(row.distance_sum_m / row.n * 1e3);
+    s.y.push_back(row.outer_m * 1e3);
   }
   return s;
 }
@@ -244,20 +251,40 @@ void taylorStudy(const StudyOptions& o, std::string& md, std::string& csv) {
 }  // namespace
 
 int axisymmetricStudy(const StudyOptions& o) {
-  std::string md = "## Axisymmetric (r–z) verification (`undex study axisymmetric`)\n\n";
-  if (o.quick) md += "Quick settings: coarse, not converged; for the smoke test only.\n\n";
-  std::string sphere_csv =
+  const std::string sphere_header =
       "case,probe,r_m,dx_m,particles,p_peak_pa,ref_p_peak_pa,t_arrival_s,ref_t_arrival_s,theta_s,"
       "ref_theta_s,theta_fit_s,ref_theta_fit_s\n";
-  std::string taylor_csv =
+  const std::string taylor_header =
       "across_r0,dx_m,particles,length_m,ref_length_m,face_diameter_m,ref_face_diameter_m,"
       "width_at_fifth_m,ref_width_at_fifth_m,energy_drift\n";
-  for (const SphereScene& sc : sphereScenes(o.quick))
-    if (selected(o, sc.part)) sphereStudy(o, sc, md, sphere_csv);
-  if (selected(o, "taylor")) taylorStudy(o, md, taylor_csv);
+  // Each part writes its own table and CSV, axisymmetric_<part>.md / .csv.
+  std::vector<std::string> parts;
+  for (const SphereScene& sc : sphereScenes(o.quick)) {
+    parts.push_back(sc.part);
+    if (!selected(o, sc.part)) continue;
+    std::string md, csv = sphere_header;
+    sphereStudy(o, sc, md, csv);
+    io::writeTextAtomically(o.output / ("axisymmetric_" + sc.part + ".md"), md);
+    io::writeTextAtomically(o.output / ("axisymmetric_" + sc.part + ".csv"), csv);
+  }
+  parts.push_back("taylor");
+  if (selected(o, "taylor")) {
+    std::string md, csv = taylor_header;
+    taylorStudy(o, md, csv);
+    io::writeTextAtomically(o.output / "axisymmetric_taylor.md", md);
+    io::writeTextAtomically(o.output / "axisymmetric_taylor.csv", csv);
+  }
+  // axisymmetric.md: every part's table found in the folder, in order, so that `--only` runs one
+  // part again and keeps the others' earlier results.
+  std::string md = "## Axisymmetric (r–z) verification (`undex study axisymmetric`)\n\n";
+  if (o.quick) md += "Quick settings: coarse, not converged; for the smoke test only.\n\n";
+  for (const std::string& part : parts) {
+    const fs::path f = o.output / ("axisymmetric_" + part + ".md");
+    if (!fs::exists(f)) continue;
+    std::ifstream in(f);
+    md += std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   io::writeTextAtomically(o.output / "axisymmetric.md", md);
-  io::writeTextAtomically(o.output / "axisymmetric_sphere.csv", sphere_csv);
-  io::writeTextAtomically(o.output / "axisymmetric_taylor.csv", taylor_csv);
   fmt::print("undex study: wrote {} and axisymmetric_*.png\n",
              (o.output / "axisymmetric.md").string());
   return 0;

@@ -397,6 +397,7 @@ TaylorBarResult taylorBar(const std::string& case_path, int across, double end_t
   if (!advance(sim, end_time_s, out.run)) return out;
   const auto& P = sim.particles();
   out.position_m.assign(P.x.begin(), P.x.begin() + static_cast<std::ptrdiff_t>(P.n_real));
+  out.initial_position_m.assign(P.x0.begin(), P.x0.begin() + static_cast<std::ptrdiff_t>(P.n_real));
   out.spacing_m.resize(P.n_real);
   for (std::size_t i = 0; i < P.n_real; ++i)
     out.spacing_m[i] = analysis::axisymmetricSpacing(P.m[i], P.rho[i], P.x[i].x());

@@ -117,8 +117,9 @@ struct TaylorBarResult {
   ProblemResult run;
   analysis::TaylorBarShape shape;
   double width_at_fifth_m = NAN;
-  std::vector<Vec2> position_m;   // the bar's final (r, z) [m]
-  std::vector<double> spacing_m;  // each particle's r–z cell size at the end [m]
+  std::vector<Vec2> position_m;          // the bar's final (r, z) [m]
+  std::vector<Vec2> initial_position_m;  // the same particles' (r, z) at t = 0 [m]
+  std::vector<double> spacing_m;         // each particle's r–z cell size at the end [m]
 };
 TaylorBarResult taylorBar(const std::string& case_path, int across, double end_time_s = 50e-6);
 

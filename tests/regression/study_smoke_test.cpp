@@ -184,44 +184,56 @@ TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
 }
 
 // `undex study axisymmetric --quick` end to end (about 5 s on one thread): the r–z section with a
-// table row per probe and per Taylor resolution, both CSVs with every cell, and the charts. The
-// numbers are coarse (R0/dx 5 and 10, 3 and 6 across the bar) and checked only for what holds at
-// any resolution: the peaks below the 1D reference (the smeared front clips them, never above),
-// the arrivals within 3 % of it (measured −2.0 … +0.1 % here), and the mushroom growing with
-// resolution towards the specimen's D_f from below.
+// table row per probe and per Taylor resolution, each part's CSV with every cell, and the charts.
+// The numbers are coarse (R0/dx 5 and 10, 3 and 6 across the bar) and checked only for what
+// holds at any resolution: the peaks below the 1D reference (the smeared front clips them, never
+// above), the arrivals within 3 % of it (measured −2.0 … +0.1 % here), and the mushroom growing
+// with resolution towards the specimen's D_f from below. Then `--only taylor` again into the same
+// folder: the spheres' tables and CSVs are kept, byte for byte, and the Taylor CSV comes out the
+// same again (the wall times in its table differ).
 TEST(StudySmoke, AxisymmetricQuickWritesTablesCsvAndCharts) {
   const fs::path out = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_axisymmetric";
+  const fs::path log = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_axisymmetric.log";
   fs::remove_all(out);
-  const std::string cmd =
-      std::string("env -u DISPLAY ") + UNDEX_EXE +
-      " study axisymmetric --quick --threads 1 --output " + out.string() + " > " +
-      (fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_axisymmetric.log").string() + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  std::ifstream md_in(out / "axisymmetric.md");
-  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  const auto study = [&](const std::string& args) {
+    const std::string cmd = std::string("env -u DISPLAY ") + UNDEX_EXE +
+                            " study axisymmetric --quick --threads 1 --output " + out.string() +
+                            " " + args + " >> " + log.string() + " 2>&1";
+    return std::system(cmd.c_str());
+  };
+  const auto read = [](const fs::path& f) {
+    std::ifstream in(f);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  ASSERT_EQ(study(""), 0);
+  const std::string md = read(out / "axisymmetric.md");
   EXPECT_EQ(md.rfind("## Axisymmetric (r–z) verification", 0), 0u);
-  for (const char* p : {"| axis_0.5m |", "| side_0.5m |", "| axis_1.5m |", "| side_1.5m |"})
+  for (const char* p :
+       {"| axis_0.5m |", "| side_0.5m |", "| axis_1.5m |", "| side_1.5m |", "| 3 |", "| 6 |"})
     EXPECT_NE(md.find(p), std::string::npos) << p;
 
-  std::ifstream sphere(out / "axisymmetric_sphere.csv");
-  std::string line;
-  std::getline(sphere, line);
-  const std::size_t sphere_cols = undex::io::splitCsvLine(line).size();
-  EXPECT_EQ(sphere_cols, 13u) << line;
   int sphere_rows = 0;
-  while (std::getline(sphere, line)) {
-    const auto c = undex::io::splitCsvLine(line);
-    ASSERT_EQ(c.size(), sphere_cols) << line;
-    ++sphere_rows;
-    const double p = std::stod(c[5]), p_ref = std::stod(c[6]);
-    const double ta = std::stod(c[7]), ta_ref = std::stod(c[8]);
-    EXPECT_GT(p, 0.5 * p_ref) << line;
-    EXPECT_LT(p, p_ref) << line;
-    EXPECT_LT(std::abs(ta / ta_ref - 1.0), 0.03) << line;
+  for (const char* part : {"axisymmetric_sphere_1kg.csv", "axisymmetric_sphere_51kg.csv"}) {
+    std::ifstream sphere(out / part);
+    std::string line;
+    std::getline(sphere, line);
+    const std::size_t cols = undex::io::splitCsvLine(line).size();
+    EXPECT_EQ(cols, 13u) << line;
+    while (std::getline(sphere, line)) {
+      const auto c = undex::io::splitCsvLine(line);
+      ASSERT_EQ(c.size(), cols) << line;
+      ++sphere_rows;
+      const double p = std::stod(c[5]), p_ref = std::stod(c[6]);
+      const double ta = std::stod(c[7]), ta_ref = std::stod(c[8]);
+      EXPECT_GT(p, 0.5 * p_ref) << line;
+      EXPECT_LT(p, p_ref) << line;
+      EXPECT_LT(std::abs(ta / ta_ref - 1.0), 0.03) << line;
+    }
   }
   EXPECT_EQ(sphere_rows, 4);  // 1 kg at 0.5 m, 51.2 kg at 1.5 m, axis and side
 
   std::ifstream taylor(out / "axisymmetric_taylor.csv");
+  std::string line;
   std::getline(taylor, line);
   const std::size_t taylor_cols = undex::io::splitCsvLine(line).size();
   EXPECT_EQ(taylor_cols, 10u) << line;
@@ -238,4 +250,15 @@ TEST(StudySmoke, AxisymmetricQuickWritesTablesCsvAndCharts) {
                         "axisymmetric_free_field_sphere_51kg_1.5m.png",
                         "axisymmetric_taylor_convergence.png", "axisymmetric_taylor_profile.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+
+  const std::string sphere_md = read(out / "axisymmetric_sphere_51kg.md");
+  const std::string sphere_csv = read(out / "axisymmetric_sphere_51kg.csv");
+  const std::string taylor_csv = read(out / "axisymmetric_taylor.csv");
+  ASSERT_EQ(study("--only taylor"), 0);
+  EXPECT_EQ(read(out / "axisymmetric_sphere_51kg.csv"), sphere_csv);
+  EXPECT_EQ(read(out / "axisymmetric_taylor.csv"), taylor_csv);  // a run is deterministic
+  const std::string md2 = read(out / "axisymmetric.md");
+  EXPECT_NE(md2.find(sphere_md), std::string::npos);
+  EXPECT_NE(md2.find("| axis_0.5m |"), std::string::npos);  // the 1 kg part kept too
+  EXPECT_NE(md2.find("| 6 |"), std::string::npos);          // and the Taylor part written again
 }
