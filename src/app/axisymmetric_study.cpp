@@ -59,12 +59,9 @@ std::string pct(double e) {
 }
 
 void sphereStudy(const StudyOptions& o, const SphereScene& sc, std::string& md, std::string& csv) {
-  verification::Method method;
-  method.name = "case";
-  method.h_over_dx = 1.3;
-  const SphericalFreeFieldResult r =
-      verification::freeFieldSphericalCharge(casePath(sc.case_name), sc.dx_m, method, sc.end_time_s,
-                                             sc.max_probe_radius_m, sc.water_radius_m);
+  const SphericalFreeFieldResult r = verification::freeFieldSphericalCharge(
+      casePath(sc.case_name), sc.dx_m, verification::caseMethod(), sc.end_time_s,
+      sc.max_probe_radius_m, sc.water_radius_m);
   fmt::print("  {}: {} particles, {} steps, {:.1f} s{}\n", sc.case_name, r.run.particles,
              r.run.steps, r.run.wall_s, r.run.blew_up ? ", BLEW UP" : "");
   std::fflush(stdout);

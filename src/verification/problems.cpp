@@ -56,6 +56,13 @@ bool advance(Sim& sim, double t_end, ProblemResult& r, double energy_scale = 0.0
 
 }  // namespace
 
+Method caseMethod() {
+  Method m;
+  m.name = "case";
+  m.h_over_dx = 1.3;
+  return m;
+}
+
 void Method::applyTo(Numerics& num) const {
   num.kernel = kernel;
   num.density = density;

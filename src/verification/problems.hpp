@@ -26,6 +26,10 @@ struct Method {
   void applyTo(Numerics& num) const;
 };
 
+// The case files' numerics, as `undex run` uses them (h/dx 1.3), not the 1D problems' h/dx 2
+// of Method{}: the r–z spheres' runs (tests and `undex study axisymmetric`).
+Method caseMethod();
+
 struct ProblemResult {
   double error = NAN;       // the problem's error measure (see each function)
   double band_error = NAN;  // Sod: L1(ρ) in the contact band alone

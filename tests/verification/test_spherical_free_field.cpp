@@ -72,14 +72,6 @@ void print(const SphericalFreeFieldResult& r) {
         100 * (q.p_peak_pa - q.zam_p_pa) / q.zam_p_pa, q.peak_passed ? "" : " (peak not passed)");
 }
 
-// The case's numerics (h/dx 1.3, as `undex run`), not the 1D problems' h/dx 2 of Method{}.
-Method caseMethod() {
-  Method m;
-  m.name = "case";
-  m.h_over_dx = 1.3;
-  return m;
-}
-
 // What every r–z run of this file must show before its probes are compared: it ran to the end,
 // its charge has the mass W [kg] to ±`mass_tol_kg`, energy is kept to 1e-3 (as the blasts'),
 // and it has one probe per entry of `r_m`, each that far from the charge and past its peak.

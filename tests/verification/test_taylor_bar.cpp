@@ -31,8 +31,20 @@ struct TaylorRun {
   double energy_drift = 0.0;
 };
 
+// Prints a measured run; `label` names it in the printed line.
+TaylorRun printed(const char* label, TaylorRun run) {
+  const double L0 = analysis::johnsonCook4340Taylor().length0_m;
+  std::printf(
+      "%s, %d across (%zu particles): L_f %.3f mm (L_f/L0 %.4f), D_f %.3f mm (largest diameter "
+      "%.3f mm), W_f %.3f mm, energy drift %.2e\n",
+      label, run.across, run.particles, run.shape.length_m * 1e3, run.shape.length_m / L0,
+      run.shape.face_diameter_m * 1e3, run.shape.max_diameter_m * 1e3, run.width_at_fifth_m * 1e3,
+      run.energy_drift);
+  return run;
+}
+
 // The specimen of a finished run: each particle's (r, z) and cell size s, measured as
-// measureTaylorBar and diameterAtHeight define; `label` names the run in the printed line.
+// measureTaylorBar and diameterAtHeight define (as verification::taylorBar does for r–z).
 TaylorRun measuredRun(const char* label, int across, const std::vector<Vec2>& rz,
                       const std::vector<double>& s, double energy_drift) {
   TaylorRun out;
@@ -42,13 +54,7 @@ TaylorRun measuredRun(const char* label, int across, const std::vector<Vec2>& rz
   const double L0 = analysis::johnsonCook4340Taylor().length0_m;
   out.width_at_fifth_m = analysis::diameterAtHeight(rz, s, out.shape.face_z_m, 0.2 * L0);
   out.energy_drift = energy_drift;
-  std::printf(
-      "%s, %d across (%zu particles): L_f %.3f mm (L_f/L0 %.4f), D_f %.3f mm (largest diameter "
-      "%.3f mm), W_f %.3f mm, energy drift %.2e\n",
-      label, across, out.particles, out.shape.length_m * 1e3, out.shape.length_m / L0,
-      out.shape.face_diameter_m * 1e3, out.shape.max_diameter_m * 1e3, out.width_at_fifth_m * 1e3,
-      out.energy_drift);
-  return out;
+  return printed(label, out);
 }
 
 // The case at `across` particles over the radius, run to t = 50 µs and measured
@@ -57,7 +63,8 @@ TaylorRun runTaylor(int across) {
   const verification::TaylorBarResult r = verification::taylorBar(
       std::string(UNDEX_SOURCE_DIR) + "/cases/taylor_bar_4340.toml", across);
   EXPECT_FALSE(r.run.blew_up) << across;
-  return measuredRun("Taylor bar", across, r.position_m, r.spacing_m, r.run.energy_drift);
+  return printed("Taylor bar",
+                 {across, r.position_m.size(), r.shape, r.width_at_fifth_m, r.run.energy_drift});
 }
 
 }  // namespace
