@@ -101,8 +101,10 @@ void sphereStudy(const StudyOptions& o, const SphereScene& sc, std::string& md, 
       "exponential fitted (least squares in ln p) to the samples from the peak to there.\n\n";
   if (r.run.blew_up || by_radius.empty()) return;
 
-  // The 1D histories for the charts at 100 cells per R0 (its peak ~1 % under the converged one
-  // of the table, which is extrapolated from the finer levels).
+  // The 1D histories for the charts at 100 cells per R0: their peaks lie under the converged
+  // ones of the table (extrapolated from finer levels) by 2.6 / 3.4 % (51.2 kg at 1.5 / 2.0 m)
+  // and 3.2 … 7.7 % (1 kg, 0.5 … 2.0 m; spherical_charge.hpp's convergence table), so a well
+  // resolved SPH peak can stand above its chart's 1D curve.
   std::vector<double> radii;
   for (const auto& [rad, qs] : by_radius) radii.push_back(rad);
   verification::SphericalChargeOptions opt;

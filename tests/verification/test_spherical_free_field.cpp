@@ -122,7 +122,7 @@ TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
 //   axis 1.5 m 170.31 (−2.2 %)        −0.6 %        −6.0 %      −3.0 %
 //   side 1.5 m 169.82 (−2.5 %)        −0.8 %        −3.3 %      −2.1 %
 //   axis 2.0 m 116.82 (−3.6 %)        −0.9 %        −3.3 %      −3.7 %
-//   side 2.0 m 116.48 (−3.9 %)        −1.0 %        −3.1 %      −2.6 %
+//   side 2.0 m 116.48 (−3.9 %)        −1.0 %        −3.1 %      −2.7 %
 //   45°  2.0 m 116.17 (−4.2 %)        −1.3 %        −1.4 %      −0.9 %
 // (θ_fit from the study's 1 µs histories; the 1D θ_fit at N = 400, spherical_charge.hpp.)
 // The 1.5 m probes read the same to every printed digit with the water trimmed to 1.75 m and the
