@@ -169,8 +169,8 @@ inline void addVelocityGradient(Mat& L, R w_over_V, const Mat& vg) {
 // loop's force F acts between area masses (m_i dv_i/dt += F per unit ρA, paper Eq. 7), which the
 // rings weigh with 2π r_i and 2π r_j; per radian the pair then changes the rings' axial momentum
 // by (r_i − r_j) F_z and their energy by r_i (F·v_i + W_i) + r_j (W_j − F·v_j) (W the pair's
-// work on each side, pairWork), both zero when r_i = r_j. sph/geometry.hpp (hoopRates) gives each
-// particle back its share, which makes the rings' axial momentum and energy exact. The shares go
+// work on each side, pairWork), both zero when r_i = r_j. ringPair (below) gives each particle
+// back its share, which makes the rings' axial momentum and energy exact. The shares go
 // by whose stress caused them: F = F_i + F_j + F_v (the parts from σ_i, σ_j and the viscous
 // pressure), and with the works of each part (own stress: W_i = −F_i·v_ij on i alone; Hu & Adams:
 // −½ F_i·v_ij on both) the σ_i part's defect is (r_i − r_j) F_i·v_j, or ½ (r_i − r_j) F_i·(v_i +
@@ -188,11 +188,87 @@ template <class R, class Vec>
 inline RingDefect<R> ringPairDefect(R dr, const Vec& F_i, const Vec& F_j, const Vec& F_v,
                                     const Vec& v_i, const Vec& v_j, bool density_weighted) {
   const Vec v_sum = v_i + v_j;
-  const R viscous_half = R(0.25) * dr * F_v.dot(v_sum);  // half of ½ dr F_v·(v_i + v_j)
-  const R e_i = density_weighted ? R(0.5) * dr * F_i.dot(v_sum) : dr * F_i.dot(v_j);
-  const R e_j = density_weighted ? R(0.5) * dr * F_j.dot(v_sum) : dr * F_j.dot(v_i);
-  return {dr * (F_i[1] + R(0.5) * F_v[1]), e_i + viscous_half, dr * (F_j[1] + R(0.5) * F_v[1]),
-          e_j + viscous_half};
+  // Each side's part with half the viscous one: F_i + ½F_v.
+  const Vec half_v = R(0.5) * F_v;
+  const Vec Fh_i = F_i + half_v, Fh_j = F_j + half_v;
+  R e_i, e_j;
+  if (density_weighted) {  // ½ dr F_i·(v_i + v_j) + ¼ dr F_v·(v_i + v_j)
+    e_i = (R(0.5) * dr) * Fh_i.dot(v_sum);
+    e_j = (R(0.5) * dr) * Fh_j.dot(v_sum);
+  } else {  // dr F_i·v_j + ¼ dr F_v·(v_i + v_j)
+    const R viscous_quarter = R(0.25) * F_v.dot(v_sum);
+    e_i = dr * (F_i.dot(v_j) + viscous_quarter);
+    e_j = dr * (F_j.dot(v_i) + viscous_quarter);
+  }
+  return {dr * Fh_i[1], e_i, dr * Fh_j[1], e_j};
+}
+
+// r–z pairs: the pair force from its parts, which the rings' sums need apart (ringPairDefect):
+// F_i = c_i σ_i∇W, F_j = c_j σ_j∇W with c = w (own stress) or, Hu & Adams, 2w ρ_other/(ρ_i + ρ_j)
+// (then F_i + F_j = 2w σ̃_ij∇W, pairForce's stress part), F_v = −V_i V_j q ∇W and F their sum;
+// and each side's pairWork from them: −v_ij·F_i (own stress) or −½ v_ij·(F_i + F_j) (Hu & Adams),
+// plus the viscous half. The same pair as pairForce and pairWork, rounded in another order.
+// `sig_i_gradW` = σ_i∇W (the particle's own stress with its artificial stress).
+template <class Vec, class R>
+struct PairForceParts {
+  Vec F_i, F_j, F_v, F;
+  R work_i, work_j;
+};
+template <class Vec, class R>
+inline PairForceParts<Vec, R> pairForceParts(const Vec& sig_i_gradW, const Vec& sig_j_gradW, R w_i,
+                                             R w_j, R rho_i, R rho_j, R vv, R q, const Vec& gradW,
+                                             const Vec& v_ij, R viscous_work_half,
+                                             bool density_weighted) {
+  PairForceParts<Vec, R> out;
+  if (density_weighted) {  // w_i = w_j
+    const R two_w = R(2) * w_i / (rho_i + rho_j);
+    out.F_i = (two_w * rho_j) * sig_i_gradW;
+    out.F_j = (two_w * rho_i) * sig_j_gradW;
+  } else {
+    out.F_i = w_i * sig_i_gradW;
+    out.F_j = w_j * sig_j_gradW;
+  }
+  const Vec F_stress = out.F_i + out.F_j;
+  out.F_v = (-(vv * q)) * gradW;
+  out.F = F_stress + out.F_v;
+  if (density_weighted) {
+    out.work_i = R(-0.5) * v_ij.dot(F_stress) + viscous_work_half;
+    out.work_j = out.work_i;
+  } else {
+    out.work_i = -v_ij.dot(out.F_i) + viscous_work_half;
+    out.work_j = -v_ij.dot(out.F_j) + viscous_work_half;
+  }
+  return out;
+}
+
+// What an r–z pair adds to the two rings' sums, per radian (sph/geometry.hpp, ringRates, turns the
+// sums into rates). `r_i`, `r_j` = |x_i|, |x_j|, `dr` = r_i − r_j, F = F_i + F_j + F_v the pair
+// force (its parts as for ringPairDefect), `work_i`, `work_j` the pairWork of each side. A ring
+// far from the axis (`far_*`: r ≥ 2h) takes the compatible axial force
+//   G = r_i F_z − i's defect (= r_j F_z + j's = r_j F_i,z + r_i F_j,z + ½(r_i + r_j) F_v,z),
+// one value for both rings, so that their axial momentum is exact to round-off; a ring within 2h of
+// the axis takes the area-mass F_z and gets the analytic S_rz/(ρr) instead (ringRates). The
+// energy sums are r W minus the ring's energy defect, and for a far ring plus v_z times its axial
+// defect: the work of the compatible axial force beyond the area-mass one, which keeps the rings'
+// energy exact (the hoop force's work v·dv_hoop is subtracted in ringRates). The axial sum of i
+// is added to i's, that of j subtracted from j's (as F). `far_*` is 1 or 0 and selects by
+// arithmetic (1·a + 0·b = a exactly for finite b), which keeps the batched loop in the vector units
+// (a branch there would not be if-converted).
+template <class R>
+struct RingPair {
+  R axial_i, axial_j;    // [N/m per radian (r F)] or, near the axis, [N/m] (F_z)
+  R energy_i, energy_j;  // [W per radian]
+};
+template <class R, class Vec>
+inline RingPair<R> ringPair(R r_i, R r_j, R dr, const Vec& F, const Vec& F_i, const Vec& F_j,
+                            const Vec& F_v, const Vec& v_i, const Vec& v_j, R work_i, R work_j,
+                            R far_i, R far_j, bool density_weighted) {
+  const RingDefect<R> d = ringPairDefect(dr, F_i, F_j, F_v, v_i, v_j, density_weighted);
+  const R G = r_i * F[1] - d.axial_momentum_i;  // one value for both rings: antisymmetric
+  const R near_i = R(1) - far_i, near_j = R(1) - far_j;
+  return {far_i * G + near_i * F[1], far_j * G + near_j * F[1],
+          r_i * work_i - d.energy_i + far_i * (v_i[1] * d.axial_momentum_i),
+          r_j * work_j - d.energy_j + far_j * (v_j[1] * d.axial_momentum_j)};
 }
 
 }  // namespace undex::equations

@@ -24,7 +24,7 @@
 // Why this formulation: it keeps the plane pair loop, its high-density-ratio terms (Hu & Adams
 // pair stress, Eq. 6 continuity) and its stability as they are, and the axis is an ordinary mirror.
 // The axial force and the energy term are used in a compatible form that keeps the rings' energy
-// exact and their axial momentum exact but for the particles within 2h of the axis (hoopRates). The
+// exact and their axial momentum exact but for the particles within 2h of the axis (ringRates). The
 // volume-weighted alternative (García-Senz et al. 2009, 2012, AxisSPH) conserves them exactly but
 // needs kernel corrections at the axis.
 #pragma once
@@ -61,46 +61,56 @@ struct GeometryPolicy {
   }
 };
 
-// The hoop (source) terms of a particle in r–z; all zero in plane strain.
-struct HoopRates {
+// A ring's rates in r–z.
+struct RingRates {
   Vec2 dv = Vec2::Zero();      // [m/s²]
   double drho = 0.0;           // [kg/m³/s]
   double de = 0.0;             // [J/kg/s]
   double strain_rate_out = 0;  // ε̇_θθ = v_r/r [1/s] (the out-of-plane strain rate)
 };
 
-// The terms of the cylindrical equations that the plane pair loop does not produce (see the file
-// comment), for a particle with in-plane deviator S (S_θθ = −tr S; zero without strength),
-// density ρ, velocity v at radius r (x, signed), smoothing length h and ring mass m.
-// The radial force and the continuity term are the analytic ones. The axial force and the energy
-// term are their compatible forms: `ring_dpz` and `ring_de` are the particle's shares of its
-// pairs' ring defects (equations::ringPairDefect, per radian), and
-//   m dv_z/dt += −2π ring_dpz          (→ S_rz/(ρ r) as h → 0)
-//   m de/dt   += −2π ring_de − m v·dv_hoop  (→ (S_θθ − p) v_r/(ρ r))
+// The rates of a ring (in-plane deviator S, S_θθ = −tr S, zero without strength; density ρ,
+// velocity v at radius r (x, signed), smoothing length h, ring mass m) from its pair sums:
+// `pair_force` = (Σ F_r, the axial sum), `pair_drho` = Σ dρ/dt, `pair_energy` the energy sum
+// (equations::ringPair, per radian). The pair loop's radial force acts on the area mass
+// m/(2π|r|) and gets the analytic hoop force; the axial force and the energy are the compatible
+// ring sums,
+//   m dv_z/dt = 2π Σ G            (G → r S_rz/(ρ r) m/(2π r) as h → 0)
+//   m de/dt   = 2π Σ E − m v·dv_hoop  (→ (S_θθ − p) v_r/(ρ r) per unit mass)
 // so that Σ m v_z and Σ m(½v² + e) over the rings change only by round-off, and a uniform axial
-// translation changes neither (the v_z parts of the two cancel exactly). Within 2h of the axis
-// (where the kernel support reaches the ghosts across it) the axial share does not tend to its
-// limit: Σ_j (r_i − |x_j|) V_j ∇W is not −e_r there (0.45 of S_rz/(ρ r) in the first ring on a
+// translation changes neither. Within 2h of the axis (`near_axis`: where the kernel support
+// reaches the ghosts across it) the compatible axial force does not tend to its limit:
+// Σ_j (r_i − |x_j|) V_j ∇W is not −e_r there (0.45 of S_rz/(ρ r) in the first ring on a
 // lattice), and the first three rings of a Taylor bar kept straining plastically after it had
-// stopped (mean εp 0.33 against 0.004 beside them). There the axial force is the analytic
-// S_rz/(ρ r); the energy term stays compatible with the force the particle gets, so the energy
-// stays exact and the axial momentum is exact but for what those particles exchange (6e-5 of
-// Σ m|v_z| in the blast test).
-inline HoopRates hoopRates(const Mat2& S, double rho, const Vec2& v, double r_m, double h_m,
-                           double m_ring, double ring_dpz, double ring_de) {
-  HoopRates out;
+// stopped (mean εp 0.33 against 0.004 beside them). There the axial sum is the area-mass Σ F_z
+// and the axial force the analytic S_rz/(ρ r); the energy term stays compatible with the force the
+// particle gets, so the energy stays exact and the axial momentum is exact but for what those
+// particles exchange (6e-5 of Σ m|v_z| in the blast test).
+inline RingRates ringRates(const Mat2& S, double rho, const Vec2& v, double r_m, double h_m,
+                           double m_ring, const Vec2& pair_force, double pair_drho,
+                           double pair_energy, bool near_axis) {
+  RingRates out;
   const double inv_r = GeometryPolicy::inverseRadius(r_m, h_m);
+  const double inv_rho = 1.0 / rho;
+  const double two_pi_over_m = 2.0 * std::numbers::pi / m_ring;
+  const double per_area_mass = two_pi_over_m * std::abs(r_m);  // 1 / (m/(2π|r|))
   const double vr_r = v[0] * inv_r;
   const double S_tt = -S.trace();
-  constexpr double two_pi = 2.0 * std::numbers::pi;
   out.strain_rate_out = vr_r;
-  out.drho = -rho * vr_r;
-  out.dv[0] = (S(0, 0) - S_tt) * inv_r / rho;
-  // Near the axis the analytic axial force (see above); the energy term stays compatible with
-  // whichever force the particle gets, so the rings' energy stays exact.
-  out.dv[1] = std::abs(r_m) < 2.0 * h_m ? S(0, 1) * inv_r / rho : -two_pi * ring_dpz / m_ring;
-  out.de = -two_pi * ring_de / m_ring - v.dot(out.dv);
+  out.drho = pair_drho - rho * vr_r;
+  // (S_rr − S_θθ)/(ρ r): the pressure parts cancel
+  const double hoop_r = (S(0, 0) - S_tt) * inv_r * inv_rho;
+  const double hoop_z = near_axis ? S(0, 1) * inv_r * inv_rho : 0.0;
+  out.dv[0] = pair_force[0] * per_area_mass + hoop_r;
+  out.dv[1] = near_axis ? pair_force[1] * per_area_mass + hoop_z : two_pi_over_m * pair_force[1];
+  out.de = two_pi_over_m * pair_energy - (v[0] * hoop_r + v[1] * hoop_z);
   return out;
+}
+
+// Whether a ring at radius r (x, signed) with smoothing length h is within 2h of the axis, where
+// its axial force is the analytic one (ringRates).
+inline bool nearAxis(double r_m, double h_m) {
+  return std::abs(r_m) < 2.0 * h_m;
 }
 
 }  // namespace undex

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "sph/equations.hpp"
 #include "sph/kernel.hpp"
@@ -24,18 +25,6 @@ template <bool DensityWeighted, class M, class V, class R>
     return equations::densityWeightedStress(si, sj, rhoi, rhoj) * gradW;
   else
     return si * gradW;
-}
-
-// The part of the pair force from one particle's stress (for the r–z ring defects): Hu & Adams
-// 2w ρ_other/(ρ_i + ρ_j) σ_own ∇W (`dw_weight` = 2w ρ_other/(ρ_i + ρ_j)), else w σ_own ∇W.
-// `s_own`: a matrix, or (the isotropic form) the scalar σ_00.
-template <bool DensityWeighted, class M, class V, class R>
-[[gnu::always_inline]] inline V stressForcePart(R dw_weight, const M& s_own, R w, const V& s_grad,
-                                                const V& gradW) {
-  if constexpr (DensityWeighted)
-    return dw_weight * (s_own * gradW);
-  else
-    return w * s_grad;
 }
 
 // The artificial-stress weight fⁿ of each queued pair, f = W(r)/W(Δp)
@@ -89,6 +78,7 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
   using V = PlainVec<R, Dim>;
   using M = PlainMat<R, Dim>;
   using Rec = SlotRecords<R, Dim>;
+  constexpr bool kRz = Dim == 2 && Axisymmetric;
   // Locals, not members read through S and B each pair: the compiler cannot tell that the
   // results stored into B leave S's pointers and B's count alone.
   const std::size_t n = B.n;
@@ -143,12 +133,12 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
     // Hu & Adams: one stress and one weight for the pair.
     const R wi = DensityWeighted ? equations::densityWeightedWeight(Vi, Vj) : cont.w_i;
     const R wj = DensityWeighted ? wi : cont.w_j;
+    // r–z: each particle's own stress ∇W (the force's parts, equations::pairForceParts); else
+    // the pair's stress ∇W on each side.
     V si_g, sj_g;
-    M si_own, sj_own;                // general form only
-    R pi_own = R(0), pj_own = R(0);  // isotropic form only: σ_00 = −p
     if constexpr (Isotropic) {
-      pi_own = A(Rec::kSigma), pj_own = Bq(Rec::kSigma);
-      if constexpr (DensityWeighted) {  // equations::densityWeightedStress, one element
+      const R pi_own = A(Rec::kSigma), pj_own = Bq(Rec::kSigma);  // σ_00 = −p
+      if constexpr (DensityWeighted && !kRz) {  // equations::densityWeightedStress, one element
         const R inv = R(1) / (rhoi + rhoj);
         si_g = ((rhoj * inv) * pi_own + (rhoi * inv) * pj_own) * gradW;
         sj_g = si_g;  // the pair's one stress (the sum in the other order has the same bits)
@@ -163,40 +153,41 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
         sia.a[a] = A(Rec::kSigma + a), sja.a[a] = Bq(Rec::kSigma + a);
         aia.a[a] = A(Rec::kArt + a), aja.a[a] = Bq(Rec::kArt + a);
       }
-      si_own = sia + fn * aia;
-      sj_own = sja + fn * aja;
-      si_g = pairStressGrad<DensityWeighted>(si_own, sj_own, rhoi, rhoj, gradW);
+      const M si_own = sia + fn * aia;
+      const M sj_own = sja + fn * aja;
+      si_g = pairStressGrad < DensityWeighted && !kRz > (si_own, sj_own, rhoi, rhoj, gradW);
       // Hu & Adams: the pair's one stress, the same bits in either order (a + b = b + a).
-      sj_g = DensityWeighted ? si_g : pairStressGrad<false>(sj_own, si_own, rhoj, rhoi, gradW);
+      sj_g = (DensityWeighted && !kRz) ? si_g
+                                       : pairStressGrad<false>(sj_own, si_own, rhoj, rhoi, gradW);
     }
     const R vv = Vi * Vj;
-    const V F = equations::pairForce(wi, wj, si_g, sj_g, vv, q, gradW);
     const R visc_w = equations::viscousWorkHalf(vv, q, vdot);
-    for (int a = 0; a < Dim; ++a) B.F[a][p] = F[a], B.gradW[a][p] = gradW[a], B.vij[a][p] = vij[a];
+    for (int a = 0; a < Dim; ++a) B.gradW[a][p] = gradW[a], B.vij[a][p] = vij[a];
     B.drho_i[p] = cont.drho_i, B.drho_j[p] = cont.drho_j;
     B.mu[p] = visc.mu;
-    B.de_i[p] = equations::pairWork(wi, vij, si_g, visc_w);
-    B.de_j[p] = equations::pairWork(wj, vij, sj_g, visc_w);
     B.a_i[p] = wi / Vi, B.a_j[p] = wj / Vj;
-    if constexpr (Dim == 2 && Axisymmetric) {
-      {
-        // r_i − r_j in double (the scalar loop's order), rounded to R once.
-        const R dr = R(std::abs(xs[std::size_t(k) * Dim]) - std::abs(xs[std::size_t(l) * Dim]));
-        const R two_w = R(2) * wi / (rhoi + rhoj);
-        // The force's parts from σ_i, σ_j (pair_rates.cpp, the same split).
-        V F_i, F_j;
-        if constexpr (Isotropic) {  // σ_own = σ_00 I: the scalar σ_00 for the matrix
-          F_i = stressForcePart<DensityWeighted>(two_w * rhoj, pi_own, wi, si_g, gradW);
-          F_j = stressForcePart<DensityWeighted>(two_w * rhoi, pj_own, wj, sj_g, gradW);
-        } else {
-          F_i = stressForcePart<DensityWeighted>(two_w * rhoj, si_own, wi, si_g, gradW);
-          F_j = stressForcePart<DensityWeighted>(two_w * rhoi, sj_own, wj, sj_g, gradW);
-        }
-        const V F_v = (-(vv * q)) * gradW;
-        const auto d = equations::ringPairDefect(dr, F_i, F_j, F_v, vi, vj, DensityWeighted);
-        B.ring[0][p] = d.axial_momentum_i, B.ring[1][p] = d.energy_i;
-        B.ring[2][p] = d.axial_momentum_j, B.ring[3][p] = d.energy_j;
-      }
+    if constexpr (kRz) {
+      // The force from its parts and the rings' sums (pair_rates.cpp, the same operations):
+      // r_i − r_j from the doubles, rounded to R once.
+      const auto fp = equations::pairForceParts(si_g, sj_g, wi, wj, rhoi, rhoj, vv, q, gradW, vij,
+                                                visc_w, DensityWeighted);
+      const R ring_i = A(Rec::kRing), ring_j = Bq(Rec::kRing);
+      const R r_i = std::abs(ring_i), r_j = std::abs(ring_j);
+      R dr;
+      if constexpr (std::is_same_v<R, double>)
+        dr = r_i - r_j;  // the radii themselves: the same bits as from the positions
+      else
+        dr = R(std::abs(xs[std::size_t(k) * Dim]) - std::abs(xs[std::size_t(l) * Dim]));
+      const R far_i = ring_i > R(0) ? R(1) : R(0), far_j = ring_j > R(0) ? R(1) : R(0);
+      const auto rp = equations::ringPair(r_i, r_j, dr, fp.F, fp.F_i, fp.F_j, fp.F_v, vi, vj,
+                                          fp.work_i, fp.work_j, far_i, far_j, DensityWeighted);
+      B.F[0][p] = fp.F[0], B.F[1][p] = rp.axial_i, B.Fz_j[p] = rp.axial_j;
+      B.de_i[p] = rp.energy_i, B.de_j[p] = rp.energy_j;
+    } else {
+      const V F = equations::pairForce(wi, wj, si_g, sj_g, vv, q, gradW);
+      for (int a = 0; a < Dim; ++a) B.F[a][p] = F[a];
+      B.de_i[p] = equations::pairWork(wi, vij, si_g, visc_w);
+      B.de_j[p] = equations::pairWork(wj, vij, sj_g, visc_w);
     }
   }
 }
@@ -218,14 +209,11 @@ template <class R, int Dim>
     oj[Rec::kMu] = std::max(oj[Rec::kMu], B.mu[p]);
     for (int a = 0; a < Dim; ++a) {
       oi[Rec::kDv + a] += B.F[a][p];
-      oj[Rec::kDv + a] -= B.F[a][p];
+      // r–z: j's axial sum is its own (equations::ringPair)
+      oj[Rec::kDv + a] -= (rz && a == 1) ? B.Fz_j[p] : B.F[a][p];
     }
     oi[Rec::kDe] += B.de_i[p];
     oj[Rec::kDe] += B.de_j[p];
-    if (rz) {
-      oi[S.ring] += B.ring[0][p], oi[S.ring + 1] += B.ring[1][p];
-      oj[S.ring] += B.ring[2][p], oj[S.ring + 1] += B.ring[3][p];
-    }
     if ((S.flags[k] | S.flags[l]) & kStrength) {
       const R ai = B.a_i[p], aj = B.a_j[p];
       for (int a = 0; a < Dim; ++a)
@@ -248,12 +236,12 @@ template <class R, int Dim>
 
 // Each pair form compiled for each instruction set as a function of its own (so that the
 // vectoriser sees one loop per function; all forms in one function left some unvectorised).
-#define UNDEX_PAIR_BATCH_VARIANT(NAME, TARGET)                                                 \
-  template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic, class R,    \
-            int Dim>                                                                           \
-  TARGET __attribute__((noinline)) void NAME(const SlotRecords<R, Dim>& S,                     \
-                                             const BatchSettings& set, PairBatch<R, Dim>& B) { \
-    computePairs<Kernel, Axisymmetric, DensityWeighted, Isotropic>(S, set, B);                 \
+#define UNDEX_PAIR_BATCH_VARIANT(NAME, TARGET)                                              \
+  template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic, class R, \
+            int Dim>                                                                        \
+  TARGET __attribute__((noinline, flatten)) void NAME(                                      \
+      const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B) {       \
+    computePairs<Kernel, Axisymmetric, DensityWeighted, Isotropic>(S, set, B);              \
   }
 // Instruction-set extensions, not `arch=`: GCC inlines a function into one of another `arch`
 // only if it is always_inline, and the pair equations are plain inline functions.

@@ -36,21 +36,23 @@ struct SlotRecords {
   static constexpr int kV = 0, kM = Dim, kRho = Dim + 1, kVol = Dim + 2, kC = Dim + 3,
                        kSigma = Dim + 4, kArt = Dim + 4 + Dim * Dim;
   static constexpr int kInColumns = Dim + 4 + 2 * Dim * Dim;
+  // r–z only, one more column: the ring's radius |x|, negated within 2h of the axis (where it
+  // takes the area-mass axial force, equations::ringPair; −0 on the axis itself).
+  static constexpr int kRing = kInColumns;
+  static constexpr int inColumns(bool axisymmetric) { return kInColumns + (axisymmetric ? 1 : 0); }
   // The sums: dv (times the pair mass), dρ/dt, de/dt (times the pair mass), max μ, L; then M
-  // (gradient correction only) and the two ring defects (r–z only) at the offsets below.
+  // (gradient correction only). In r–z the axial dv and de hold the rings' sums instead
+  // (equations::ringPair).
   static constexpr int kDv = 0, kDrho = Dim, kDe = Dim + 1, kMu = Dim + 2, kL = Dim + 3,
                        kM_ = Dim + 3 + Dim * Dim;
-  static constexpr int ringOffset(bool correct) { return kM_ + (correct ? Dim * Dim : 0); }
-  static constexpr int outStride(bool correct, bool axisymmetric) {
-    return ringOffset(correct) + (axisymmetric ? 2 : 0);
-  }
+  static constexpr int outStride(bool correct) { return kM_ + (correct ? Dim * Dim : 0); }
   const R* in;
   std::size_t n_slots;
   R* out;
-  int out_stride, ring;  // ring: offset of the ring defects in `out` (r–z only)
+  int out_stride;
   // PairRates' kStrength | kArtStress | kGhost | kActive | kIsotropic
   const unsigned char* flags;
-  const double* x;  // slot positions, Dim per slot (x_k at x[k·Dim]); r–z takes |r_k| − |r_l|
+  const double* x;  // slot positions, Dim per slot (x_k at x[k·Dim]); r–z in float: |x_k| − |x_l|
 };
 
 struct BatchSettings {
@@ -69,7 +71,8 @@ struct PairBatch {
   R dx[Dim][kCapacity], r2[kCapacity], h[kCapacity];
   // Results of step 1.
   R F[Dim][kCapacity], drho_i[kCapacity], drho_j[kCapacity], de_i[kCapacity], de_j[kCapacity];
-  R mu[kCapacity], ring[4][kCapacity];
+  R mu[kCapacity];
+  R Fz_j[kCapacity];  // r–z: the axial sum of j (equations::ringPair; F[1] holds i's)
   R gradW[Dim][kCapacity], vij[Dim][kCapacity], a_i[kCapacity], a_j[kCapacity];
   R fn[kCapacity];  // artificial-stress weight
   bool full() const { return n == kCapacity; }

@@ -22,6 +22,8 @@ constexpr unsigned char kGhost = 4;      // mirror ghost (rates discarded)
 constexpr unsigned char kActive = 8;     // moving or stressed (not quiescent)
 // σ = −p I exactly (S = 0, no artificial stress): the batched loop's isotropic form (pair_batch)
 constexpr unsigned char kIsotropic = 16;
+// r–z: at r ≥ 2h, where the ring takes the compatible axial force (equations::ringPair)
+constexpr unsigned char kFarFromAxis = 32;
 // h Σ_j V_j |∇W_ij| inside a 2D lattice for the cubic spline (2πh ∫|W'| r dr = 15/7): the
 // kernel form's stiffness, which its signal-speed time-step bound is stable for.
 constexpr double kKernelStiffness = 15.0 / 7.0;
@@ -100,10 +102,9 @@ void PairRates<Dim>::gatherSlots() {
   slot_x_.resize(n);
   slot_h_.resize(n);
   using Rec = batch::SlotRecords<R, Dim>;
-  const std::size_t out_stride =
-      std::size_t(Rec::outStride(num_.gradient_correction, geom_.axisymmetric()));
+  const std::size_t out_stride = std::size_t(Rec::outStride(num_.gradient_correction));
   if (batched) {
-    set.cols_in.resize(std::size_t(Rec::kInColumns) * n);
+    set.cols_in.resize(std::size_t(Rec::inColumns(geom_.axisymmetric())) * n);
     set.cols_out.resize(out_stride * n);
     set.flags.resize(n);
   } else {
@@ -152,12 +153,18 @@ void PairRates<Dim>::gatherSlots() {
     // Quiescent: (nearly) at rest and stress-free, so every term of a pair of two such particles
     // vanishes or is negligible: v_ij ≈ 0 (continuity, viscosity, L) and σ ≈ R ≈ 0 (force).
     if (!quiescent(*P_, i)) f |= kActive;
+    const bool far_from_axis = geom_.axisymmetric() && !nearAxis(P_->x[i][0], P_->h[i]);
+    if (far_from_axis) f |= kFarFromAxis;
     s.flags = f;
     if (batched) {  // the same values in columns (batch::SlotRecords); the sums zeroed
       R* in = set.cols_in.data();
       auto put = [&](int c, R value) { in[std::size_t(c) * n + k] = value; };
       for (int a = 0; a < Dim; ++a) put(Rec::kV + a, s.v[a]);
       put(Rec::kM, s.m), put(Rec::kRho, s.rho), put(Rec::kVol, s.V), put(Rec::kC, s.c);
+      if (geom_.axisymmetric()) {
+        const R r = R(std::abs(P_->x[i][0]));
+        put(Rec::kRing, far_from_axis ? r : -r);
+      }
       for (int a = 0; a < Dim; ++a)
         for (int b = 0; b < Dim; ++b) {
           put(Rec::kSigma + a * Dim + b, s.sigma(a, b));
@@ -200,8 +207,6 @@ void PairRates<Dim>::pairLoop() {
   const bool axisymmetric = geom_.axisymmetric();
   auto& slot_M = slots<R>().M;
   if (correct) slot_M.assign(slot_in.size(), MatR::Zero());
-  auto& slot_ring = slots<R>().ring;
-  if (axisymmetric) slot_ring.assign(slot_in.size(), Eigen::Matrix<R, 2, 1>::Zero());
   // numerics.solid_gradient ≠ kernel: pairs of strong particles of one material get their stress
   // divergence from SolidStress (collected here, evaluated after the loop); a strong particle's
   // density rate and velocity gradient come from there too, so the loop leaves them out.
@@ -246,42 +251,40 @@ void PairRates<Dim>::pairLoop() {
       si += fn * A.art;
       sj += fn * B.art;
     }
-    // r–z: each particle's own stress (with its artificial stress) before the pair averages it.
-    const MatR si_own = si, sj_own = sj;
-    if (density_weighted) {  // Hu & Adams: one stress and one weight for the pair
-      const MatR sbar = equations::densityWeightedStress(si, sj, A.rho, B.rho);
-      wi = wj = equations::densityWeightedWeight(Vi, Vj);
-      si = sbar, sj = sbar;
-    }
+    if (density_weighted) wi = wj = equations::densityWeightedWeight(Vi, Vj);  // Hu & Adams
     const R vv = Vi * Vj;
-    const VecR si_g = si * gradW, sj_g = sj * gradW;
-    const VecR F = equations::pairForce(wi, wj, si_g, sj_g, vv, q, gradW);
-    oa.dv += F;
-    ob.dv -= F;
     const R visc = equations::viscousWorkHalf(vv, q, vdot);
-    oa.de += equations::pairWork(wi, vij, si_g, visc);
-    ob.de += equations::pairWork(wj, vij, sj_g, visc);
+    bool ring_sums = false;
     if constexpr (Dim == 2) {
-      if (axisymmetric) {  // the rings' defect of this pair, by whose stress caused it
-        // r_i − r_j in double (before any rounding to float, as for x_ij).
-        const R dr = R(std::abs(slot_x_[k][0]) - std::abs(slot_x_[l][0]));
-        // The force's parts from σ_i, σ_j and the viscous pressure (they add up to F).
-        VecR F_i, F_j;
-        if (density_weighted) {
-          const R two_w = R(2) * wi / (A.rho + B.rho);
-          // The products first, then the factor: Eigen would fold a factor into the matrix
-          // ((cσ)∇W, rounded otherwise), and the batched loop computes c(σ∇W).
-          const VecR si_own_g = si_own * gradW, sj_own_g = sj_own * gradW;
-          F_i = (two_w * B.rho) * si_own_g;
-          F_j = (two_w * A.rho) * sj_own_g;
-        } else {
-          F_i = wi * si_g, F_j = wj * sj_g;
-        }
-        const auto d = equations::ringPairDefect(dr, F_i, F_j, VecR(-(vv * q) * gradW), A.v, B.v,
-                                                 density_weighted);
-        slot_ring[k] += Eigen::Matrix<R, 2, 1>(d.axial_momentum_i, d.energy_i);
-        slot_ring[l] += Eigen::Matrix<R, 2, 1>(d.axial_momentum_j, d.energy_j);
+      if (axisymmetric) {  // the force from its parts and the rings' sums (equations::ringPair)
+        const VecR si_g = si * gradW, sj_g = sj * gradW;  // each particle's own stress
+        const auto fp = equations::pairForceParts(si_g, sj_g, wi, wj, A.rho, B.rho, vv, q, gradW,
+                                                  vij, visc, density_weighted);
+        // r_i − r_j from the doubles (before any rounding to float, as for x_ij).
+        const double x_i = std::abs(slot_x_[k][0]), x_j = std::abs(slot_x_[l][0]);
+        const R r_i = R(x_i), r_j = R(x_j);
+        const R far_i = (A.flags & kFarFromAxis) ? R(1) : R(0);
+        const R far_j = (B.flags & kFarFromAxis) ? R(1) : R(0);
+        const auto rp =
+            equations::ringPair(r_i, r_j, R(x_i - x_j), fp.F, fp.F_i, fp.F_j, fp.F_v, A.v, B.v,
+                                fp.work_i, fp.work_j, far_i, far_j, density_weighted);
+        oa.dv[0] += fp.F[0], ob.dv[0] -= fp.F[0];
+        oa.dv[1] += rp.axial_i, ob.dv[1] -= rp.axial_j;
+        oa.de += rp.energy_i, ob.de += rp.energy_j;
+        ring_sums = true;
       }
+    }
+    if (!ring_sums) {
+      if (density_weighted) {  // Hu & Adams: one stress for the pair
+        const MatR sbar = equations::densityWeightedStress(si, sj, A.rho, B.rho);
+        si = sbar, sj = sbar;
+      }
+      const VecR si_g = si * gradW, sj_g = sj * gradW;
+      const VecR F = equations::pairForce(wi, wj, si_g, sj_g, vv, q, gradW);
+      oa.dv += F;
+      ob.dv -= F;
+      oa.de += equations::pairWork(wi, vij, si_g, visc);
+      ob.de += equations::pairWork(wj, vij, sj_g, visc);
     }
     if (!conj && ((A.flags | B.flags) & kStrength)) {
       const MatR vg = vij * gradW.transpose();
@@ -377,8 +380,7 @@ batch::SlotRecords<R, Dim> PairRates<Dim>::records() {
   S.in = set.cols_in.data();
   S.n_slots = set.flags.size();
   S.out = set.cols_out.data();
-  S.out_stride = Rec::outStride(correct, geom_.axisymmetric());
-  S.ring = Rec::ringOffset(correct);
+  S.out_stride = Rec::outStride(correct);
   S.flags = set.flags.data();
   S.x = slot_x_.data()->data();
   return S;
@@ -441,8 +443,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
   const SlotSet<R>& set = slots<R>();
   // The batched loop's sums, from its records (sph/pair_batch.hpp).
   using Rec = batch::SlotRecords<R, Dim>;
-  const std::size_t out_stride =
-      std::size_t(Rec::outStride(num_.gradient_correction, geom_.axisymmetric()));
+  const std::size_t out_stride = std::size_t(Rec::outStride(num_.gradient_correction));
   auto record = [&](std::size_t k) { return set.cols_out.data() + k * out_stride; };
   auto columnMat = [&](int c0, std::size_t k) {
     Mat<Dim> m;
@@ -458,10 +459,6 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     for (int a = 0; a < Dim; ++a)
       for (int b = 0; b < Dim; ++b) so.L(a, b) = o[Rec::kL + a * Dim + b];
     return so;
-  };
-  const int ring_offset = Rec::ringOffset(num_.gradient_correction);
-  auto ring = [&](std::size_t k, int c) {
-    return batched() ? double(record(k)[ring_offset + c]) : double(set.ring[k][c]);
   };
   double dt_bound = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) reduction(min : dt_bound)
@@ -488,32 +485,34 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
       if (M.determinant() >= 0.1) o_L = o_L * M.inverse();
     }
     // Jaumann rate from S* (the state the rates were evaluated at), before S goes back to Sⁿ.
-    // The hoop terms of r–z (sph/geometry.hpp), at the state the rates were evaluated at.
-    const double m_pair = geom_.pairMass(P_->m[i], P_->x[i][0]);
-    Vec<Dim> hoop_dv = Vec<Dim>::Zero();
-    double hoop_drho = 0.0, hoop_de = 0.0, d_out = 0.0;
+    // r–z: the rings' rates from their pair sums with the hoop terms (sph/geometry.hpp), at the
+    // state the rates were evaluated at.
+    RingRates ring;
+    if constexpr (Dim == 2) {
+      if (geom_.axisymmetric())
+        ring = ringRates(P_->S[i], P_->rho[i], P_->v[i], P_->x[i][0], P_->h[i], P_->m[i], o_dv,
+                         o_drho, o_de, nearAxis(P_->x[i][0], P_->h[i]));
+    }
+    const Mat<Dim> dS = strong ? strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_->S[i], o_L,
+                                                            ring.strain_rate_out)
+                               : Mat<Dim>::Zero();
+    if (hdt > 0.0) integrator_->revertToStart(*P_, i, hdt);  // before the old rates go
     if constexpr (Dim == 2) {
       if (geom_.axisymmetric()) {
-        const HoopRates hr = hoopRates(P_->S[i], P_->rho[i], P_->v[i], P_->x[i][0], P_->h[i],
-                                       P_->m[i], ring(k, 0), ring(k, 1));
-        hoop_dv = hr.dv, hoop_drho = hr.drho, hoop_de = hr.de, d_out = hr.strain_rate_out;
+        P_->dv[i] = ring.dv;
+        P_->drho[i] = ring.drho;
+        P_->de[i] = ring.de;
       }
     }
-    const Mat<Dim> dS = strong
-                            ? strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_->S[i], o_L, d_out)
-                            : Mat<Dim>::Zero();
-    if (hdt > 0.0) integrator_->revertToStart(*P_, i, hdt);  // before the old rates go
-    if (geom_.axisymmetric()) {
-      P_->dv[i] = o_dv / m_pair + hoop_dv;
-      P_->drho[i] = o_drho + hoop_drho;
-      P_->de[i] = o_de / m_pair + hoop_de;
-    } else {  // plane strain: exactly the plane pair sums
+    if (!geom_.axisymmetric()) {  // plane strain and 3D: exactly the pair sums
+      const double m_pair = P_->m[i];
       P_->dv[i] = o_dv / m_pair;
       P_->drho[i] = o_drho;
       P_->de[i] = o_de / m_pair;
     }
     P_->dS[i] = dS;
-    P_->strain_rate[i] = strong ? strength::equivalentStrainRate<Dim>(o_L, d_out) : 0.0;
+    P_->strain_rate[i] =
+        strong ? strength::equivalentStrainRate<Dim>(o_L, ring.strain_rate_out) : 0.0;
     // Monaghan (1992) signal-speed condition with the viscous term, and the force condition.
     const double h = slot_h_[k], c = P_->c[i];
     const double dt_cv = h / (c + 0.6 * (alpha * c + beta * o_mu_max));

@@ -5,8 +5,8 @@
 //   gatherSlots   the working set in cell order (one record per particle, positions and h apart)
 //                 and the cells that hold a non-quiescent particle;
 //   pairLoop      every pair within the kernel support, calling the pair equations of
-//                 sph/equations.hpp (and, in r–z, collecting the rings' pair defects);
-//   scatterRates  slot sums → per-particle rates, with the gradient correction, the hoop terms of
+//                 sph/equations.hpp (in r–z the rings' axial force and energy, ringPair);
+//   scatterRates  slot sums → per-particle rates, with the gradient correction, the r–z rings of
 //                 sph/geometry.hpp, the Jaumann rate and the time-step bound; for the corrector's
 //                 evaluation (revert_hdt > 0) the real particles are taken back to
 //                 qⁿ = q* − revert_hdt·q̇(previous rates) as the rates are replaced
@@ -111,10 +111,7 @@ class PairRates {
     std::vector<SlotOut<R>> out;
     // M_i of the gradient correction; sized only while numerics.gradient_correction is on.
     std::vector<Eigen::Matrix<R, Dim, Dim>> M;
-    // r–z only: each slot's sums of its pairs' ring defects (axial momentum, energy;
-    // equations::ringPairDefect), apart from `out` so that plane strain moves no extra bytes.
-    std::vector<Eigen::Matrix<R, 2, 1>> ring;
-    // The batched loop's working set instead of in/out/M/ring: the same values as plain records
+    // The batched loop's working set instead of in/out/M: the same values as plain records
     // (batch::SlotRecords: one input record and one record of sums per slot), the flags, and
     // one pair batch per thread (allocated once).
     std::vector<R> cols_in, cols_out;
@@ -123,9 +120,8 @@ class PairRates {
     void release() { *this = SlotSet{}; }
     std::size_t bytes() const {
       return in.capacity() * sizeof(SlotIn<R>) + out.capacity() * sizeof(SlotOut<R>) +
-             M.capacity() * sizeof(M[0]) + ring.capacity() * sizeof(ring[0]) +
-             (cols_in.capacity() + cols_out.capacity()) * sizeof(R) + flags.capacity() +
-             batches.capacity() * sizeof(batch::PairBatch<R, Dim>);
+             M.capacity() * sizeof(M[0]) + (cols_in.capacity() + cols_out.capacity()) * sizeof(R) +
+             flags.capacity() + batches.capacity() * sizeof(batch::PairBatch<R, Dim>);
     }
   };
   SlotSet<double> slots64_;
