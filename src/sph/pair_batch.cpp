@@ -282,8 +282,8 @@ void computeOn(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch
 
 template <class Kernel, bool Isotropic, class R, int Dim>
 void computeForm(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<R, Dim>& B) {
-  // The r–z ring defects and the pair-stress form compiled in or out (a plane-strain batch
-  // stores no ring defects).
+  // The r–z ring sums and the pair-stress form compiled in or out (a plane-strain batch
+  // computes no ring sums).
   const bool rz = Dim == 2 && set.axisymmetric, dw = set.density_weighted;
   if (rz && dw)
     computeOn<Kernel, true, true, Isotropic>(S, set, B);

@@ -5,7 +5,7 @@
 // an exact zero (the batch adds the zero artificial stress of a pair that has none, −0 + 0 = +0),
 // which == does not see. The scene has every term of the pair loop: a TNT charge, water and a
 // steel plate (Johnson–Cook strength, artificial stress in tension, the velocity gradient and its
-// correction), a symmetry plane (ghost pairs), in plane strain and in r–z (the ring defects), in
+// correction), a symmetry plane (ghost pairs), in plane strain and in r–z (the ring sums), in
 // float64 and float32, with both kernels and both pair-stress forms, and skip-quiescent cells.
 // 40 steps carry the blast into the plate: tension, plastic flow and the artificial stress are
 // all active by then (asserted, so that the comparison is not vacuous).
