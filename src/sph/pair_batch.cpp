@@ -236,6 +236,9 @@ template <class R, int Dim>
 
 // Each pair form compiled for each instruction set as a function of its own (so that the
 // vectoriser sees one loop per function; all forms in one function left some unvectorised).
+// `flatten` inlines every call into it: left to its size limits GCC 12 kept the pair equations
+// out of line in 21 of the 64 AVX-512 forms (among them r–z float32), and a call in the loop
+// keeps it scalar (check with -fopt-info-vec: every form's pair loop reports "loop vectorized").
 #define UNDEX_PAIR_BATCH_VARIANT(NAME, TARGET)                                              \
   template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic, class R, \
             int Dim>                                                                        \
