@@ -256,7 +256,7 @@ inline PairForceParts<Vec, R> pairForceParts(const Vec& sig_i_gradW, const Vec& 
 // (a branch there would not be if-converted).
 template <class R>
 struct RingPair {
-  R axial_i, axial_j;    // [N/m per radian (r F)] or, near the axis, [N/m] (F_z)
+  R axial_i, axial_j;    // [N per radian] (r F) or, near the axis, [N/m] (F_z)
   R energy_i, energy_j;  // [W per radian]
 };
 template <class R, class Vec>

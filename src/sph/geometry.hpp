@@ -69,16 +69,22 @@ struct RingRates {
   double strain_rate_out = 0;  // ε̇_θθ = v_r/r [1/s] (the out-of-plane strain rate)
 };
 
+// Whether a ring at radius r (x, signed) with smoothing length h is within 2h of the axis, where
+// its axial force is the analytic one (ringRates).
+inline bool nearAxis(double r_m, double h_m) {
+  return std::abs(r_m) < 2.0 * h_m;
+}
+
 // The rates of a ring (in-plane deviator S, S_θθ = −tr S, zero without strength; density ρ,
 // velocity v at radius r (x, signed), smoothing length h, ring mass m) from its pair sums:
 // `pair_force` = (Σ F_r, the axial sum), `pair_drho` = Σ dρ/dt, `pair_energy` the energy sum
 // (equations::ringPair, per radian). The pair loop's radial force acts on the area mass
 // m/(2π|r|) and gets the analytic hoop force; the axial force and the energy are the compatible
 // ring sums,
-//   m dv_z/dt = 2π Σ G            (G → r S_rz/(ρ r) m/(2π r) as h → 0)
-//   m de/dt   = 2π Σ E − m v·dv_hoop  (→ (S_θθ − p) v_r/(ρ r) per unit mass)
+//   m dv_z/dt = 2π Σ G                (→ the axial divergence plus S_rz/(ρ r) as h → 0)
+//   m de/dt   = 2π Σ E − m v·dv_hoop  (→ the plane work plus (S_θθ − p) v_r/(ρ r))
 // so that Σ m v_z and Σ m(½v² + e) over the rings change only by round-off, and a uniform axial
-// translation changes neither. Within 2h of the axis (`near_axis`: where the kernel support
+// translation changes neither. Within 2h of the axis (nearAxis: where the kernel support
 // reaches the ghosts across it) the compatible axial force does not tend to its limit:
 // Σ_j (r_i − |x_j|) V_j ∇W is not −e_r there (0.45 of S_rz/(ρ r) in the first ring on a
 // lattice), and the first three rings of a Taylor bar kept straining plastically after it had
@@ -88,8 +94,9 @@ struct RingRates {
 // particles exchange (6e-5 of Σ m|v_z| in the blast test).
 inline RingRates ringRates(const Mat2& S, double rho, const Vec2& v, double r_m, double h_m,
                            double m_ring, const Vec2& pair_force, double pair_drho,
-                           double pair_energy, bool near_axis) {
+                           double pair_energy) {
   RingRates out;
+  const bool near_axis = nearAxis(r_m, h_m);
   const double inv_r = GeometryPolicy::inverseRadius(r_m, h_m);
   const double inv_rho = 1.0 / rho;
   const double two_pi_over_m = 2.0 * std::numbers::pi / m_ring;
@@ -105,12 +112,6 @@ inline RingRates ringRates(const Mat2& S, double rho, const Vec2& v, double r_m,
   out.dv[1] = near_axis ? pair_force[1] * per_area_mass + hoop_z : two_pi_over_m * pair_force[1];
   out.de = two_pi_over_m * pair_energy - (v[0] * hoop_r + v[1] * hoop_z);
   return out;
-}
-
-// Whether a ring at radius r (x, signed) with smoothing length h is within 2h of the axis, where
-// its axial force is the analytic one (ringRates).
-inline bool nearAxis(double r_m, double h_m) {
-  return std::abs(r_m) < 2.0 * h_m;
 }
 
 }  // namespace undex

@@ -79,6 +79,9 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
   using M = PlainMat<R, Dim>;
   using Rec = SlotRecords<R, Dim>;
   constexpr bool kRz = Dim == 2 && Axisymmetric;
+  // Hu & Adams's one pair stress (σ̃∇W on both sides); r–z builds the force from each particle's
+  // own stress instead (equations::pairForceParts).
+  constexpr bool kPairStress = DensityWeighted && !kRz;
   // Locals, not members read through S and B each pair: the compiler cannot tell that the
   // results stored into B leave S's pointers and B's count alone.
   const std::size_t n = B.n;
@@ -138,7 +141,7 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
     V si_g, sj_g;
     if constexpr (Isotropic) {
       const R pi_own = A(Rec::kSigma), pj_own = Bq(Rec::kSigma);  // σ_00 = −p
-      if constexpr (DensityWeighted && !kRz) {  // equations::densityWeightedStress, one element
+      if constexpr (kPairStress) {  // equations::densityWeightedStress, one element
         const R inv = R(1) / (rhoi + rhoj);
         si_g = ((rhoj * inv) * pi_own + (rhoi * inv) * pj_own) * gradW;
         sj_g = si_g;  // the pair's one stress (the sum in the other order has the same bits)
@@ -155,10 +158,9 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
       }
       const M si_own = sia + fn * aia;
       const M sj_own = sja + fn * aja;
-      si_g = pairStressGrad < DensityWeighted && !kRz > (si_own, sj_own, rhoi, rhoj, gradW);
+      si_g = pairStressGrad<kPairStress>(si_own, sj_own, rhoi, rhoj, gradW);
       // Hu & Adams: the pair's one stress, the same bits in either order (a + b = b + a).
-      sj_g = (DensityWeighted && !kRz) ? si_g
-                                       : pairStressGrad<false>(sj_own, si_own, rhoj, rhoi, gradW);
+      sj_g = kPairStress ? si_g : pairStressGrad<false>(sj_own, si_own, rhoj, rhoi, gradW);
     }
     const R vv = Vi * Vj;
     const R visc_w = equations::viscousWorkHalf(vv, q, vdot);

@@ -491,7 +491,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     if constexpr (Dim == 2) {
       if (geom_.axisymmetric())
         ring = ringRates(P_->S[i], P_->rho[i], P_->v[i], P_->x[i][0], P_->h[i], P_->m[i], o_dv,
-                         o_drho, o_de, nearAxis(P_->x[i][0], P_->h[i]));
+                         o_drho, o_de);
     }
     const Mat<Dim> dS = strong ? strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_->S[i], o_L,
                                                             ring.strain_rate_out)
