@@ -11,16 +11,23 @@
 #include "analysis/free_field.hpp"
 #include "io/run_folder.hpp"
 #include "render/atomic_file.hpp"
+#include "sph/pair_batch.hpp"
 
 namespace undex::app {
+
+std::string pairLoopName(const Numerics& num) {
+  return usesVectorPairLoop(num) ? fmt::format("vector, {}", batch::pairBatchInstructionSet())
+                                 : std::string("scalar");
+}
 
 void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double resolution_factor,
                   std::size_t particles) {
   render::writeTextAtomically(
       out / "run_info.toml",
       fmt::format("{}; case.toml is the case file as given\n"
-                  "dx_m = {:.9g}\nresolution_factor = {:.9g}\nparticles = {}\n",
-                  io::kRunInfoMark, scene.numerics.dx_m, resolution_factor, particles));
+                  "dx_m = {:.9g}\nresolution_factor = {:.9g}\nparticles = {}\npair_loop = \"{}\"\n",
+                  io::kRunInfoMark, scene.numerics.dx_m, resolution_factor, particles,
+                  pairLoopName(scene.numerics)));
 }
 
 double runInfoNumber(const std::filesystem::path& folder, const std::string& key, double fallback) {

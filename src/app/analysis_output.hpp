@@ -13,8 +13,12 @@
 
 namespace undex::app {
 
+// The pair loop a run with these numerics takes: "scalar", or "vector, <instruction set>"
+// (numerics.pair_kernel; "auto" resolved).
+std::string pairLoopName(const Numerics& num);
 // Writes <out>/run_info.toml: what the output folder's case.toml does not say about this run
-// (dx after --resolution, the resolution factor, the particle count), for `undex report`.
+// (dx after --resolution, the resolution factor, the particle count, the pair loop), for `undex
+// report` and the reader.
 void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double resolution_factor,
                   std::size_t particles);
 // dx the run used, from <folder>/run_info.toml; `fallback` (case.toml's dx) without that file.

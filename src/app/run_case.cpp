@@ -950,12 +950,12 @@ int startRun(const Scene& scene, const RunOptions& options, const fs::path& out,
     render::writeTextAtomically(out / "case.toml", scene.source_text);
     writeRunInfo(out, scene, options.resolution_factor, lat.size());
     fmt::print(
-        "undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, {} threads{}, output "
-        "{}\n",
+        "undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, {} threads{}, pair "
+        "loop {}, output {}\n",
         scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s,
         omp_get_max_threads(),
         comm.distributed() ? fmt::format(" on each of {} ranks", comm.size()) : std::string(),
-        out.string());
+        pairLoopName(scene.numerics), out.string());
   });
   auto sim = makeSimulation(scene, lat, comm);
   return execute(scene, options, out, sim, domainBox(scene.domain, lat.position_m), nullptr);

@@ -445,9 +445,10 @@ void parseNumerics(const Reader& top, Scene& scene) {
   nm.pair_precision = r.choice("pair_precision", {"float64", "float32"}, "float64") == "float32"
                           ? PairPrecision::Float32
                           : PairPrecision::Float64;
-  nm.pair_kernel = r.choice("pair_kernel", {"scalar", "vector"}, "scalar") == "vector"
-                       ? PairKernel::Vector
-                       : PairKernel::Scalar;
+  const std::string pair_kernel = r.choice("pair_kernel", {"auto", "scalar", "vector"}, "auto");
+  nm.pair_kernel = pair_kernel == "vector"   ? PairKernel::Vector
+                   : pair_kernel == "scalar" ? PairKernel::Scalar
+                                             : PairKernel::Auto;
   nm.gradient_correction = r.boolean("gradient_correction", nm.gradient_correction);
   const std::string solid = r.choice("solid_gradient", {"kernel", "linear", "quadratic"}, "kernel");
   nm.solid_gradient = solid == "quadratic" ? SolidGradient::Quadratic
@@ -461,10 +462,10 @@ void parseNumerics(const Reader& top, Scene& scene) {
       r.fail("solid_gradient", "'" + solid +
                                    "' is for plane strain and 3D so far; with geometry = "
                                    "\"axisymmetric\" use \"kernel\"");
-    if (nm.pair_kernel != PairKernel::Scalar)
+    if (nm.pair_kernel == PairKernel::Vector)
       r.fail("solid_gradient", "'" + solid +
-                                   "' needs pair_kernel = \"scalar\" (the batched loop has the "
-                                   "kernel form only)");
+                                   "' needs pair_kernel = \"scalar\" or \"auto\" (the batched "
+                                   "loop has the kernel form only)");
   }
   nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
   r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);

@@ -100,8 +100,10 @@ enum class DensityForm { PaperOwnMass, PaperVolume, StandardSumMj };
 // memory traffic; `undex study speed-accuracy` charts what it costs in accuracy.
 enum class PairPrecision { Float64, Float32 };
 // The pair loop's code: one pair at a time (scalar), or batches of pairs in the vector units
-// (sph/pair_batch.hpp); both give the same bits.
-enum class PairKernel { Scalar, Vector };
+// (sph/pair_batch.hpp); both give the same bits in 1D, plane strain and r–z, and agree to round-off
+// in 3D. Auto (the default) takes the vector loop wherever it has the settings' physics (it has
+// the kernel solid gradient only), the scalar loop otherwise: usesVectorPairLoop below.
+enum class PairKernel { Auto, Scalar, Vector };
 // The stress divergence between two particles that both carry strength (sph/solid_stress.hpp):
 // the SPH pair form of the rest of the solver (kernel), or the energy-conjugate force of a
 // consistent velocity gradient, exact for linear fields (linear: Bonet & Lok 1999's corrected
@@ -137,7 +139,7 @@ struct Numerics {
   KernelKind kernel = KernelKind::CubicSpline;
   DensityForm density = DensityForm::PaperOwnMass;
   PairPrecision pair_precision = PairPrecision::Float64;
-  PairKernel pair_kernel = PairKernel::Scalar;
+  PairKernel pair_kernel = PairKernel::Auto;
   // Materials with strength: the velocity gradient normalised by M_i = −Σ (w_i/V_i) x_ij ⊗ ∇W
   // (Randles & Libersky 1996), exact for linear fields at free surfaces. Off by default (the
   // paper's scheme); `undex study stability --only shell` charts what it does to a thin plate.
@@ -173,6 +175,13 @@ struct Numerics {
   double quiescent_tolerance = 1e-9;  // water: 1.5e-6 m/s, 2.2 Pa
   int threads = 0;                    // 0: OpenMP default
 };
+
+// Whether the pair loop runs batched in the vector units (numerics.pair_kernel): "auto" takes it
+// unless solid_gradient ≠ kernel, whose conjugate solid force only the scalar loop has.
+inline bool usesVectorPairLoop(const Numerics& num) {
+  if (num.pair_kernel == PairKernel::Auto) return num.solid_gradient == SolidGradient::Kernel;
+  return num.pair_kernel == PairKernel::Vector;
+}
 
 struct RenderRegion {
   enum class Kind { Circle, Rectangle };

@@ -136,7 +136,7 @@ class PairRates {
   // The batched loop's view of SlotSet::cols_in / cols_out (batch::SlotRecords).
   template <class R>
   batch::SlotRecords<R, Dim> records();
-  bool batched() const { return num_.pair_kernel == PairKernel::Vector; }
+  bool batched() const { return usesVectorPairLoop(num_); }
   // numerics.solid_gradient ≠ kernel: the stress divergence of same-material pairs that both carry
   // strength, their velocity gradient and density rate (sph/solid_stress.hpp).
   bool conjugateSolid() const { return num_.solid_gradient != SolidGradient::Kernel; }

@@ -669,6 +669,21 @@ TEST(CaseFile, ProbeIntervalAndRevolvedSeries) {
   EXPECT_EQ(sc.outputs.revolve_sectors, 24);
 }
 
+// numerics.pair_kernel: "auto" (the default) runs the vector loop unless the settings need the
+// scalar loop's physics (solid_gradient ≠ kernel); "scalar" and "vector" are taken as given.
+TEST(CaseFile, PairKernelAutoTakesTheVectorLoopWhereItHasThePhysics) {
+  Scene sc = parseCase(kBase, "k.toml");
+  EXPECT_EQ(sc.numerics.pair_kernel, PairKernel::Auto);
+  EXPECT_TRUE(usesVectorPairLoop(sc.numerics));
+  sc = parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_gradient = \"quadratic\""), "k.toml");
+  EXPECT_EQ(sc.numerics.pair_kernel, PairKernel::Auto);
+  EXPECT_FALSE(usesVectorPairLoop(sc.numerics));
+  sc = parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\npair_kernel = \"scalar\""), "k.toml");
+  EXPECT_FALSE(usesVectorPairLoop(sc.numerics));
+  sc = parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\npair_kernel = \"vector\""), "k.toml");
+  EXPECT_TRUE(usesVectorPairLoop(sc.numerics));
+}
+
 // Errors found when the scene is built rather than parsed: overlapping bodies and particle
 // counts estimated (before anything is allocated) above the limit.
 TEST(CaseFile, BuildErrorsNameFileLineAndKey) {
