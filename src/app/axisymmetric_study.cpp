@@ -41,27 +41,24 @@ struct SphereScene {
   double dx_m, end_time_s;
   double max_probe_radius_m;  // probes farther from the charge are left out
   double water_radius_m;      // the water trimmed to this radius; 0: the case's
-  std::string chart_name;     // charts axisymmetric_<chart_name>_<r>m.png
+  // Tells this part's charts (axisymmetric_<case_name><chart_tag>_<r>m.png) from those of
+  // another part of the same case.
+  std::string chart_tag = "";
 };
 
 std::vector<SphereScene> sphereScenes(bool quick) {
   if (quick)
-    return {
-        {"sphere_1kg", "free_field_sphere_1kg", 10e-3, 3.4e-4, 0.55, 0.65, "free_field_sphere_1kg"},
-        {"sphere_51kg", "free_field_sphere_51kg", 20e-3, 0.9e-3, 1.55, 1.75,
-         "free_field_sphere_51kg"},
-        {"sphere_1kg_fine", "free_field_sphere_1kg", 7.5e-3, 3.4e-4, 0.55, 0.65,
-         "free_field_sphere_1kg_fine"}};
+    return {{"sphere_1kg", "free_field_sphere_1kg", 10e-3, 3.4e-4, 0.55, 0.65},
+            {"sphere_51kg", "free_field_sphere_51kg", 20e-3, 0.9e-3, 1.55, 1.75},
+            {"sphere_1kg_fine", "free_field_sphere_1kg", 7.5e-3, 3.4e-4, 0.55, 0.65, "_fine"}};
   // 1 kg: the whole case (water to 2.3 m, probes 0.5–2.0 m, to 1.3 ms) at its dx. 51.2 kg: the
   // water to 2.3 m and the end at 1.2 ms hold the 2.0 m probes' decay to p_peak/e (1.14 ms)
   // before the free surface's echo; the 1.5 m probes read the same run. 1 kg fine: the 0.5 m
   // probes at the 51.2 kg run's R0/dx (78), trimmed as the 0.5 m test (water to 0.65 m, end
   // 0.34 ms): 0.73 M rings, ~13 min on 2 cores.
-  return {{"sphere_1kg", "free_field_sphere_1kg", 5e-3, 1.3e-3, 2.05, 0.0, "free_field_sphere_1kg"},
-          {"sphere_51kg", "free_field_sphere_51kg", 2.5e-3, 1.2e-3, 2.05, 2.3,
-           "free_field_sphere_51kg"},
-          {"sphere_1kg_fine", "free_field_sphere_1kg", 0.675e-3, 3.4e-4, 0.55, 0.65,
-           "free_field_sphere_1kg_fine"}};
+  return {{"sphere_1kg", "free_field_sphere_1kg", 5e-3, 1.3e-3, 2.05, 0.0},
+          {"sphere_51kg", "free_field_sphere_51kg", 2.5e-3, 1.2e-3, 2.05, 2.3},
+          {"sphere_1kg_fine", "free_field_sphere_1kg", 0.675e-3, 3.4e-4, 0.55, 0.65, "_fine"}};
 }
 
 std::string pct(double e) {
@@ -156,7 +153,8 @@ void sphereStudy(const StudyOptions& o, const SphereScene& sc, std::string& md, 
       c.y.push_back(analysis::empiricalPressure(cole, q0.ref_t_arrival_s, t) * 1e-6);
     }
     plot.setReference(c);
-    const std::string png = fmt::format("axisymmetric_{}_{:g}m.png", sc.chart_name, rad);
+    const std::string png =
+        fmt::format("axisymmetric_{}{}_{:g}m.png", sc.case_name, sc.chart_tag, rad);
     plot.write(o.output / png);
     md += fmt::format("![{}]({})\n\n", png.substr(0, png.size() - 4), png);
   }
