@@ -244,7 +244,8 @@ int checkBuilt(const Scene& scene, const Lattice& lat) {
       "one step took {:.3f} s here: estimated run time {} (dt grows or shrinks as waves "
       "develop)\n",
       wall, fmtDuration(wall * steps));
-  fmt::print("solver memory after one step: {}\n", humanBytes(double(sim.memoryBytes())));
+  fmt::print("solver memory after one step: {}; pair loop {}\n",
+             humanBytes(double(sim.memoryBytes())), pairLoopName(scene.numerics));
   return 0;
 }
 }  // namespace
