@@ -205,6 +205,9 @@ void PairRates<Dim>::pairLoop() {
   const R inv_hdx = R(1.0 / num_.h_over_dx);
   const bool correct = num_.gradient_correction;
   const bool axisymmetric = geom_.axisymmetric();
+  // r–z: each pair's force from its parts and the rings' sums (equations::ringPair) instead of
+  // the plane pair force and work.
+  const bool ring_sums = Dim == 2 && axisymmetric;
   auto& slot_M = slots<R>().M;
   if (correct) slot_M.assign(slot_in.size(), MatR::Zero());
   // numerics.solid_gradient ≠ kernel: pairs of strong particles of one material get their stress
@@ -254,9 +257,8 @@ void PairRates<Dim>::pairLoop() {
     if (density_weighted) wi = wj = equations::densityWeightedWeight(Vi, Vj);  // Hu & Adams
     const R vv = Vi * Vj;
     const R visc = equations::viscousWorkHalf(vv, q, vdot);
-    bool ring_sums = false;
-    if constexpr (Dim == 2) {
-      if (axisymmetric) {  // the force from its parts and the rings' sums (equations::ringPair)
+    if (ring_sums) {
+      if constexpr (Dim == 2) {
         const VecR si_g = si * gradW, sj_g = sj * gradW;  // each particle's own stress
         const auto fp = equations::pairForceParts(si_g, sj_g, wi, wj, A.rho, B.rho, vv, q, gradW,
                                                   vij, visc, density_weighted);
@@ -271,10 +273,8 @@ void PairRates<Dim>::pairLoop() {
         oa.dv[0] += fp.F[0], ob.dv[0] -= fp.F[0];
         oa.dv[1] += rp.axial_i, ob.dv[1] -= rp.axial_j;
         oa.de += rp.energy_i, ob.de += rp.energy_j;
-        ring_sums = true;
       }
-    }
-    if (!ring_sums) {
+    } else {
       if (density_weighted) {  // Hu & Adams: one stress for the pair
         const MatR sbar = equations::densityWeightedStress(si, sj, A.rho, B.rho);
         si = sbar, sj = sbar;

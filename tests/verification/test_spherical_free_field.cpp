@@ -19,7 +19,7 @@
 // the peak, as the 1D Lagrangian reference's own N = 25 run (dr = 2.1 mm) is 9 % low. The issue's
 // 5 % of the 1D peak takes R0/dx ≈ 78 (the 51.2 kg test below: dx = 2.5 mm; for 1 kg dx = 0.675
 // mm, measured with DISABLED_Measure: 728 299 rings, 6 510 steps, 747 s on 2 cores, beyond a
-// test's cost: peaks 128.6 / 128.3 MPa (−3.3 / −3.6 %), arrival −0.8 / −0.9 %, θ −4.6 / −3.0 %,
+// test's cost: peaks 128.6 / 128.2 MPa (−3.3 / −3.6 %), arrival −0.8 / −0.9 %, θ −4.6 / −3.0 %,
 // axis / side); this test checks what 5 mm reaches, with
 // margins of a few % for the machine's round-off order and the sampling: peak 15–27 % below the
 // reference (never above: an overshoot would be a new error), arrival within 2 % (the half-peak
