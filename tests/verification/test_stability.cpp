@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
 
 #include "verification/problems.hpp"
 
@@ -108,4 +111,28 @@ TEST(Stability, QuadraticSolidGradientBendsThinPlatesLikeBeams) {
   }
   EXPECT_LT(std::abs(four.error), 0.065);
   EXPECT_LT(std::abs(six.error), 0.03);
+}
+
+// A driver, not a check: the plate's period error at the particle counts of UNDEX_PLATE_ACROSS
+// (space-separated, default "4 6"), for the solid gradient UNDEX_PLATE_GRADIENT (kernel, linear,
+// quadratic; default quadratic), with artificial stress where UNDEX_PLATE_AS=1, at v0 =
+// UNDEX_PLATE_V0 m/s (default 5). Run with --gtest_also_run_disabled_tests.
+TEST(Stability, DISABLED_MeasurePlate) {
+  auto env = [](const char* k, const char* fallback) {
+    const char* v = std::getenv(k);
+    return std::string(v ? v : fallback);
+  };
+  const std::string g = env("UNDEX_PLATE_GRADIENT", "quadratic");
+  const SolidGradient solid = g == "kernel"   ? SolidGradient::Kernel
+                              : g == "linear" ? SolidGradient::Linear
+                                              : SolidGradient::Quadratic;
+  const bool art = env("UNDEX_PLATE_AS", "0") == "1";
+  const double v0 = std::stod(env("UNDEX_PLATE_V0", "5"));
+  std::istringstream across(env("UNDEX_PLATE_ACROSS", "4 6"));
+  for (int n; across >> n;) {
+    const ProblemResult r = steelPlateBending(n, art, false, v0, solid);
+    std::printf("plate %s, %d across: period error %.4f, drift %.3g, nearest %.3f dx%s\n",
+                g.c_str(), n, r.error, r.energy_drift, r.min_distance_dx,
+                r.blew_up ? " (blew up)" : "");
+  }
 }
