@@ -398,6 +398,7 @@ void parseNumerics(const Reader& top, Scene& scene) {
                      "missing required table [numerics] (with at least dx = \"5 mm\")");
   Reader r(top.file(), *t, "numerics",
            {"geometry",
+            "rz_axial_force",
             "dx",
             "h_over_dx",
             "kernel",
@@ -430,6 +431,12 @@ void parseNumerics(const Reader& top, Scene& scene) {
   nm.geometry = geometry == "axisymmetric" ? GeometryKind::Axisymmetric
                 : geometry == "3d"         ? GeometryKind::ThreeD
                                            : GeometryKind::PlaneStrain;
+  // r–z rings beyond 2h of the axis: the compatible axial force or the area-mass one
+  // (sph/geometry.hpp, ringRates).
+  const std::string axial = r.choice("rz_axial_force", {"compatible", "area"}, "compatible");
+  nm.rz_axial_force = axial == "area" ? AxialForce::AreaWeighted : AxialForce::Compatible;
+  if (r.has("rz_axial_force") && nm.geometry != GeometryKind::Axisymmetric)
+    r.fail("rz_axial_force", "is for geometry = \"axisymmetric\" only");
   nm.dx_m = r.positive("dx", Dimension::Length);
   nm.dx_case_line = r.lineOf("dx");
   nm.h_over_dx = r.quantity("h_over_dx", Dimension::Dimensionless, nm.h_over_dx);

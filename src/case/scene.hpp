@@ -131,8 +131,15 @@ struct SymmetryPlane {
 // paper's), the r–z half-plane of an axisymmetric scene (x = r ≥ 0, y = z), or a 3D volume.
 enum class GeometryKind { PlaneStrain, Axisymmetric, ThreeD };
 
+// r–z: the axial force of a ring farther than 2h from the axis (sph/geometry.hpp, ringRates).
+// Compatible: the ring sum that keeps the rings' axial momentum exact; AreaWeighted: the pair
+// loop's area-mass force with the analytic S_rz/(ρr), as within 2h of the axis (Petschek &
+// Libersky 1993). The energy is exact in both.
+enum class AxialForce { Compatible, AreaWeighted };
+
 struct Numerics {
   GeometryKind geometry = GeometryKind::PlaneStrain;
+  AxialForce rz_axial_force = AxialForce::Compatible;
   double dx_m = 0.01;
   int dx_case_line = 0;  // for messages about the particle count
   double h_over_dx = 1.3;

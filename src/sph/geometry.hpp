@@ -24,7 +24,9 @@
 // Why this formulation: it keeps the plane pair loop, its high-density-ratio terms (Hu & Adams
 // pair stress, Eq. 6 continuity) and its stability as they are, and the axis is an ordinary mirror.
 // The axial force and the energy term are used in a compatible form that keeps the rings' energy
-// exact and their axial momentum exact but for the particles within 2h of the axis (ringRates). The
+// exact and their axial momentum exact but for the particles within 2h of the axis (ringRates);
+// numerics.rz_axial_force = "area" gives every ring the near-axis (area-mass) axial force instead,
+// the more accurate pulse on the axis at coarse dx at the price of exact axial momentum. The
 // volume-weighted alternative (García-Senz et al. 2009, 2012, AxisSPH) conserves them exactly but
 // needs kernel corrections at the axis.
 #pragma once
@@ -39,6 +41,7 @@ namespace undex {
 
 struct GeometryPolicy {
   GeometryKind kind = GeometryKind::PlaneStrain;
+  AxialForce axial_force = AxialForce::Compatible;  // r–z rings beyond 2h of the axis
 
   bool axisymmetric() const { return kind == GeometryKind::Axisymmetric; }
 
@@ -69,10 +72,11 @@ struct RingRates {
   double strain_rate_out = 0;  // ε̇_θθ = v_r/r [1/s] (the out-of-plane strain rate)
 };
 
-// Whether a ring at radius r (x, signed) with smoothing length h is within 2h of the axis, where
-// its axial force is the analytic one (ringRates).
-inline bool nearAxis(double r_m, double h_m) {
-  return std::abs(r_m) < 2.0 * h_m;
+// Whether a ring at radius r (x, signed) with smoothing length h takes the area-mass axial force
+// with the analytic S_rz/(ρr) (ringRates): within 2h of the axis, or everywhere with
+// AxialForce::AreaWeighted.
+inline bool areaAxialForce(double r_m, double h_m, AxialForce form = AxialForce::Compatible) {
+  return form == AxialForce::AreaWeighted || std::abs(r_m) < 2.0 * h_m;
 }
 
 // The rates of a ring (in-plane deviator S, S_θθ = −tr S, zero without strength; density ρ,
@@ -84,7 +88,7 @@ inline bool nearAxis(double r_m, double h_m) {
 //   m dv_z/dt = 2π Σ G                (→ the axial divergence plus S_rz/(ρ r) as h → 0)
 //   m de/dt   = 2π Σ E − m v·dv_hoop  (→ the plane work plus (S_θθ − p) v_r/(ρ r))
 // so that Σ m v_z and Σ m(½v² + e) over the rings change only by round-off, and a uniform axial
-// translation changes neither. Within 2h of the axis (nearAxis: where the kernel support
+// translation changes neither. Within 2h of the axis (areaAxialForce: where the kernel support
 // reaches the ghosts across it) the compatible axial force does not tend to its limit:
 // Σ_j (r_i − |x_j|) V_j ∇W is not −e_r there (0.45 of S_rz/(ρ r) in the first ring on a
 // lattice), and the first three rings of a Taylor bar kept straining plastically after it had
@@ -94,9 +98,9 @@ inline bool nearAxis(double r_m, double h_m) {
 // particles exchange (6e-5 of Σ m|v_z| in the blast test).
 inline RingRates ringRates(const Mat2& S, double rho, const Vec2& v, double r_m, double h_m,
                            double m_ring, const Vec2& pair_force, double pair_drho,
-                           double pair_energy) {
+                           double pair_energy, AxialForce form = AxialForce::Compatible) {
   RingRates out;
-  const bool near_axis = nearAxis(r_m, h_m);
+  const bool area_axial = areaAxialForce(r_m, h_m, form);
   const double inv_r = GeometryPolicy::inverseRadius(r_m, h_m);
   const double inv_rho = 1.0 / rho;
   const double two_pi_over_m = 2.0 * std::numbers::pi / m_ring;
@@ -107,9 +111,9 @@ inline RingRates ringRates(const Mat2& S, double rho, const Vec2& v, double r_m,
   out.drho = pair_drho - rho * vr_r;
   // (S_rr − S_θθ)/(ρ r): the pressure parts cancel
   const double hoop_r = (S(0, 0) - S_tt) * inv_r * inv_rho;
-  const double hoop_z = near_axis ? S(0, 1) * inv_r * inv_rho : 0.0;
+  const double hoop_z = area_axial ? S(0, 1) * inv_r * inv_rho : 0.0;
   out.dv[0] = pair_force[0] * per_area_mass + hoop_r;
-  out.dv[1] = near_axis ? pair_force[1] * per_area_mass + hoop_z : two_pi_over_m * pair_force[1];
+  out.dv[1] = area_axial ? pair_force[1] * per_area_mass + hoop_z : two_pi_over_m * pair_force[1];
   out.de = two_pi_over_m * pair_energy - (v[0] * hoop_r + v[1] * hoop_z);
   return out;
 }

@@ -36,8 +36,9 @@ struct SlotRecords {
   static constexpr int kV = 0, kM = Dim, kRho = Dim + 1, kVol = Dim + 2, kC = Dim + 3,
                        kSigma = Dim + 4, kArt = Dim + 4 + Dim * Dim;
   static constexpr int kInColumns = Dim + 4 + 2 * Dim * Dim;
-  // r–z only, one more column: the ring's radius |x|, negated within 2h of the axis (where it
-  // takes the area-mass axial force, equations::ringPair; −0 on the axis itself).
+  // r–z only, one more column: the ring's radius |x|, negated where it takes the area-mass axial
+  // force (within 2h of the axis, or everywhere with rz_axial_force = "area"; equations::ringPair;
+  // −0 on the axis itself).
   static constexpr int kRing = kInColumns;
   static constexpr int inColumns(bool axisymmetric) { return kInColumns + (axisymmetric ? 1 : 0); }
   // The sums: dv (times the pair mass), dρ/dt, de/dt (times the pair mass), max μ, L; then M

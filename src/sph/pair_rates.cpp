@@ -22,8 +22,9 @@ constexpr unsigned char kGhost = 4;      // mirror ghost (rates discarded)
 constexpr unsigned char kActive = 8;     // moving or stressed (not quiescent)
 // σ = −p I exactly (S = 0, no artificial stress): the batched loop's isotropic form (pair_batch)
 constexpr unsigned char kIsotropic = 16;
-// r–z: at r ≥ 2h, where the ring takes the compatible axial force (equations::ringPair)
-constexpr unsigned char kFarFromAxis = 32;
+// r–z: the ring takes the compatible axial force (equations::ringPair): at r ≥ 2h, unless
+// numerics.rz_axial_force = "area"
+constexpr unsigned char kCompatibleAxial = 32;
 // h Σ_j V_j |∇W_ij| inside a 2D lattice for the cubic spline (2πh ∫|W'| r dr = 15/7): the
 // kernel form's stiffness, which its signal-speed time-step bound is stable for.
 constexpr double kKernelStiffness = 15.0 / 7.0;
@@ -39,7 +40,7 @@ template <int Dim>
 PairRates<Dim>::PairRates(std::vector<Material> materials, Numerics numerics)
     : mats_(std::move(materials)),
       num_(std::move(numerics)),
-      geom_{num_.geometry},
+      geom_{num_.geometry, num_.rz_axial_force},
       solid_(num_.solid_gradient == SolidGradient::Linear ? SolidGradient::Linear
                                                           : SolidGradient::Quadratic) {
   // Quiescence thresholds per material, from its reference state (see Numerics::skip_quiescent).
@@ -153,8 +154,9 @@ void PairRates<Dim>::gatherSlots() {
     // Quiescent: (nearly) at rest and stress-free, so every term of a pair of two such particles
     // vanishes or is negligible: v_ij ≈ 0 (continuity, viscosity, L) and σ ≈ R ≈ 0 (force).
     if (!quiescent(*P_, i)) f |= kActive;
-    const bool far_from_axis = geom_.axisymmetric() && !nearAxis(P_->x[i][0], P_->h[i]);
-    if (far_from_axis) f |= kFarFromAxis;
+    const bool compatible_axial =
+        geom_.axisymmetric() && !areaAxialForce(P_->x[i][0], P_->h[i], geom_.axial_force);
+    if (compatible_axial) f |= kCompatibleAxial;
     s.flags = f;
     if (batched) {  // the same values in columns (batch::SlotRecords); the sums zeroed
       R* in = set.cols_in.data();
@@ -163,7 +165,7 @@ void PairRates<Dim>::gatherSlots() {
       put(Rec::kM, s.m), put(Rec::kRho, s.rho), put(Rec::kVol, s.V), put(Rec::kC, s.c);
       if (geom_.axisymmetric()) {
         const R r = R(std::abs(P_->x[i][0]));
-        put(Rec::kRing, far_from_axis ? r : -r);
+        put(Rec::kRing, compatible_axial ? r : -r);
       }
       for (int a = 0; a < Dim; ++a)
         for (int b = 0; b < Dim; ++b) {
@@ -265,8 +267,8 @@ void PairRates<Dim>::pairLoop() {
         // r_i − r_j from the doubles (before any rounding to float, as for x_ij).
         const double x_i = std::abs(slot_x_[k][0]), x_j = std::abs(slot_x_[l][0]);
         const R r_i = R(x_i), r_j = R(x_j);
-        const R far_i = (A.flags & kFarFromAxis) ? R(1) : R(0);
-        const R far_j = (B.flags & kFarFromAxis) ? R(1) : R(0);
+        const R far_i = (A.flags & kCompatibleAxial) ? R(1) : R(0);
+        const R far_j = (B.flags & kCompatibleAxial) ? R(1) : R(0);
         const auto rp =
             equations::ringPair(r_i, r_j, R(x_i - x_j), fp.F, fp.F_i, fp.F_j, fp.F_v, A.v, B.v,
                                 fp.work_i, fp.work_j, far_i, far_j, density_weighted);
@@ -491,7 +493,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     if constexpr (Dim == 2) {
       if (geom_.axisymmetric())
         ring = ringRates(P_->S[i], P_->rho[i], P_->v[i], P_->x[i][0], P_->h[i], P_->m[i], o_dv,
-                         o_drho, o_de);
+                         o_drho, o_de, geom_.axial_force);
     }
     const Mat<Dim> dS = strong ? strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_->S[i], o_L,
                                                             ring.strain_rate_out)

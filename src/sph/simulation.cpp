@@ -38,7 +38,7 @@ Simulation<Dim>::Simulation(std::vector<Material> materials, Numerics numerics,
       mats_(std::move(materials)),
       num_(std::move(numerics)),
       det_(detonation),
-      geom_{num_.geometry},
+      geom_{num_.geometry, num_.rz_axial_force},
       ghosts_(num_.symmetry),
       rates_(mats_, num_) {
   if (Dim != 2 && geom_.axisymmetric())

@@ -345,6 +345,12 @@ std::vector<BadCase> badCases() {
        edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"\nsolid_gradient = \"linear\""), 6,
        "numerics.solid_gradient", "is for plane strain and 3D so far"},
       // Axisymmetric (r–z) scenes: x is the radius.
+      {"r-z axial force in plane strain",
+       edit("dx = \"5 mm\"", "dx = \"5 mm\"\nrz_axial_force = \"area\""), 5,
+       "numerics.rz_axial_force", "is for geometry = \"axisymmetric\" only"},
+      {"unknown r-z axial force",
+       edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"\nrz_axial_force = \"ring\""), 6,
+       "numerics.rz_axial_force", "unknown value 'ring'"},
       {"bad geometry", edit("dx = \"5 mm\"", "dx = \"5 mm\"\ngeometry = \"spherical\""), 5,
        "numerics.geometry", "axisymmetric"},
       {"axisymmetric with an x plane",

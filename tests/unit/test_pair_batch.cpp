@@ -29,6 +29,7 @@ struct Variant {
   KernelKind kernel = KernelKind::CubicSpline;
   bool density_weighted = true;
   bool gradient_correction = false;
+  AxialForce axial_force = AxialForce::Compatible;  // r–z only
 };
 
 Simulation<2> plateBlast(const Variant& var, PairKernel pair_kernel) {
@@ -39,6 +40,7 @@ Simulation<2> plateBlast(const Variant& var, PairKernel pair_kernel) {
   num.kernel = var.kernel;
   num.density_weighted_stress = var.density_weighted;
   num.gradient_correction = var.gradient_correction;
+  num.rz_axial_force = var.axial_force;
   num.pair_kernel = pair_kernel;
   // Plane strain: the plane x = 0 (half model, keep x < 0); r–z: the axis (keep r ≥ 0).
   const bool rz = var.geometry == GeometryKind::Axisymmetric;
@@ -80,7 +82,8 @@ std::string name(const Variant& v) {
          (v.precision == PairPrecision::Float32 ? ", float32" : ", float64") +
          (v.kernel == KernelKind::WendlandC2 ? ", Wendland" : ", cubic") +
          (v.density_weighted ? ", Hu-Adams" : ", own stress") +
-         (v.gradient_correction ? ", corrected gradient" : "");
+         (v.gradient_correction ? ", corrected gradient" : "") +
+         (v.axial_force == AxialForce::AreaWeighted ? ", area axial force" : "");
 }
 
 void expectSameBits(const Variant& var, int steps = 40) {
@@ -116,6 +119,7 @@ TEST(PairBatch, SameBitsAsTheScalarLoopPlaneStrain) {
 TEST(PairBatch, SameBitsAsTheScalarLoopAxisymmetric) {
   expectSameBits({.geometry = GeometryKind::Axisymmetric});
   expectSameBits({.geometry = GeometryKind::Axisymmetric, .density_weighted = false});
+  expectSameBits({.geometry = GeometryKind::Axisymmetric, .axial_force = AxialForce::AreaWeighted});
 }
 
 TEST(PairBatch, SameBitsAsTheScalarLoopFloat32) {

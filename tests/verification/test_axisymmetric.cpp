@@ -129,11 +129,16 @@ TEST(Axisymmetric, AxialStretchDensityRateHasNoHoopTerm) {
 // about (2h/R)² = 0.3 % of the rings' mass here, and their force's sum is off by the kernel's
 // relative error (~2 %): ~6e-5 of Σ m |v_z| (measured 5.9e-5, where the fully compatible form
 // gave 1.5e-15). Bound 2e-4; a missing or mis-signed axial hoop force is off by > 1e-2.
-TEST(Axisymmetric, BlastConservesMassAxialMomentumEnergy) {
+namespace {
+struct BlastBalance {
+  double mass, axial_momentum, energy_drift, kinetic_fraction, steel_stress_pa;
+};
+BlastBalance rzBlast(AxialForce form) {
   const Material tnt = materialPreset("tnt"), water = materialPreset("water"),
                  steel = materialPreset("steel");
   const double dx = 2.5e-3, R_charge = 0.02, R_water = 0.12;
   Numerics num = axisymmetricNumerics(dx);
+  num.rz_axial_force = form;
   InitialParticles<2> init;
   for (double r = 0.5 * dx; r < R_water; r += dx)
     for (double z = -R_water + 0.5 * dx; z < R_water; z += dx) {
@@ -167,14 +172,35 @@ TEST(Axisymmetric, BlastConservesMassAxialMomentumEnergy) {
   const double drift = (sim.energy().total() - E0) / E0;
   const double dm = (sim.totalMass() - m0) / m0;
   std::printf(
-      "r-z blast: %zu particles, %ld steps; mass %.2e, P_z/sum(m|v_z|) %.2e, energy drift %.2e, "
-      "KE/E0 %.3f, max |S| in steel %.3g Pa\n",
-      P.n_real, sim.stepCount(), dm, pz, drift, sim.energy().kinetic_J / E0, steel_S);
-  EXPECT_LT(std::abs(dm), 1e-14);
-  EXPECT_GT(sim.energy().kinetic_J / E0, 0.05);  // the blast did move the water
-  EXPECT_GT(steel_S, 1e7);                       // and loaded the steel
-  EXPECT_LT(std::abs(pz), 2e-4);
-  EXPECT_LT(std::abs(drift), 1e-3);
+      "r-z blast (%s axial force): %zu particles, %ld steps; mass %.2e, P_z/sum(m|v_z|) %.2e, "
+      "energy drift %.2e, KE/E0 %.3f, max |S| in steel %.3g Pa\n",
+      form == AxialForce::Compatible ? "compatible" : "area", P.n_real, sim.stepCount(), dm, pz,
+      drift, sim.energy().kinetic_J / E0, steel_S);
+  return {dm, pz, drift, sim.energy().kinetic_J / E0, steel_S};
+}
+}  // namespace
+
+TEST(Axisymmetric, BlastConservesMassAxialMomentumEnergy) {
+  const BlastBalance b = rzBlast(AxialForce::Compatible);
+  EXPECT_LT(std::abs(b.mass), 1e-14);
+  EXPECT_GT(b.kinetic_fraction, 0.05);  // the blast did move the water
+  EXPECT_GT(b.steel_stress_pa, 1e7);    // and loaded the steel
+  EXPECT_LT(std::abs(b.axial_momentum), 2e-4);
+  EXPECT_LT(std::abs(b.energy_drift), 1e-3);
+}
+
+// The same blast with numerics.rz_axial_force = "area": every ring takes the area-mass axial
+// force, so the axial momentum is no longer exact (each pair's (r_i − r_j) F_z stays unbalanced),
+// but the energy term is still the one compatible with the force each ring gets, so the energy is
+// as exact as above. Mass as above. Axial momentum: measured 3.1e-3 of Σ m|v_z| (the compatible
+// form's 5.9e-5); bound 1e-2, what a missing or mis-signed hoop force exceeds.
+TEST(Axisymmetric, AreaAxialForceBlastConservesMassAndEnergy) {
+  const BlastBalance b = rzBlast(AxialForce::AreaWeighted);
+  EXPECT_LT(std::abs(b.mass), 1e-14);
+  EXPECT_GT(b.kinetic_fraction, 0.05);
+  EXPECT_GT(b.steel_stress_pa, 1e7);
+  EXPECT_LT(std::abs(b.axial_momentum), 1e-2);
+  EXPECT_LT(std::abs(b.energy_drift), 1e-3);
 }
 
 // Uniform radial expansion of water under a uniform pressure p (compressed by 1e-3, p ≈ 2.2 MPa):

@@ -132,10 +132,12 @@ TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
 // −4.3 %; at 20 mm −22 / −20 %: the peak converges from below, the smeared front clipping it,
 // and the error grows with distance (−2.2 … −2.5 % at 1.5 m, −3.6 … −4.2 % at 2.0 m).
 // Why the axis θ at 1.5 m is off (measured on the histories): the pressure behind the front
-// carries a ripple of a few % with a period of ~25–40 µs, larger on the axis (its rings see the
-// mirror ghosts across it): axis − side spans −3.3 … +1.1 % between 0.80 and 0.90 ms, where the
+// carries a ripple of a few % with a period of ~25–40 µs, larger on the axis: axis − side spans
+// −3.3 … +1.1 % between 0.80 and 0.90 ms, where the
 // decay crosses p_peak/e (0.84 ms). A ripple of ±δ moves the first crossing by about ±δθ; here
-// it falls on a trough, −2.7 points against the side. The exponential fitted to the decay
+// it falls on a trough, −2.7 points against the side. Not the axis's ghosts (on the 1 kg sphere
+// probes 0 … 16h off the axis read the same trough, README) nor the compatible axial force
+// (numerics.rz_axial_force = "area": −5.9 %). The exponential fitted to the decay
 // (analysis::PulseMetrics theta_fit_s, as one fits a hydrophone record) weighs every sample from
 // the peak to the crossing and is within 3.7 % at every probe, the axis at 1.5 m −3.0 %.
 // Bounds: the peak within the 5 % (the 45° probe has 0.8 points of margin: the peaks of
@@ -176,8 +178,9 @@ TEST(SphericalFreeField, DISABLED_Measure) {
 //   2.7 %), arrival 0.2246 / 0.2246 / 0.2262 ms, θ 0.085 ms;
 //   r–z 85.7 MPa on its axis, 91.7 MPa at its side, arrivals 0.2204 / 0.2183 ms;
 //   1D reference 133.0 MPa, 0.2228 ms.
-// The r–z axis probe is the low one (its ring sees the mirror ghosts across the axis; 6.5 % below
-// the side at this dx, 2.6 % at 5 mm): the 3D probes are compared with the r–z side probe, which
+// The r–z axis probe is the low one (6.5 % below the side at this dx, 2.6 % at 5 mm; the
+// compatible axial force of the rings, sph/geometry.hpp: with rz_axial_force = "area" 1.5 % and
+// −1.0 %, README): the 3D probes are compared with the r–z side probe, which
 // sits in the lattice as they do, within 5 % (measured +1.8 / +1.8 / +4.6 %; against the r–z axis
 // they are 9-12 % higher). Arrival against the 1D reference within 2 % (the r–z test's bound;
 // measured +0.8 / +1.5 %, the r–z side −2.0 %). Both geometries sit ~30 % below the 1D peak at
