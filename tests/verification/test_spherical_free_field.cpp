@@ -179,12 +179,12 @@ TEST(SphericalFreeField, DISABLED_Measure) {
 //   r–z 85.7 MPa on its axis, 91.7 MPa at its side, arrivals 0.2204 / 0.2183 ms;
 //   1D reference 133.0 MPa, 0.2228 ms.
 // The r–z axis probe is the low one (6.5 % below the side at this dx, 2.6 % at 5 mm; the
-// compatible axial force of the rings, sph/geometry.hpp: with rz_axial_force = "area" 1.5 % and
-// −1.0 %, README): the 3D probes are compared with the r–z side probe, which
-// sits in the lattice as they do, within 5 % (measured +1.8 / +1.8 / +4.6 %; against the r–z axis
-// they are 9-12 % higher). Arrival against the 1D reference within 2 % (the r–z test's bound;
-// measured +0.8 / +1.5 %, the r–z side −2.0 %). Both geometries sit ~30 % below the 1D peak at
-// R0/dx = 5 (the smeared front), 3D the closer (−28 … −30 % against −31 / −36 %).
+// compatible axial force of the rings, sph/geometry.hpp: with rz_axial_force = "area" it is 1.5 %
+// below at this dx and 1.0 % above at 5 mm, README): the 3D probes are compared with the r–z side
+// probe, which sits in the lattice as they do, within 5 % (measured +1.8 / +1.8 / +4.6 %; against
+// the r–z axis they are 9-12 % higher). Arrival against the 1D reference within 2 % (the r–z test's
+// bound; measured +0.8 / +1.5 %, the r–z side −2.0 %). Both geometries sit ~30 % below the 1D peak
+// at R0/dx = 5 (the smeared front), 3D the closer (−28 … −30 % against −31 / −36 %).
 TEST(SphericalFreeField, OneKilogramOctantIn3dMatchesRzAtTheSameDx) {
   const double dx = 10e-3, R_water = 0.65, r_probe = 0.5, t_end = 3.4e-4;
   const std::string path = std::string(UNDEX_SOURCE_DIR) + "/cases/free_field_sphere_1kg.toml";
