@@ -244,31 +244,32 @@ inline PairForceParts<Vec, R> pairForceParts(const Vec& sig_i_gradW, const Vec& 
 // What an r–z pair adds to the two rings' sums, per radian (sph/geometry.hpp, ringRates, turns the
 // sums into rates). `r_i`, `r_j` = |x_i|, |x_j|, `dr` = r_i − r_j, F = F_i + F_j + F_v the pair
 // force (its parts as for ringPairDefect), `work_i`, `work_j` the pairWork of each side. A ring
-// far from the axis (`far_*`: r ≥ 2h) takes the compatible axial force
+// with `compatible_*` = 1 (r ≥ 2h, unless numerics.rz_axial_force = "area") takes the compatible
+// axial force
 //   G = r_i F_z − i's defect (= r_j F_z + j's = r_j F_i,z + r_i F_j,z + ½(r_i + r_j) F_v,z),
-// one value for both rings, so that their axial momentum is exact to round-off; a ring within 2h of
-// the axis takes the area-mass F_z and gets the analytic S_rz/(ρr) instead (ringRates). The
-// energy sums are r W minus the ring's energy defect, and for a far ring plus v_z times its axial
+// one value for both rings, so that their axial momentum is exact to round-off; any other ring
+// takes the area-mass F_z and gets the analytic S_rz/(ρr) instead (ringRates). The energy sums
+// are r W minus the ring's energy defect, and for a compatible ring plus v_z times its axial
 // defect: the work of the compatible axial force beyond the area-mass one, which keeps the rings'
 // energy exact (the hoop force's work v·dv_hoop is subtracted in ringRates). The axial sum of i
-// is added to i's, that of j subtracted from j's (as F). `far_*` is 1 or 0 and selects by
+// is added to i's, that of j subtracted from j's (as F). `compatible_*` is 1 or 0 and selects by
 // arithmetic (1·a + 0·b = a exactly for finite b), which keeps the batched loop in the vector units
 // (a branch there would not be if-converted).
 template <class R>
 struct RingPair {
-  R axial_i, axial_j;    // [N per radian] (r F) or, near the axis, [N/m] (F_z)
+  R axial_i, axial_j;    // [N per radian] (r F) or, area-mass rings, [N/m] (F_z)
   R energy_i, energy_j;  // [W per radian]
 };
 template <class R, class Vec>
 inline RingPair<R> ringPair(R r_i, R r_j, R dr, const Vec& F, const Vec& F_i, const Vec& F_j,
                             const Vec& F_v, const Vec& v_i, const Vec& v_j, R work_i, R work_j,
-                            R far_i, R far_j, bool density_weighted) {
+                            R compatible_i, R compatible_j, bool density_weighted) {
   const RingDefect<R> d = ringPairDefect(dr, F_i, F_j, F_v, v_i, v_j, density_weighted);
   const R G = r_i * F[1] - d.axial_momentum_i;  // one value for both rings: antisymmetric
-  const R near_i = R(1) - far_i, near_j = R(1) - far_j;
-  return {far_i * G + near_i * F[1], far_j * G + near_j * F[1],
-          r_i * work_i - d.energy_i + far_i * (v_i[1] * d.axial_momentum_i),
-          r_j * work_j - d.energy_j + far_j * (v_j[1] * d.axial_momentum_j)};
+  const R area_i = R(1) - compatible_i, area_j = R(1) - compatible_j;
+  return {compatible_i * G + area_i * F[1], compatible_j * G + area_j * F[1],
+          r_i * work_i - d.energy_i + compatible_i * (v_i[1] * d.axial_momentum_i),
+          r_j * work_j - d.energy_j + compatible_j * (v_j[1] * d.axial_momentum_j)};
 }
 
 }  // namespace undex::equations

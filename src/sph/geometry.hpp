@@ -75,7 +75,7 @@ struct RingRates {
 // Whether a ring at radius r (x, signed) with smoothing length h takes the area-mass axial force
 // with the analytic S_rz/(ρr) (ringRates): within 2h of the axis, or everywhere with
 // AxialForce::AreaWeighted.
-inline bool areaAxialForce(double r_m, double h_m, AxialForce form = AxialForce::Compatible) {
+inline bool areaAxialForce(double r_m, double h_m, AxialForce form) {
   return form == AxialForce::AreaWeighted || std::abs(r_m) < 2.0 * h_m;
 }
 
@@ -98,7 +98,7 @@ inline bool areaAxialForce(double r_m, double h_m, AxialForce form = AxialForce:
 // particles exchange (6e-5 of Σ m|v_z| in the blast test).
 inline RingRates ringRates(const Mat2& S, double rho, const Vec2& v, double r_m, double h_m,
                            double m_ring, const Vec2& pair_force, double pair_drho,
-                           double pair_energy, AxialForce form = AxialForce::Compatible) {
+                           double pair_energy, AxialForce form) {
   RingRates out;
   const bool area_axial = areaAxialForce(r_m, h_m, form);
   const double inv_r = GeometryPolicy::inverseRadius(r_m, h_m);

@@ -180,9 +180,11 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
         dr = r_i - r_j;  // the radii themselves: the same bits as from the positions
       else
         dr = R(std::abs(xs[std::size_t(k) * Dim]) - std::abs(xs[std::size_t(l) * Dim]));
-      const R far_i = ring_i > R(0) ? R(1) : R(0), far_j = ring_j > R(0) ? R(1) : R(0);
-      const auto rp = equations::ringPair(r_i, r_j, dr, fp.F, fp.F_i, fp.F_j, fp.F_v, vi, vj,
-                                          fp.work_i, fp.work_j, far_i, far_j, DensityWeighted);
+      const R compatible_i = ring_i > R(0) ? R(1) : R(0);
+      const R compatible_j = ring_j > R(0) ? R(1) : R(0);
+      const auto rp =
+          equations::ringPair(r_i, r_j, dr, fp.F, fp.F_i, fp.F_j, fp.F_v, vi, vj, fp.work_i,
+                              fp.work_j, compatible_i, compatible_j, DensityWeighted);
       B.F[0][p] = fp.F[0], B.F[1][p] = rp.axial_i, B.Fz_j[p] = rp.axial_j;
       B.de_i[p] = rp.energy_i, B.de_j[p] = rp.energy_j;
     } else {

@@ -267,11 +267,11 @@ void PairRates<Dim>::pairLoop() {
         // r_i − r_j from the doubles (before any rounding to float, as for x_ij).
         const double x_i = std::abs(slot_x_[k][0]), x_j = std::abs(slot_x_[l][0]);
         const R r_i = R(x_i), r_j = R(x_j);
-        const R far_i = (A.flags & kCompatibleAxial) ? R(1) : R(0);
-        const R far_j = (B.flags & kCompatibleAxial) ? R(1) : R(0);
+        const R compatible_i = (A.flags & kCompatibleAxial) ? R(1) : R(0);
+        const R compatible_j = (B.flags & kCompatibleAxial) ? R(1) : R(0);
         const auto rp =
             equations::ringPair(r_i, r_j, R(x_i - x_j), fp.F, fp.F_i, fp.F_j, fp.F_v, A.v, B.v,
-                                fp.work_i, fp.work_j, far_i, far_j, density_weighted);
+                                fp.work_i, fp.work_j, compatible_i, compatible_j, density_weighted);
         oa.dv[0] += fp.F[0], ob.dv[0] -= fp.F[0];
         oa.dv[1] += rp.axial_i, ob.dv[1] -= rp.axial_j;
         oa.de += rp.energy_i, ob.de += rp.energy_j;

@@ -193,7 +193,8 @@ TEST(Axisymmetric, BlastConservesMassAxialMomentumEnergy) {
 // force, so the axial momentum is no longer exact (each pair's (r_i − r_j) F_z stays unbalanced),
 // but the energy term is still the one compatible with the force each ring gets, so the energy is
 // as exact as above. Mass as above. Axial momentum: measured 3.1e-3 of Σ m|v_z| (the compatible
-// form's 5.9e-5); bound 1e-2, what a missing or mis-signed hoop force exceeds.
+// form's 5.9e-5); bound 1e-2, about three times the measured value: a guard against the imbalance
+// growing, not a check of the hoop force (the energy bound and the compatible test are those).
 TEST(Axisymmetric, AreaAxialForceBlastConservesMassAndEnergy) {
   const BlastBalance b = rzBlast(AxialForce::AreaWeighted);
   EXPECT_LT(std::abs(b.mass), 1e-14);
