@@ -462,17 +462,12 @@ void parseNumerics(const Reader& top, Scene& scene) {
                       : solid == "linear"  ? SolidGradient::Linear
                                            : SolidGradient::Kernel;
   if (nm.solid_gradient != SolidGradient::Kernel) {
-    // The conjugate solid force (sph/solid_stress.hpp) is written for the plane and the scalar
-    // pair loop so far: r–z needs its hoop work in the conjugate form, the batched loop the
-    // skipped strong pairs.
+    // The conjugate solid force (sph/solid_stress.hpp) is written for the plane and 3D so far:
+    // r–z needs its hoop work in the conjugate form.
     if (nm.geometry == GeometryKind::Axisymmetric)
       r.fail("solid_gradient", "'" + solid +
                                    "' is for plane strain and 3D so far; with geometry = "
                                    "\"axisymmetric\" use \"kernel\"");
-    if (nm.pair_kernel == PairKernel::Vector)
-      r.fail("solid_gradient", "'" + solid +
-                                   "' needs pair_kernel = \"scalar\" or \"auto\" (the batched "
-                                   "loop has the kernel form only)");
   }
   nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
   r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);

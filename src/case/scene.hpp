@@ -101,8 +101,8 @@ enum class DensityForm { PaperOwnMass, PaperVolume, StandardSumMj };
 enum class PairPrecision { Float64, Float32 };
 // The pair loop's code: one pair at a time (scalar), or batches of pairs in the vector units
 // (sph/pair_batch.hpp); both give the same bits in 1D, plane strain and r–z, and agree to round-off
-// in 3D. Auto (the default) takes the vector loop wherever it has the settings' physics (it has
-// the kernel solid gradient only), the scalar loop otherwise: usesVectorPairLoop below.
+// in 3D. Auto (the default) takes the vector loop, which has every setting's physics (the
+// conjugate solid gradients too): usesVectorPairLoop below.
 enum class PairKernel { Auto, Scalar, Vector };
 // The stress divergence between two particles that both carry strength (sph/solid_stress.hpp):
 // the SPH pair form of the rest of the solver (kernel), or the energy-conjugate force of a
@@ -183,11 +183,10 @@ struct Numerics {
   int threads = 0;                    // 0: OpenMP default
 };
 
-// Whether the pair loop runs batched in the vector units (numerics.pair_kernel): "auto" takes it
-// unless solid_gradient ≠ kernel, whose conjugate solid force only the scalar loop has.
+// Whether the pair loop runs batched in the vector units (numerics.pair_kernel): "auto" and
+// "vector" take it.
 inline bool usesVectorPairLoop(const Numerics& num) {
-  if (num.pair_kernel == PairKernel::Auto) return num.solid_gradient == SolidGradient::Kernel;
-  return num.pair_kernel == PairKernel::Vector;
+  return num.pair_kernel != PairKernel::Scalar;
 }
 
 struct RenderRegion {

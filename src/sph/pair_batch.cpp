@@ -139,8 +139,11 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
     // r–z: each particle's own stress ∇W (the force's parts, equations::pairForceParts); else
     // the pair's stress ∇W on each side.
     V si_g, sj_g;
+    // A strong pair under a conjugate solid gradient: no stress but the artificial stress, as
+    // the scalar loop's zeroed σ (0·σ is ±0, and ±0 + fⁿR is fⁿR but for a zero's sign).
+    const R keep = B.keep_stress[p];
     if constexpr (Isotropic) {
-      const R pi_own = A(Rec::kSigma), pj_own = Bq(Rec::kSigma);  // σ_00 = −p
+      const R pi_own = keep * A(Rec::kSigma), pj_own = keep * Bq(Rec::kSigma);  // σ_00 = −p
       if constexpr (kPairStress) {  // equations::densityWeightedStress, one element
         const R inv = R(1) / (rhoi + rhoj);
         si_g = ((rhoj * inv) * pi_own + (rhoi * inv) * pj_own) * gradW;
@@ -153,7 +156,7 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
       const R fn = B.fn[p];
       M sia, sja, aia, aja;
       for (int a = 0; a < Dim * Dim; ++a) {
-        sia.a[a] = A(Rec::kSigma + a), sja.a[a] = Bq(Rec::kSigma + a);
+        sia.a[a] = keep * A(Rec::kSigma + a), sja.a[a] = keep * Bq(Rec::kSigma + a);
         aia.a[a] = A(Rec::kArt + a), aja.a[a] = Bq(Rec::kArt + a);
       }
       const M si_own = sia + fn * aia;
@@ -202,13 +205,16 @@ template <class R, int Dim>
                                               const BatchSettings& set, PairBatch<R, Dim>& B) {
   using Rec = SlotRecords<R, Dim>;
   const bool rz = Dim == 2 && set.axisymmetric, correct = set.gradient_correction;
+  const bool conj = set.conjugate_solid;
   const std::size_t stride = std::size_t(S.out_stride);
   for (std::size_t p = 0; p < B.n; ++p) {
     const std::uint32_t k = B.k[p], l = B.l[p];
     R* oi = S.out + k * stride;
     R* oj = S.out + l * stride;
-    oi[Rec::kDrho] += B.drho_i[p];
-    oj[Rec::kDrho] += B.drho_j[p];
+    // Conjugate solid gradient: a strong particle's ρ̇ is SolidStress's (the scalar loop's
+    // own_rho).
+    if (!(conj && (S.flags[k] & kStrength))) oi[Rec::kDrho] += B.drho_i[p];
+    if (!(conj && (S.flags[l] & kStrength))) oj[Rec::kDrho] += B.drho_j[p];
     oi[Rec::kMu] = std::max(oi[Rec::kMu], B.mu[p]);
     oj[Rec::kMu] = std::max(oj[Rec::kMu], B.mu[p]);
     for (int a = 0; a < Dim; ++a) {
@@ -218,7 +224,7 @@ template <class R, int Dim>
     }
     oi[Rec::kDe] += B.de_i[p];
     oj[Rec::kDe] += B.de_j[p];
-    if ((S.flags[k] | S.flags[l]) & kStrength) {
+    if (!conj && ((S.flags[k] | S.flags[l]) & kStrength)) {
       const R ai = B.a_i[p], aj = B.a_j[p];
       for (int a = 0; a < Dim; ++a)
         for (int b = 0; b < Dim; ++b) {

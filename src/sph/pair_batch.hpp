@@ -59,6 +59,11 @@ struct SlotRecords {
 struct BatchSettings {
   DensityForm density;
   bool density_weighted, axisymmetric, gradient_correction;
+  // numerics.solid_gradient ≠ kernel: SolidStress has the strong particles' stress divergence,
+  // density rate and velocity gradient (PairRates::pairLoop), so the batch leaves them out: a
+  // pair with keep_stress = 0 uses no stress but its artificial stress, a strong slot takes no
+  // dρ/dt, and no slot its L.
+  bool conjugate_solid;
   double av_alpha, av_beta, art_n, inv_h_over_dx;
   int art_whole_n;  // equations::wholeExponent(art_n)
 };
@@ -70,6 +75,9 @@ struct PairBatch {
   std::size_t n = 0;
   std::uint32_t k[kCapacity], l[kCapacity];
   R dx[Dim][kCapacity], r2[kCapacity], h[kCapacity];
+  // 0 for a pair of two strong particles of one material under a conjugate solid gradient
+  // (their stress is SolidStress's; BatchSettings::conjugate_solid), else 1.
+  R keep_stress[kCapacity];
   // Results of step 1.
   R F[Dim][kCapacity], drho_i[kCapacity], drho_j[kCapacity], de_i[kCapacity], de_j[kCapacity];
   R mu[kCapacity];

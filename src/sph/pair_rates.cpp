@@ -315,19 +315,7 @@ void PairRates<Dim>::pairLoop() {
         });
     return local;
   });
-  if (conj)
-    solid_.finish(
-        [&](std::size_t k) {
-          const SlotIn<R>& s = slot_in[k];
-          typename SolidStress<Dim>::Node node;
-          node.x = slot_x_[k], node.h = slot_h_[k];
-          node.v = s.v.template cast<double>();
-          node.V = double(s.V), node.rho = double(s.rho);
-          node.sigma = s.sigma.template cast<double>();
-          node.mat = P_->mat[order[k]];
-          return node;
-        },
-        [&](std::size_t k) { return !(slot_in[k].flags & kGhost); }, num_.kernel);
+  if (conj) finishSolidStress<R>();
 }
 
 template <int Dim>
@@ -394,21 +382,29 @@ void PairRates<Dim>::pairLoopBatched() {
   gatherSlots<R>();
   SlotSet<R>& set = slots<R>();
   const batch::SlotRecords<R, Dim> S = records<R>();
-  const batch::BatchSettings settings{num_.density,
-                                      num_.density_weighted_stress,
-                                      geom_.axisymmetric(),
-                                      num_.gradient_correction,
-                                      num_.av_alpha,
-                                      num_.av_beta,
-                                      num_.artificial_stress_n,
-                                      1.0 / num_.h_over_dx,
-                                      equations::wholeExponent(num_.artificial_stress_n)};
+  const batch::BatchSettings settings{
+      num_.density,         num_.density_weighted_stress,
+      geom_.axisymmetric(), num_.gradient_correction,
+      conjugateSolid(),     num_.av_alpha,
+      num_.av_beta,         num_.artificial_stress_n,
+      1.0 / num_.h_over_dx, equations::wholeExponent(num_.artificial_stress_n)};
   const KernelKind kernel = num_.kernel;
   const double support = num_.kernel == KernelKind::WendlandC2 ? WendlandC2<Dim>::kSupport
                                                                : CubicSpline<Dim>::kSupport;
   const std::size_t threads = std::size_t(std::max(1, omp_get_max_threads()));
   if (set.batches.size() < threads) set.batches.resize(threads);
   const unsigned char* flags = set.flags.data();
+  // numerics.solid_gradient ≠ kernel: the strong pairs of one material go to SolidStress too, in
+  // the scalar loop's order (pairLoop), and the batch leaves their stress out.
+  const bool conj = conjugateSolid();
+  const auto& order = grid_->order();
+  auto strongPair = [&](std::uint32_t k, std::uint32_t l) {
+    return (flags[k] & flags[l] & kStrength) && P_->mat[order[k]] == P_->mat[order[l]];
+  };
+  if (conj)
+    solid_.begin(
+        set.flags.size(), [&](std::size_t k) { return bool(flags[k] & kStrength); },
+        std::size_t(stripeCount()));
   // The scalar loop's stripes and visiting order (pairLoop); each thread queues its stripe's
   // interacting pairs in that order and has them evaluated a batch at a time.
   pairs_ = overStripes([&](std::int64_t stripe) {
@@ -418,9 +414,12 @@ void PairRates<Dim>::pairLoopBatched() {
     forEachPairInSupport(
         stripe, support,
         [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2, double hij) {
+          const bool strong = conj && strongPair(k, l);
+          if (strong) solid_.addPair(std::size_t(stripe), k, l);
           if (flags[k] & flags[l] & kGhost) return;  // acts on no real particle
           const std::size_t p = B.n++;
           B.k[p] = k, B.l[p] = l;
+          B.keep_stress[p] = strong ? R(0) : R(1);
           for (int a = 0; a < Dim; ++a) B.dx[a][p] = R(dx[a]);
           B.r2[p] = R(r2), B.h[p] = R(hij);
           ++local;
@@ -429,6 +428,40 @@ void PairRates<Dim>::pairLoopBatched() {
     if (B.n > 0) batch::evaluatePairBatch(S, settings, B, kernel);
     return local;
   });
+  if (conj) finishSolidStress<R>();
+}
+
+template <int Dim>
+template <class R>
+void PairRates<Dim>::finishSolidStress() {
+  // The fits' nodes from the slots' values as the pair loop saw them (in R, as the pair sums):
+  // the scalar loop's records or the batched loop's columns.
+  SlotSet<R>& set = slots<R>();
+  const auto& order = grid_->order();
+  const bool batched = this->batched();
+  using Rec = batch::SlotRecords<R, Dim>;
+  const std::size_t ns = batched ? set.flags.size() : set.in.size();
+  auto column = [&](int c, std::size_t k) { return double(set.cols_in[std::size_t(c) * ns + k]); };
+  solid_.finish(
+      [&](std::size_t k) {
+        typename SolidStress<Dim>::Node node;
+        node.x = slot_x_[k], node.h = slot_h_[k];
+        node.mat = P_->mat[order[k]];
+        if (batched) {
+          for (int a = 0; a < Dim; ++a) node.v[a] = column(Rec::kV + a, k);
+          node.V = column(Rec::kVol, k), node.rho = column(Rec::kRho, k);
+          for (int a = 0; a < Dim; ++a)
+            for (int b = 0; b < Dim; ++b) node.sigma(a, b) = column(Rec::kSigma + a * Dim + b, k);
+        } else {
+          const SlotIn<R>& s = set.in[k];
+          node.v = s.v.template cast<double>();
+          node.V = double(s.V), node.rho = double(s.rho);
+          node.sigma = s.sigma.template cast<double>();
+        }
+        return node;
+      },
+      [&](std::size_t k) { return !((batched ? set.flags[k] : set.in[k].flags) & kGhost); },
+      num_.kernel);
 }
 
 template <int Dim>

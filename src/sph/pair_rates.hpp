@@ -62,6 +62,8 @@ class PairRates {
   void pairLoop();  // numerics.pair_kernel = scalar: one pair at a time
   template <class R>
   void pairLoopBatched();  // numerics.pair_kernel = vector: batches (sph/pair_batch.hpp)
+  template <class R>
+  void finishSolidStress();  // either loop, solid_gradient ≠ kernel: the fits and their force
   // Both loops' traversal: `body(stripe)` for every stripe of kStripeRows cell rows (even stripes
   // in parallel, then odd), summing the pair counts it returns; and, within a stripe, f(k, l,
   // x_kl, r², h_kl) for each slot pair within `support`·h_kl (in units of h).

@@ -337,10 +337,6 @@ std::vector<BadCase> badCases() {
        "got an array"},
       {"unknown solid gradient", edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_gradient = \"cubic\""),
        5, "numerics.solid_gradient", "unknown value 'cubic'"},
-      {"solid gradient with the vector loop",
-       edit("dx = \"5 mm\"",
-            "dx = \"5 mm\"\npair_kernel = \"vector\"\nsolid_gradient = \"quadratic\""),
-       6, "numerics.solid_gradient", "needs pair_kernel = \"scalar\""},
       {"solid gradient in r-z",
        edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"\nsolid_gradient = \"linear\""), 6,
        "numerics.solid_gradient", "is for plane strain and 3D so far"},
@@ -675,15 +671,19 @@ TEST(CaseFile, ProbeIntervalAndRevolvedSeries) {
   EXPECT_EQ(sc.outputs.revolve_sectors, 24);
 }
 
-// numerics.pair_kernel: "auto" (the default) runs the vector loop unless the settings need the
-// scalar loop's physics (solid_gradient ≠ kernel); "scalar" and "vector" are taken as given.
-TEST(CaseFile, PairKernelAutoTakesTheVectorLoopWhereItHasThePhysics) {
+// numerics.pair_kernel: "auto" (the default) runs the vector loop, which has every setting's
+// physics (the conjugate solid gradients too); "scalar" and "vector" are taken as given.
+TEST(CaseFile, PairKernelAutoTakesTheVectorLoop) {
   Scene sc = parseCase(kBase, "k.toml");
   EXPECT_EQ(sc.numerics.pair_kernel, PairKernel::Auto);
   EXPECT_TRUE(usesVectorPairLoop(sc.numerics));
   sc = parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_gradient = \"quadratic\""), "k.toml");
   EXPECT_EQ(sc.numerics.pair_kernel, PairKernel::Auto);
-  EXPECT_FALSE(usesVectorPairLoop(sc.numerics));
+  EXPECT_TRUE(usesVectorPairLoop(sc.numerics));
+  sc = parseCase(edit("dx = \"5 mm\"",
+                      "dx = \"5 mm\"\npair_kernel = \"vector\"\nsolid_gradient = \"quadratic\""),
+                 "k.toml");
+  EXPECT_TRUE(usesVectorPairLoop(sc.numerics));
   sc = parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\npair_kernel = \"scalar\""), "k.toml");
   EXPECT_FALSE(usesVectorPairLoop(sc.numerics));
   sc = parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\npair_kernel = \"vector\""), "k.toml");

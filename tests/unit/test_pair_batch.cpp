@@ -30,6 +30,7 @@ struct Variant {
   bool density_weighted = true;
   bool gradient_correction = false;
   AxialForce axial_force = AxialForce::Compatible;  // r–z only
+  SolidGradient solid = SolidGradient::Kernel;      // plane strain and 3D
 };
 
 Simulation<2> plateBlast(const Variant& var, PairKernel pair_kernel) {
@@ -41,6 +42,7 @@ Simulation<2> plateBlast(const Variant& var, PairKernel pair_kernel) {
   num.density_weighted_stress = var.density_weighted;
   num.gradient_correction = var.gradient_correction;
   num.rz_axial_force = var.axial_force;
+  num.solid_gradient = var.solid;
   num.pair_kernel = pair_kernel;
   // Plane strain: the plane x = 0 (half model, keep x < 0); r–z: the axis (keep r ≥ 0).
   const bool rz = var.geometry == GeometryKind::Axisymmetric;
@@ -83,7 +85,10 @@ std::string name(const Variant& v) {
          (v.kernel == KernelKind::WendlandC2 ? ", Wendland" : ", cubic") +
          (v.density_weighted ? ", Hu-Adams" : ", own stress") +
          (v.gradient_correction ? ", corrected gradient" : "") +
-         (v.axial_force == AxialForce::AreaWeighted ? ", area axial force" : "");
+         (v.axial_force == AxialForce::AreaWeighted ? ", area axial force" : "") +
+         (v.solid == SolidGradient::Quadratic ? ", quadratic solid gradient"
+          : v.solid == SolidGradient::Linear  ? ", linear solid gradient"
+                                              : "");
 }
 
 void expectSameBits(const Variant& var, int steps = 40) {
@@ -114,6 +119,17 @@ TEST(PairBatch, SameBitsAsTheScalarLoopPlaneStrain) {
   expectSameBits({});
   expectSameBits({.density_weighted = false, .gradient_correction = true});
   expectSameBits({.kernel = KernelKind::WendlandC2});
+}
+
+// The conjugate solid gradients (sph/solid_stress.hpp): the strong pairs go to SolidStress in
+// the scalar loop's order and the batch leaves their stress, ρ̇ and L out, so the bits are the
+// scalar loop's here too (the plate is 4 particles thick: its surface rows take the fits'
+// stiffness bound as well).
+TEST(PairBatch, SameBitsAsTheScalarLoopWithTheConjugateSolidGradients) {
+  expectSameBits({.solid = SolidGradient::Quadratic});
+  expectSameBits({.density_weighted = false, .solid = SolidGradient::Quadratic});
+  expectSameBits({.precision = PairPrecision::Float32, .solid = SolidGradient::Quadratic});
+  expectSameBits({.kernel = KernelKind::WendlandC2, .solid = SolidGradient::Linear});
 }
 
 TEST(PairBatch, SameBitsAsTheScalarLoopAxisymmetric) {
@@ -176,54 +192,61 @@ TEST(PairBatch, SameBitsAsTheScalarLoop1D) {
 // not yet pinned down). So this asserts round-off agreement of the state after 30 steps, relative
 // to each field's largest value (measured 2.7e-16): bound 1e-12, far below any real difference of
 // a pair term.
+// The quadratic solid gradient in 3D likewise (its fits' sums are SolidStress's, the same in
+// both loops), with the same bound.
 TEST(PairBatch, RoundOffAgreementWithTheScalarLoop3D) {
-  auto blast = [](PairKernel kernel) {
-    Numerics num;
-    num.dx_m = 3e-3;
-    num.pair_kernel = kernel;
-    num.symmetry = {SymmetryPlane{0, 0.0}, SymmetryPlane{2, 0.0, true}};
-    InitialParticles<3> init;
-    for (double x = -0.0015; x > -0.036; x -= num.dx_m)
-      for (double y = -0.03; y < 0.024; y += num.dx_m)
-        for (double z = 0.0015; z < 0.036; z += num.dx_m) {
-          const bool tnt = std::sqrt(x * x + (y + 0.012) * (y + 0.012) + z * z) < 0.009;
-          const bool steel = y > 0.0 && y < 0.009;
-          init.x.push_back(Vec<3>(x, y, z));
-          init.volume.push_back(num.dx_m * num.dx_m * num.dx_m);
-          const int mat = tnt ? 0 : steel ? 2 : 1;
-          init.mat.push_back(mat);
-          init.body.push_back(mat);
-        }
-    DetonationSetup<3> det;
-    det.mode = Detonation::Mode::Programmed;
-    det.point = Vec<3>(0.0, -0.012, 0.0);
-    Simulation<3> sim({materialPreset("tnt"), materialPreset("water"), materialPreset("steel")},
-                      num, init, det);
-    for (int s = 0; s < 30; ++s) sim.step();
-    return sim;
-  };
-  const Simulation<3> a = blast(PairKernel::Scalar);
-  const Simulation<3> b = blast(PairKernel::Vector);
-  const auto &P = a.particles(), &Q = b.particles();
-  ASSERT_EQ(P.n_real, Q.n_real);
-  double v_max = 0, e_max = 0, s_max = 0, rho_max = 0;
-  for (std::size_t i = 0; i < P.n_real; ++i) {
-    ASSERT_EQ(P.id[i], Q.id[i]);
-    v_max = std::max(v_max, P.v[i].norm()), e_max = std::max(e_max, std::abs(P.e[i]));
-    rho_max = std::max(rho_max, P.rho[i]);
-    if (P.mat[i] == 2) s_max = std::max(s_max, P.S[i].cwiseAbs().maxCoeff());
+  for (SolidGradient solid : {SolidGradient::Kernel, SolidGradient::Quadratic}) {
+    auto blast = [solid](PairKernel kernel) {
+      Numerics num;
+      num.dx_m = 3e-3;
+      num.pair_kernel = kernel;
+      num.solid_gradient = solid;
+      num.symmetry = {SymmetryPlane{0, 0.0}, SymmetryPlane{2, 0.0, true}};
+      InitialParticles<3> init;
+      for (double x = -0.0015; x > -0.036; x -= num.dx_m)
+        for (double y = -0.03; y < 0.024; y += num.dx_m)
+          for (double z = 0.0015; z < 0.036; z += num.dx_m) {
+            const bool tnt = std::sqrt(x * x + (y + 0.012) * (y + 0.012) + z * z) < 0.009;
+            const bool steel = y > 0.0 && y < 0.009;
+            init.x.push_back(Vec<3>(x, y, z));
+            init.volume.push_back(num.dx_m * num.dx_m * num.dx_m);
+            const int mat = tnt ? 0 : steel ? 2 : 1;
+            init.mat.push_back(mat);
+            init.body.push_back(mat);
+          }
+      DetonationSetup<3> det;
+      det.mode = Detonation::Mode::Programmed;
+      det.point = Vec<3>(0.0, -0.012, 0.0);
+      Simulation<3> sim({materialPreset("tnt"), materialPreset("water"), materialPreset("steel")},
+                        num, init, det);
+      for (int s = 0; s < 30; ++s) sim.step();
+      return sim;
+    };
+    const Simulation<3> a = blast(PairKernel::Scalar);
+    const Simulation<3> b = blast(PairKernel::Vector);
+    const auto &P = a.particles(), &Q = b.particles();
+    ASSERT_EQ(P.n_real, Q.n_real);
+    double v_max = 0, e_max = 0, s_max = 0, rho_max = 0;
+    for (std::size_t i = 0; i < P.n_real; ++i) {
+      ASSERT_EQ(P.id[i], Q.id[i]);
+      v_max = std::max(v_max, P.v[i].norm()), e_max = std::max(e_max, std::abs(P.e[i]));
+      rho_max = std::max(rho_max, P.rho[i]);
+      if (P.mat[i] == 2) s_max = std::max(s_max, P.S[i].cwiseAbs().maxCoeff());
+    }
+    EXPECT_GT(s_max, 1e8);  // the blast has reached and stressed the plate
+    EXPECT_EQ(a.pairCount(), b.pairCount());
+    double diff = 0.0;
+    for (std::size_t i = 0; i < P.n_real; ++i)
+      diff = std::max({diff, (P.v[i] - Q.v[i]).norm() / v_max, std::abs(P.e[i] - Q.e[i]) / e_max,
+                       std::abs(P.rho[i] - Q.rho[i]) / rho_max,
+                       (P.S[i] - Q.S[i]).cwiseAbs().maxCoeff() / s_max,
+                       (P.x[i] - Q.x[i]).norm() / 3e-3});
+    std::printf(
+        "3D vector against scalar loop after 30 steps (%s solid gradient): largest "
+        "relative difference %.2e\n",
+        solid == SolidGradient::Kernel ? "kernel" : "quadratic", diff);
+    EXPECT_LT(diff, 1e-12);
   }
-  EXPECT_GT(s_max, 1e8);  // the blast has reached and stressed the plate
-  EXPECT_EQ(a.pairCount(), b.pairCount());
-  double diff = 0.0;
-  for (std::size_t i = 0; i < P.n_real; ++i)
-    diff = std::max({diff, (P.v[i] - Q.v[i]).norm() / v_max, std::abs(P.e[i] - Q.e[i]) / e_max,
-                     std::abs(P.rho[i] - Q.rho[i]) / rho_max,
-                     (P.S[i] - Q.S[i]).cwiseAbs().maxCoeff() / s_max,
-                     (P.x[i] - Q.x[i]).norm() / 3e-3});
-  std::printf("3D vector against scalar loop after 30 steps: largest relative difference %.2e\n",
-              diff);
-  EXPECT_LT(diff, 1e-12);
 }
 
 // Any thread count: the batches follow the stripes, which do not depend on it.
