@@ -98,7 +98,8 @@ std::string pvtpText(vtkPolyData* like, const std::vector<std::string>& pieces) 
   return t;
 }
 
-void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding) {
+void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding,
+              VtpCompression compression) {
   writeFileAtomically(path, [&](const fs::path& temp) {
     vtkNew<vtkXMLPolyDataWriter> writer;
     std::string errors;
@@ -114,7 +115,10 @@ void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding
     } else {
       writer->SetDataModeToBinary();  // base64 inside each <DataArray>: no <AppendedData>
     }
-    writer->SetCompressorTypeToZLib();
+    if (compression == VtpCompression::LZ4)
+      writer->SetCompressorTypeToLZ4();
+    else
+      writer->SetCompressorTypeToZLib();
     writer->SetHeaderTypeToUInt64();  // > 4 GiB arrays stay addressable
     writer->SetIdTypeToInt64();
     const int ok = writer->Write();
@@ -147,7 +151,7 @@ fs::path VtpSeriesWriter::write(const ParticleView& view) {
 fs::path VtpSeriesWriter::write(vtkPolyData* particles) {
   const std::string relative = fmt::format("vtp/particles_{:05d}.vtp", next_index_);
   const fs::path path = dir_ / relative;
-  writeVtp(particles, path, options_.encoding);
+  writeVtp(particles, path, options_.encoding, options_.compression);
   std::vector<PvdEntry> updated = entries_;
   updated.push_back({timeOf(particles), relative});
   writePvd(pvdPath(), updated);  // only now does the series list the new file
@@ -158,7 +162,7 @@ fs::path VtpSeriesWriter::write(vtkPolyData* particles) {
 
 fs::path VtpSeriesWriter::writePiece(vtkPolyData* piece, int rank) {
   const fs::path path = dir_ / fmt::format("vtp/particles_{:05d}_p{:04d}.vtp", next_index_, rank);
-  writeVtp(piece, path, options_.encoding);
+  writeVtp(piece, path, options_.encoding, options_.compression);
   return path;
 }
 

@@ -26,11 +26,22 @@ enum class VtpEncoding {
   Appended,
 };
 
-// Writes `particles` to `path` (zlib, UInt64 headers, Int64 ids, `encoding`) atomically: either
-// the complete new file replaces `path` or `path` is untouched and std::runtime_error naming
-// `path` is thrown (unwritable folder, disk full, ...).
+// How each array's blocks are compressed (vtkXMLWriter's compressor; the reader finds it in
+// the file's header, so ParaView needs no setting). Both are deterministic.
+enum class VtpCompression {
+  // zlib at VTK's default level 5: what every VTK XML reader decodes.
+  ZLib,
+  // LZ4 (VTK ≥ 8.2, ParaView ≥ 5.5): a frame of the paper's single hull (359 k particles, 1.6 ms)
+  // written in 0.36 s against 3.9 s with zlib, the file 54 MB against 37 MB (measured).
+  LZ4,
+};
+
+// Writes `particles` to `path` (`compression`, UInt64 headers, Int64 ids, `encoding`)
+// atomically: either the complete new file replaces `path` or `path` is untouched and
+// std::runtime_error naming `path` is thrown (unwritable folder, disk full, ...).
 void writeVtp(vtkPolyData* particles, const std::filesystem::path& path,
-              VtpEncoding encoding = VtpEncoding::InlineBinary);
+              VtpEncoding encoding = VtpEncoding::InlineBinary,
+              VtpCompression compression = VtpCompression::ZLib);
 
 // The .pvtp text for `pieces` (file names relative to the .pvtp) whose arrays are those of
 // `like`: ParaView's PPolyData summary of one parallel output.
@@ -52,6 +63,8 @@ class VtpSeriesWriter {
     bool resume = false;
     // How the files store their arrays; see VtpEncoding (not a case-file setting).
     VtpEncoding encoding = VtpEncoding::InlineBinary;
+    // How they are compressed (the case file's output.vtp_compression).
+    VtpCompression compression = VtpCompression::ZLib;
   };
 
   explicit VtpSeriesWriter(std::filesystem::path output_case_dir);

@@ -655,15 +655,20 @@ int execute(const Scene& scene, const RunOptions& options, const fs::path& out,
   // metrics, the CSV series and the messages.
   const parallel::Communicator& comm = sim.communicator();
   const bool distributed = comm.distributed(), root = comm.rank() == 0;
-  render::VtpSeriesWriter series(
-      out, {.mirror_full_model = scene.outputs.mirror_full_model, .resume = resume != nullptr});
+  const render::VtpCompression compression =
+      scene.outputs.vtp_compression == Outputs::Compression::LZ4 ? render::VtpCompression::LZ4
+                                                                 : render::VtpCompression::ZLib;
+  render::VtpSeriesWriter series(out, {.mirror_full_model = scene.outputs.mirror_full_model,
+                                       .resume = resume != nullptr,
+                                       .compression = compression});
   // r–z with output.revolve_sectors: a second series of the scene revolved into 3D,
   // <out>/revolved/particles.pvd and revolved/vtp/particles_NNNNN.vtp (README, ParaView).
   std::optional<render::VtpSeriesWriter> revolved;
   if (scene.outputs.vtp && scene.outputs.revolve_sectors > 0)
     revolved.emplace(
         out / "revolved",
-        render::VtpSeriesWriter::Options{.mirror_full_model = false, .resume = resume != nullptr});
+        render::VtpSeriesWriter::Options{
+            .mirror_full_model = false, .resume = resume != nullptr, .compression = compression});
   const auto names = bodyNames(scene);
   DriverState<Dim> st;
   st.probes = makeProbes(scene, sim);

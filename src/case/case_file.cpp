@@ -1339,9 +1339,9 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
   const toml::table* t = top.optTable("output");
   if (!t) return;
   Reader r(top.file(), *t, "output",
-           {"interval", "probe_interval", "vtp", "frames", "mirror", "revolve_sectors", "cut",
-            "pressure_region", "pressure_range", "strain_region", "strain_range", "image_size",
-            "montage_times"});
+           {"interval", "probe_interval", "vtp", "vtp_compression", "frames", "mirror",
+            "revolve_sectors", "cut", "pressure_region", "pressure_range", "strain_region",
+            "strain_range", "image_size", "montage_times"});
   if (auto v = r.optPositive("interval", Dimension::Time)) {
     o.interval_s = *v;
     if (o.interval_s > end)
@@ -1360,6 +1360,9 @@ void parseOutput(const Reader& top, Scene& scene, const CaseInfo& info) {
                                    " s; leave it out to sample the probes after every step");
   }
   o.vtp = r.boolean("vtp", o.vtp);
+  o.vtp_compression = r.choice("vtp_compression", {"zlib", "lz4"}, "zlib") == "lz4"
+                          ? Outputs::Compression::LZ4
+                          : Outputs::Compression::ZLib;
   o.frames = r.boolean("frames", o.frames);
   o.mirror_full_model = r.boolean("mirror", o.mirror_full_model);
   o.revolve_sectors = static_cast<int>(r.integer("revolve_sectors", 0, 0, 360));

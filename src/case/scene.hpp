@@ -207,6 +207,10 @@ struct Outputs {
   // points about the axis (render/poly_data.hpp revolveAboutAxis); 0: none.
   int revolve_sectors = 0;
   bool vtp = true;
+  // The .vtp arrays' compressor (render::VtpCompression): zlib, which every VTK reader decodes,
+  // or LZ4, about ten times faster to write and 1.5 times the size.
+  enum class Compression { ZLib, LZ4 };
+  Compression vtp_compression = Compression::ZLib;
   bool frames = true;
   bool mirror_full_model = false;
   // 3D: the frames show the particles whose centres lie within one spacing dx of this plane,

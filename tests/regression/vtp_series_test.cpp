@@ -182,6 +182,22 @@ TEST(VtpSeries, AppendedEncodingStillRoundTrips) {
   EXPECT_TRUE(slurp(dir / "again_inline.vtp") == b_bytes);
 }
 
+// output.vtp_compression = "lz4": the header names the compressor (VTK's reader picks it from
+// there), the arrays read back exactly, and a rewrite gives the same bytes.
+TEST(VtpSeries, Lz4CompressionRoundTripsExactly) {
+  const fs::path dir = freshDir("lz4");
+  SyntheticState state(2, 2e-4, 20);
+  VtpSeriesWriter lz4(dir / "lz4", {.compression = VtpCompression::LZ4});
+  const fs::path a = lz4.write(state.view());
+  const std::string bytes = slurp(a);
+  EXPECT_NE(bytes.find("compressor=\"vtkLZ4DataCompressor\""), std::string::npos);
+  EXPECT_EQ(bytes.find("vtkZLibDataCompressor"), std::string::npos);
+  expectSameAsView(state.view(), readBack(a));
+  writeVtp(toPolyData(state.view()), dir / "again.vtp", VtpEncoding::InlineBinary,
+           VtpCompression::LZ4);
+  EXPECT_TRUE(slurp(dir / "again.vtp") == bytes);
+}
+
 // Borrowed arrays are the view's own memory (nothing copied), and the file written from them is
 // byte-identical to the one written from a copy: borrowing saves memory and changes no output.
 TEST(VtpSeries, BorrowedViewWritesTheSameBytesAsACopy) {

@@ -377,6 +377,9 @@ std::vector<BadCase> badCases() {
       {"revolve not an integer",
        edit("interval = \"10 us\"", "interval = \"10 us\"\nrevolve_sectors = 8.5"), 28,
        "output.revolve_sectors", "expected an integer"},
+      {"unknown vtp compression",
+       edit("interval = \"10 us\"", "interval = \"10 us\"\nvtp_compression = \"gzip\""), 28,
+       "output.vtp_compression", "unknown value 'gzip'"},
       {"revolve without vtp",
        edit("interval = \"10 us\"", "interval = \"10 us\"\nvtp = false\nrevolve_sectors = 8")
            .replace(kBase.find("position = [-0.2, 0]"), 20, "position = [0.2, 0.0]")
@@ -669,6 +672,14 @@ TEST(CaseFile, ProbeIntervalAndRevolvedSeries) {
   rz.replace(rz.find("position = [-0.2, 0]"), 20, "position = [0.2, 0.0]");
   sc = parseCase(rz, "o.toml");
   EXPECT_EQ(sc.outputs.revolve_sectors, 24);
+}
+
+// [output] vtp_compression: zlib (default) or lz4.
+TEST(CaseFile, VtpCompression) {
+  EXPECT_EQ(parseCase(kBase, "o.toml").outputs.vtp_compression, Outputs::Compression::ZLib);
+  const Scene sc = parseCase(
+      edit("interval = \"10 us\"", "interval = \"10 us\"\nvtp_compression = \"lz4\""), "o.toml");
+  EXPECT_EQ(sc.outputs.vtp_compression, Outputs::Compression::LZ4);
 }
 
 // numerics.pair_kernel: "auto" (the default) runs the vector loop, which has every setting's
