@@ -32,8 +32,8 @@ enum class VtpCompression {
   // zlib at VTK's default level 5: what every VTK XML reader decodes.
   ZLib,
   // LZ4 (in VTK's XML writer and readers since VTK 8, 2017): a frame of the paper's single hull
-  // (359 k particles, 1.6 ms)
-  // written in 0.36 s against 3.9 s with zlib, the file 54 MB against 37 MB (measured).
+  // (359 k particles, 1.6 ms) written in 0.36 s against 3.9 s with zlib, the file 54 MB against
+  // 37 MB (measured).
   LZ4,
 };
 
