@@ -31,9 +31,9 @@ enum class VtpEncoding {
 enum class VtpCompression {
   // zlib at VTK's default level 5: what every VTK XML reader decodes.
   ZLib,
-  // LZ4 (in VTK's XML writer and readers since VTK 8, 2017): a frame of the paper's single hull
-  // (359 k particles, 1.6 ms) written in 0.36 s against 3.9 s with zlib, the file 54 MB against
-  // 37 MB (measured).
+  // LZ4 (in VTK's XML writer and readers since VTK 8, 2017): the paper's single hull (359 k
+  // particles, 161 files to 1.6 ms) ran in 430 s against 540 s with zlib, its last file 53.6 MB
+  // against 36.6 MB (measured).
   LZ4,
 };
 

@@ -208,7 +208,7 @@ struct Outputs {
   int revolve_sectors = 0;
   bool vtp = true;
   // The .vtp arrays' compressor (render::VtpCompression): zlib, which every VTK reader decodes,
-  // or LZ4, about ten times faster to write and 1.5 times the size.
+  // or LZ4, faster to write and 1.5 times the size (SCHEMA.md, [output]).
   enum class Compression { ZLib, LZ4 };
   Compression vtp_compression = Compression::ZLib;
   bool frames = true;

@@ -216,15 +216,10 @@ void PairRates<Dim>::pairLoop() {
   // divergence from SolidStress (collected here, evaluated after the loop); a strong particle's
   // density rate and velocity gradient come from there too, so the loop leaves them out.
   const bool conj = conjugateSolid();
-  const auto& order = grid_->order();
   auto strongPair = [&](std::uint32_t k, std::uint32_t l) {
-    return (slot_in[k].flags & slot_in[l].flags & kStrength) &&
-           P_->mat[order[k]] == P_->mat[order[l]];
+    return strongSameMaterial(slot_in[k].flags, slot_in[l].flags, k, l);
   };
-  if (conj)
-    solid_.begin(
-        slot_in.size(), [&](std::size_t k) { return bool(slot_in[k].flags & kStrength); },
-        std::size_t(stripeCount()));
+  if (conj) beginSolidStress(slot_in.size(), [&](std::size_t k) { return slot_in[k].flags; });
   // One pair (slots k, l) within the kernel support: returns whether it interacted.
   auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij) -> bool {
     const SlotIn<R>& A = slot_in[k];
@@ -361,6 +356,21 @@ void PairRates<Dim>::forEachPairInSupport(std::int64_t stripe, double support, P
 }
 
 template <int Dim>
+bool PairRates<Dim>::strongSameMaterial(unsigned char flags_k, unsigned char flags_l,
+                                        std::uint32_t k, std::uint32_t l) const {
+  const auto& order = grid_->order();
+  return (flags_k & flags_l & kStrength) && P_->mat[order[k]] == P_->mat[order[l]];
+}
+
+template <int Dim>
+template <class SlotFlags>
+void PairRates<Dim>::beginSolidStress(std::size_t n_slots, SlotFlags&& flags) {
+  solid_.begin(
+      n_slots, [&](std::size_t k) { return bool(flags(k) & kStrength); },
+      std::size_t(stripeCount()));
+}
+
+template <int Dim>
 template <class R>
 batch::SlotRecords<R, Dim> PairRates<Dim>::records() {
   using Rec = batch::SlotRecords<R, Dim>;
@@ -397,14 +407,7 @@ void PairRates<Dim>::pairLoopBatched() {
   // numerics.solid_gradient ≠ kernel: the strong pairs of one material go to SolidStress too, in
   // the scalar loop's order (pairLoop), and the batch leaves their stress out.
   const bool conj = conjugateSolid();
-  const auto& order = grid_->order();
-  auto strongPair = [&](std::uint32_t k, std::uint32_t l) {
-    return (flags[k] & flags[l] & kStrength) && P_->mat[order[k]] == P_->mat[order[l]];
-  };
-  if (conj)
-    solid_.begin(
-        set.flags.size(), [&](std::size_t k) { return bool(flags[k] & kStrength); },
-        std::size_t(stripeCount()));
+  if (conj) beginSolidStress(set.flags.size(), [&](std::size_t k) { return flags[k]; });
   // The scalar loop's stripes and visiting order (pairLoop); each thread queues its stripe's
   // interacting pairs in that order and has them evaluated a batch at a time.
   pairs_ = overStripes([&](std::int64_t stripe) {
@@ -414,7 +417,7 @@ void PairRates<Dim>::pairLoopBatched() {
     forEachPairInSupport(
         stripe, support,
         [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2, double hij) {
-          const bool strong = conj && strongPair(k, l);
+          const bool strong = conj && strongSameMaterial(flags[k], flags[l], k, l);
           if (strong) solid_.addPair(std::size_t(stripe), k, l);
           if (flags[k] & flags[l] & kGhost) return;  // acts on no real particle
           const std::size_t p = B.n++;

@@ -62,8 +62,16 @@ class PairRates {
   void pairLoop();  // numerics.pair_kernel = scalar: one pair at a time
   template <class R>
   void pairLoopBatched();  // numerics.pair_kernel = vector: batches (sph/pair_batch.hpp)
+  // Either loop, solid_gradient ≠ kernel (sph/solid_stress.hpp): whether slots k, l (with these
+  // flags) are two strong particles of one material, whose stress divergence SolidStress
+  // computes; its pass begun over n slots (`flags(k)`: slot k's flags); and finished: the fits
+  // and their force.
+  bool strongSameMaterial(unsigned char flags_k, unsigned char flags_l, std::uint32_t k,
+                          std::uint32_t l) const;
+  template <class SlotFlags>
+  void beginSolidStress(std::size_t n_slots, SlotFlags&& flags);
   template <class R>
-  void finishSolidStress();  // either loop, solid_gradient ≠ kernel: the fits and their force
+  void finishSolidStress();
   // Both loops' traversal: `body(stripe)` for every stripe of kStripeRows cell rows (even stripes
   // in parallel, then odd), summing the pair counts it returns; and, within a stripe, f(k, l,
   // x_kl, r², h_kl) for each slot pair within `support`·h_kl (in units of h).
