@@ -126,8 +126,8 @@ int main(int argc, char** argv) {
                    "run only these problems (sod, water_gas, cj_water, free_field_2d) or sweeps "
                    "(density_ratio, cfl, tension, shell); damage: hulls (single_hull, "
                    "double_hull_100) and/or settings (ef0.3, ef0.1, ef0.2, ef0.5, jc_weldox, "
-                   "quadratic, wendland); axisymmetric: sphere_1kg, sphere_51kg, sphere_1kg_fine, "
-                   "sphere_1kg_fine_1m, taylor")
+                   "quadratic, wendland, quadratic_wendland); axisymmetric: sphere_1kg, "
+                   "sphere_51kg, sphere_1kg_fine, sphere_1kg_fine_1m, taylor")
       ->delimiter(',');
   study
       ->add_option("--resolution", study_opts.resolution,

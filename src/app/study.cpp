@@ -182,12 +182,17 @@ int stabilityMap(const StudyOptions& o) {
   }
   {
     Sweep s{"tension", "particles across the tension box", {4, 8, 16, 24}, {}, {}};
-    s.rows = {"artificial stress", "no artificial stress", "quadratic solid grad. + art. stress",
-              "quadratic solid grad., none"};
+    s.rows = {"artificial stress",
+              "no artificial stress",
+              "quadratic solid grad. + art. stress",
+              "quadratic solid grad., none",
+              "quadratic + art. stress, Wendland C2",
+              "quadratic, none, Wendland C2"};
     s.run = [](std::size_t row, double across) {
       return verification::steelTensionBox(
           int(across), row % 2 == 0, 0.3,
-          row < 2 ? SolidGradient::Kernel : SolidGradient::Quadratic);
+          row < 2 ? SolidGradient::Kernel : SolidGradient::Quadratic,
+          row >= 4 ? KernelKind::WendlandC2 : KernelKind::CubicSpline);
     };
     sweeps.push_back(s);
   }
@@ -195,7 +200,7 @@ int stabilityMap(const StudyOptions& o) {
     // Resolution across a thin shell: the hull plates of the paper scenes are 4–6 particles
     // thick at dx = 5 mm. The CSV's error column is the bending-period error (see problems.hpp).
     Sweep s{"shell", "particles across a vibrating steel plate", {1, 2, 3, 4, 6, 8}, {}, {}};
-    // Rows 5–7: the consistent solid gradients (numerics.solid_gradient, sph/solid_stress.hpp).
+    // Rows 5–9: the consistent solid gradients (numerics.solid_gradient, sph/solid_stress.hpp).
     s.rows = {"art. stress (5 m/s)",
               "none (5 m/s)",
               "art. stress + gradient corr. (5 m/s)",
@@ -203,14 +208,20 @@ int stabilityMap(const StudyOptions& o) {
               "none (200 m/s)",
               "quadratic solid grad. (5 m/s)",
               "Bonet-Lok linear solid grad. (5 m/s)",
-              "quadratic + art. stress (200 m/s)"};
+              "quadratic + art. stress (200 m/s)",
+              "quadratic, Wendland C2 kernel (5 m/s)",
+              "quadratic + art. stress, Wendland C2 (200 m/s)"};
+    // Rows 8 and 9: rows 5 and 7 with the Wendland C2 kernel (numerics.kernel), which also
+    // weighs the fit; the others run the cubic spline.
     s.run = [](std::size_t row, double across) {
-      const bool art = row == 0 || row == 2 || row == 3 || row == 7;
-      const double v0 = row < 3 || row == 5 || row == 6 ? 5.0 : 200.0;
-      const SolidGradient solid = row == 5 || row == 7 ? SolidGradient::Quadratic
-                                  : row == 6           ? SolidGradient::Linear
-                                                       : SolidGradient::Kernel;
-      return verification::steelPlateBending(int(across), art, row == 2, v0, solid);
+      const bool art = row == 0 || row == 2 || row == 3 || row == 7 || row == 9;
+      const double v0 = row < 3 || row == 5 || row == 6 || row == 8 ? 5.0 : 200.0;
+      const SolidGradient solid = row == 6   ? SolidGradient::Linear
+                                  : row >= 5 ? SolidGradient::Quadratic
+                                             : SolidGradient::Kernel;
+      return verification::steelPlateBending(
+          int(across), art, row == 2, v0, solid,
+          row >= 8 ? KernelKind::WendlandC2 : KernelKind::CubicSpline);
     };
     s.accuracy_bound = 0.25;
     sweeps.push_back(s);

@@ -281,7 +281,8 @@ SphericalFreeFieldResult freeFieldSphericalCharge(const std::string& case_path, 
   return out;
 }
 
-ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, SolidGradient solid) {
+ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, SolidGradient solid,
+                              KernelKind kernel) {
   Material steel = materialPreset("steel");
   steel.strength = StrengthModel::Elastic;
   steel.failure.model = failure::Model::None;
@@ -290,6 +291,7 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, So
   num.dx_m = 1e-3;
   num.cfl = cfl;
   num.solid_gradient = solid;
+  num.kernel = kernel;
   const double L = across * num.dx_m;
   // Mirror walls on all four sides: the tension cannot relax, as in a periodic box.
   num.symmetry = {{0, -0.5 * L}, {0, 0.5 * L}, {1, -0.5 * L}, {1, 0.5 * L}};
@@ -324,7 +326,7 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, So
 }
 
 ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradient_correction,
-                                double v0, SolidGradient solid) {
+                                double v0, SolidGradient solid, KernelKind kernel) {
   Material steel = materialPreset("steel");
   steel.strength = StrengthModel::Elastic;
   steel.failure.model = failure::Model::None;
@@ -334,6 +336,7 @@ ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradien
   num.dx_m = t / across;
   num.gradient_correction = gradient_correction;
   num.solid_gradient = solid;
+  num.kernel = kernel;
   num.symmetry = {{0, -0.5 * L}, {0, 0.5 * L}};
   const int along = 10 * across;
   InitialParticles<2> init;

@@ -69,7 +69,7 @@ TEST(StudySmoke, StabilityWritesParseableCsvAndMaps) {
     shell_unstable += cells[0] == "shell" && cells[3] == "0";
     quoted_row |= cells[1] == "Eq. 6, own stress";
   }
-  EXPECT_EQ(rows, 4 * 5 + 2 * 8 + 4 * 4 + 8 * 6);  // density ratio, CFL, tension, shell
+  EXPECT_EQ(rows, 4 * 5 + 2 * 8 + 6 * 4 + 10 * 6);  // density ratio, CFL, tension, shell
   EXPECT_TRUE(quoted_row);
   EXPECT_GT(unstable, 0);
   EXPECT_EQ(shell_unstable, 0);

@@ -88,34 +88,48 @@ TEST(Stability, ThinPlateBendingConvergesToBeamTheory) {
 }
 
 // The consistent solid gradient (numerics.solid_gradient = "quadratic", sph/solid_stress.hpp) on
-// the same plate: the energy-conjugate force of a second-order least-squares gradient. Measured
-// half-period errors 5.03 % at 4 particles across and 1.91 % at 6 (the kernel form: 32.4 % and
-// 20.5 %); it converges to the beam formula, 0.85 / 0.15 / −0.08 % at 8 / 12 / 16 across. At 4
-// across the thickness's mid-point quadrature alone (Σ y² dA = 5 dx⁴ against t³/12 = 5.33 dx⁴)
-// makes the period 3.3 % long, and a gradient exact on the mode with that quadrature is at least
-// that soft (the mode's Rayleigh quotient bounds the discrete frequency from above). Bounds: 6.5 %
-// at 4 and 3 % at 6 (the target at 6; at 4 the measured 5.03 % misses its 5 % by 0.03
-// points, and 6.5 % catches any regression back toward the kernel form's 32 %). Energy: the
-// conjugate pair conserves it exactly in the semi-discrete equations; measured drift 3e-5 over the
-// half period, bound 1e-3 as above. No pairing (nearest 1.000 dx measured).
+// the same plate: the energy-conjugate force of a second-order least-squares gradient, whose fit
+// is weighted with the pair kernel. Measured half-period errors, cubic spline / Wendland C2
+// (numerics.kernel): 5.03 / 4.68 % at 4 particles across, 1.91 / 1.76 % at 6 (the kernel form:
+// 32.4 and 20.5 %); both converge to the beam formula (0.85 / 0.78 % at 8, −0.08 / −0.10 % at 16).
+// Wendland C2 is more peaked than the cubic spline over the same 2h support, so the fit weighs its
+// nearest neighbours more. At 4 across the thickness's mid-point quadrature alone (Σ y² dA =
+// 5 dx⁴ against t³/12 = 5.33 dx⁴) makes the period 3.3 % long, and a gradient exact on the mode
+// with that quadrature is at least that soft (the mode's Rayleigh quotient bounds the discrete
+// frequency from above). Bounds: the 5 % at 4 and 3 % at 6 with Wendland C2 (4.68 % is
+// 0.32 points inside; the period does not move with the time step or the viscosity: 4.68 % at
+// CFL 0.15 and 0.3, at av_alpha 0.5 and 1); the cubic spline's 5.03 % is held at 6.5 %, which
+// catches any regression toward the kernel form's 32 %, and 3 % at 6. Energy: the conjugate pair
+// conserves it exactly in the semi-discrete equations; measured drift 3e-5 over the half period,
+// bound 1e-3 as above. No pairing (nearest 1.000 dx measured).
 TEST(Stability, QuadraticSolidGradientBendsThinPlatesLikeBeams) {
-  const ProblemResult four = steelPlateBending(4, false, false, 5.0, SolidGradient::Quadratic);
-  const ProblemResult six = steelPlateBending(6, false, false, 5.0, SolidGradient::Quadratic);
+  auto plate = [](int across, KernelKind kernel) {
+    return steelPlateBending(across, false, false, 5.0, SolidGradient::Quadratic, kernel);
+  };
+  const ProblemResult four = plate(4, KernelKind::WendlandC2),
+                      six = plate(6, KernelKind::WendlandC2);
+  const ProblemResult four_cubic = plate(4, KernelKind::CubicSpline);
+  const ProblemResult six_cubic = plate(6, KernelKind::CubicSpline);
   std::printf(
-      "quadratic solid gradient: period error %.4f at 4 across, %.4f at 6 (drift %.3g, %.3g)\n",
-      four.error, six.error, four.energy_drift, six.energy_drift);
-  for (const ProblemResult* r : {&four, &six}) {
+      "quadratic solid gradient, period error at 4 / 6 across: Wendland C2 %.4f / %.4f, cubic "
+      "spline %.4f / %.4f (drift %.3g, %.3g)\n",
+      four.error, six.error, four_cubic.error, six_cubic.error, four.energy_drift,
+      six.energy_drift);
+  for (const ProblemResult* r : {&four, &six, &four_cubic, &six_cubic}) {
     ASSERT_FALSE(r->blew_up);
     EXPECT_LT(std::abs(r->energy_drift), 1e-3);
     EXPECT_GT(r->min_distance_dx, 0.9);
   }
-  EXPECT_LT(std::abs(four.error), 0.065);
+  EXPECT_LT(std::abs(four.error), 0.05);
   EXPECT_LT(std::abs(six.error), 0.03);
+  EXPECT_LT(std::abs(four_cubic.error), 0.065);
+  EXPECT_LT(std::abs(six_cubic.error), 0.03);
 }
 
 // A driver, not a check: the plate's period error at the particle counts of UNDEX_PLATE_ACROSS
 // (space-separated, default "4 6"), for the solid gradient UNDEX_PLATE_GRADIENT (kernel, linear,
-// quadratic; default quadratic), with artificial stress where UNDEX_PLATE_AS=1, at v0 =
+// quadratic; default quadratic), the kernel UNDEX_PLATE_KERNEL (cubic_spline, wendland_c2; default
+// cubic_spline), with artificial stress where UNDEX_PLATE_AS=1, at v0 =
 // UNDEX_PLATE_V0 m/s (default 5). Run with --gtest_also_run_disabled_tests.
 TEST(Stability, DISABLED_MeasurePlate) {
   auto env = [](const char* k, const char* fallback) {
@@ -127,10 +141,13 @@ TEST(Stability, DISABLED_MeasurePlate) {
                               : g == "linear" ? SolidGradient::Linear
                                               : SolidGradient::Quadratic;
   const bool art = env("UNDEX_PLATE_AS", "0") == "1";
+  const KernelKind kernel = env("UNDEX_PLATE_KERNEL", "cubic_spline") == "wendland_c2"
+                                ? KernelKind::WendlandC2
+                                : KernelKind::CubicSpline;
   const double v0 = std::stod(env("UNDEX_PLATE_V0", "5"));
   std::istringstream across(env("UNDEX_PLATE_ACROSS", "4 6"));
   for (int n; across >> n;) {
-    const ProblemResult r = steelPlateBending(n, art, false, v0, solid);
+    const ProblemResult r = steelPlateBending(n, art, false, v0, solid, kernel);
     std::printf("plate %s, %d across: period error %.4f, drift %.3g, nearest %.3f dx%s\n",
                 g.c_str(), n, r.error, r.energy_drift, r.min_distance_dx,
                 r.blew_up ? " (blew up)" : "");
