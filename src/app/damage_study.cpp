@@ -75,13 +75,15 @@ std::vector<Setting> settings() {
                  setFailure(sc, plasticStrain(0.3));
                  sc.numerics.kernel = KernelKind::WendlandC2;
                }});
-  // The two together: the shell form that meets the plate's 5 % at 4 particles across
-  // (Stability.QuadraticSolidGradientBendsThinPlatesLikeBeams).
-  s.push_back({"quadratic_wendland", "quadratic solid gradient + Wendland C2", [](Scene& sc) {
-                 setFailure(sc, plasticStrain(0.3));
-                 sc.numerics.solid_gradient = SolidGradient::Quadratic;
-                 sc.numerics.kernel = KernelKind::WendlandC2;
-               }});
+  // The shell form that meets the plate's 5 % at 4 particles across
+  // (Stability.QuadraticSolidGradientBendsThinPlatesLikeBeams): the quadratic gradient with
+  // Wendland C2 for the steel's own pairs, the cubic spline for the water and the products.
+  s.push_back(
+      {"quadratic_wendland", "quadratic solid gradient, Wendland C2 solid pairs", [](Scene& sc) {
+         setFailure(sc, plasticStrain(0.3));
+         sc.numerics.solid_gradient = SolidGradient::Quadratic;
+         sc.numerics.solid_kernel = KernelKind::WendlandC2;
+       }});
   return s;
 }
 

@@ -186,13 +186,13 @@ int stabilityMap(const StudyOptions& o) {
               "no artificial stress",
               "quadratic solid grad. + art. stress",
               "quadratic solid grad., none",
-              "quadratic + art. stress, Wendland C2",
-              "quadratic, none, Wendland C2"};
+              "quadratic + art. stress, Wendland C2 solid pairs",
+              "quadratic, none, Wendland C2 solid pairs"};
     s.run = [](std::size_t row, double across) {
       return verification::steelTensionBox(
           int(across), row % 2 == 0, 0.3,
-          row < 2 ? SolidGradient::Kernel : SolidGradient::Quadratic,
-          row >= 4 ? KernelKind::WendlandC2 : KernelKind::CubicSpline);
+          row < 2 ? SolidGradient::Kernel : SolidGradient::Quadratic, KernelKind::CubicSpline,
+          row >= 4 ? std::optional(KernelKind::WendlandC2) : std::nullopt);
     };
     sweeps.push_back(s);
   }
@@ -209,10 +209,11 @@ int stabilityMap(const StudyOptions& o) {
               "quadratic solid grad. (5 m/s)",
               "Bonet-Lok linear solid grad. (5 m/s)",
               "quadratic + art. stress (200 m/s)",
-              "quadratic, Wendland C2 kernel (5 m/s)",
-              "quadratic + art. stress, Wendland C2 (200 m/s)"};
-    // Rows 8 and 9: rows 5 and 7 with the Wendland C2 kernel (numerics.kernel), which also
-    // weighs the fit; the others run the cubic spline.
+              "quadratic, Wendland C2 solid pairs (5 m/s)",
+              "quadratic + art. stress, Wendland C2 solid pairs (200 m/s)"};
+    // Rows 8 and 9: rows 5 and 7 with numerics.solid_kernel = "wendland_c2" (the steel's pairs:
+    // the fits' weight, the viscosity and the artificial stress); the scene's kernel is the cubic
+    // spline throughout.
     s.run = [](std::size_t row, double across) {
       const bool art = row == 0 || row == 2 || row == 3 || row == 7 || row == 9;
       const double v0 = row < 3 || row == 5 || row == 6 || row == 8 ? 5.0 : 200.0;
@@ -220,8 +221,8 @@ int stabilityMap(const StudyOptions& o) {
                                   : row >= 5 ? SolidGradient::Quadratic
                                              : SolidGradient::Kernel;
       return verification::steelPlateBending(
-          int(across), art, row == 2, v0, solid,
-          row >= 8 ? KernelKind::WendlandC2 : KernelKind::CubicSpline);
+          int(across), art, row == 2, v0, solid, KernelKind::CubicSpline,
+          row >= 8 ? std::optional(KernelKind::WendlandC2) : std::nullopt);
     };
     s.accuracy_bound = 0.25;
     sweeps.push_back(s);

@@ -152,6 +152,11 @@ struct Numerics {
   // paper's scheme); `undex study stability --only shell` charts what it does to a thin plate.
   bool gradient_correction = false;
   SolidGradient solid_gradient = SolidGradient::Kernel;
+  // With solid_gradient ≠ kernel: the kernel of the pairs of two strong particles of one material
+  // (their fit's weight, their artificial viscosity and stress), whatever `kernel` the rest of the
+  // scene uses. Wendland C2 bends a plate 4 particles thick within 4.7 % of beam theory, the cubic
+  // spline within 5.0 % (sph/solid_stress.hpp). Empty: `kernel` (solidKernel below).
+  std::optional<KernelKind> solid_kernel = std::nullopt;
   // Pair stress: each particle's own (false) or the Hu & Adams (2006) density-weighted average.
   bool density_weighted_stress = true;
   double av_alpha = 1.0, av_beta = 2.0;  // Monaghan artificial viscosity
@@ -187,6 +192,11 @@ struct Numerics {
 // "vector" take it.
 inline bool usesVectorPairLoop(const Numerics& num) {
   return num.pair_kernel != PairKernel::Scalar;
+}
+
+// The kernel of the strong pairs under a conjugate solid gradient (Numerics::solid_kernel).
+inline KernelKind solidKernel(const Numerics& num) {
+  return num.solid_kernel.value_or(num.kernel);
 }
 
 struct RenderRegion {

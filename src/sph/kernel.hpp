@@ -77,4 +77,17 @@ struct WendlandC2 {
   }
 };
 
+// The other of the two kernels: the one a conjugate solid gradient's strong pairs use where
+// numerics.solid_kernel differs from numerics.kernel (PairRates::pairLoop, pair_batch.cpp).
+template <class Kernel>
+struct OtherKernel;
+template <int Dim>
+struct OtherKernel<CubicSpline<Dim>> {
+  using type = WendlandC2<Dim>;
+};
+template <int Dim>
+struct OtherKernel<WendlandC2<Dim>> {
+  using type = CubicSpline<Dim>;
+};
+
 }  // namespace undex

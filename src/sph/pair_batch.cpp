@@ -27,6 +27,25 @@ template <bool DensityWeighted, class M, class V, class R>
     return si * gradW;
 }
 
+// The kernel of a batch: Kernel for every pair, or, as StrongPairsOther<Kernel>, Kernel but for
+// the pairs with keep_stress = 0, which take the other one (BatchSettings::
+// other_kernel_for_strong). A type, not a flag tested per pair, so that the batches of the
+// default settings compile to the one-kernel loop.
+template <class Kernel>
+struct StrongPairsOther {};
+template <class Kernel>
+struct BatchKernel {
+  static constexpr bool kMixed = false;
+  using Base = Kernel;
+  using Other = Kernel;
+};
+template <class Kernel>
+struct BatchKernel<StrongPairsOther<Kernel>> {
+  static constexpr bool kMixed = true;
+  using Base = Kernel;
+  using Other = typename OtherKernel<Kernel>::type;
+};
+
 // The artificial-stress weight fⁿ of each queued pair, f = W(r)/W(Δp)
 // (equations::artificialStressFactor): the whole powers by squaring over the batch, squaring by
 // squaring, so that each step vectorises.
@@ -35,10 +54,18 @@ template <class Kernel, class R, int Dim>
                                                                   PairBatch<R, Dim>& B) {
   const std::size_t n = B.n;
   const R an = R(set.art_n), inv_hdx = R(set.inv_h_over_dx);
+  using Base = typename BatchKernel<Kernel>::Base;
+  using Other = typename BatchKernel<Kernel>::Other;
 #pragma omp simd
   for (std::size_t p = 0; p < n; ++p) {
     const R r = std::sqrt(B.r2[p]), h = B.h[p];
-    B.fn[p] = Kernel::template value<R>(r, h) / Kernel::template value<R>(h * inv_hdx, h);
+    const R f = Base::template value<R>(r, h) / Base::template value<R>(h * inv_hdx, h);
+    if constexpr (BatchKernel<Kernel>::kMixed) {
+      const R g = Other::template value<R>(r, h) / Other::template value<R>(h * inv_hdx, h);
+      B.fn[p] = B.keep_stress[p] == R(0) ? g : f;
+    } else {
+      B.fn[p] = f;
+    }
   }
   if (set.art_whole_n > 0) {
     // wholePower(x, n): result = x^(bits so far), base = x^(2^bit).
@@ -112,7 +139,10 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
     for (int a = 0; a < Dim; ++a) dx[a] = B.dx[a][p];
     const R r2 = B.r2[p], hij = B.h[p];
     const R r = std::sqrt(r2);
-    const V gradW = (Kernel::template derivative<R>(r, hij) / r) * dx;
+    R dW = BatchKernel<Kernel>::Base::template derivative<R>(r, hij);
+    if constexpr (BatchKernel<Kernel>::kMixed)
+      if (B.keep_stress[p] == R(0)) dW = BatchKernel<Kernel>::Other::template derivative<R>(r, hij);
+    const V gradW = (dW / r) * dx;
     // Slot k's and l's values of input column c (columns, not records: GCC 12 vectorises the
     // gathers of columns, not those of records with a stride of 14).
     auto A = [&](int c) { return in[std::size_t(c) * ns + k]; };
@@ -298,6 +328,13 @@ void computeForm(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBat
   // The r–z ring sums and the pair-stress form compiled in or out (a plane-strain batch
   // computes no ring sums).
   const bool rz = Dim == 2 && set.axisymmetric, dw = set.density_weighted;
+  if constexpr (BatchKernel<Kernel>::kMixed) {  // a conjugate solid gradient: never r–z
+    if (dw)
+      computeOn<Kernel, false, true, Isotropic>(S, set, B);
+    else
+      computeOn<Kernel, false, false, Isotropic>(S, set, B);
+    return;
+  }
   if (rz && dw)
     computeOn<Kernel, true, true, Isotropic>(S, set, B);
   else if (rz)
@@ -314,10 +351,17 @@ void computeBatch(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBa
   // scene: the water and the products), else the general one.
   unsigned char all = kIsotropic;
   for (std::size_t p = 0; p < B.n; ++p) all &= S.flags[B.k[p]] & S.flags[B.l[p]];
-  if (all)
+  // (Steel not yet stressed is isotropic and strong: its pairs take the other kernel too.)
+  if (set.other_kernel_for_strong) {
+    if (all)
+      computeForm<StrongPairsOther<Kernel>, true>(S, set, B);
+    else
+      computeForm<StrongPairsOther<Kernel>, false>(S, set, B);
+  } else if (all) {
     computeForm<Kernel, true>(S, set, B);
-  else
+  } else {
     computeForm<Kernel, false>(S, set, B);
+  }
 }
 
 template <class R, int Dim>

@@ -66,6 +66,9 @@ struct BatchSettings {
   bool conjugate_solid;
   double av_alpha, av_beta, art_n, inv_h_over_dx;
   int art_whole_n;  // equations::wholeExponent(art_n)
+  // numerics.solid_kernel ≠ kernel (with conjugate_solid): the pairs with keep_stress = 0 take
+  // the other kernel (OtherKernel, sph/kernel.hpp) for their ∇W and artificial stress weight.
+  bool other_kernel_for_strong = false;
 };
 
 // Queued pairs and their per-pair results (sized once per thread; capacity kBatch).

@@ -220,6 +220,9 @@ void PairRates<Dim>::pairLoop() {
     return strongSameMaterial(slot_in[k].flags, slot_in[l].flags, k, l);
   };
   if (conj) beginSolidStress(slot_in.size(), [&](std::size_t k) { return slot_in[k].flags; });
+  // numerics.solid_kernel ≠ kernel: the strong pairs take the other kernel (same 2h support).
+  using Other = typename OtherKernel<Kernel>::type;
+  const bool other_for_strong = conj && solidKernel(num_) != num_.kernel;
   // One pair (slots k, l) within the kernel support: returns whether it interacted.
   auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij) -> bool {
     const SlotIn<R>& A = slot_in[k];
@@ -228,7 +231,11 @@ void PairRates<Dim>::pairLoop() {
     SlotOut<R>& oa = slot_out[k];
     SlotOut<R>& ob = slot_out[l];
     const R r = std::sqrt(r2);
-    const VecR gradW = dx * (Kernel::template derivative<R>(r, hij) / r);
+    const bool strong = conj && strongPair(k, l);
+    const bool other = other_for_strong && strong;
+    const VecR gradW = dx * ((other ? Other::template derivative<R>(r, hij)
+                                    : Kernel::template derivative<R>(r, hij)) /
+                             r);
     const VecR vij = A.v - B.v;
     const R vdot = vij.dot(gradW);
     const R Vi = A.V, Vj = B.V;
@@ -243,11 +250,14 @@ void PairRates<Dim>::pairLoop() {
     oa.mu_max = std::max(oa.mu_max, visc_p.mu);
     ob.mu_max = std::max(ob.mu_max, visc_p.mu);
     MatR si = A.sigma, sj = B.sigma;
-    if (conj && strongPair(k, l)) si.setZero(), sj.setZero();  // SolidStress has their stress
+    if (strong) si.setZero(), sj.setZero();  // SolidStress has their stress
     if ((A.flags | B.flags) & kArtStress) {
-      const R fn = equations::artificialStressFactor(Kernel::template value<R>(r, hij),
-                                                     Kernel::template value<R>(hij * inv_hdx, hij),
-                                                     an, whole_n);
+      const R fn = other ? equations::artificialStressFactor(
+                               Other::template value<R>(r, hij),
+                               Other::template value<R>(hij * inv_hdx, hij), an, whole_n)
+                         : equations::artificialStressFactor(
+                               Kernel::template value<R>(r, hij),
+                               Kernel::template value<R>(hij * inv_hdx, hij), an, whole_n);
       si += fn * A.art;
       sj += fn * B.art;
     }
@@ -392,12 +402,17 @@ void PairRates<Dim>::pairLoopBatched() {
   gatherSlots<R>();
   SlotSet<R>& set = slots<R>();
   const batch::SlotRecords<R, Dim> S = records<R>();
-  const batch::BatchSettings settings{
-      num_.density,         num_.density_weighted_stress,
-      geom_.axisymmetric(), num_.gradient_correction,
-      conjugateSolid(),     num_.av_alpha,
-      num_.av_beta,         num_.artificial_stress_n,
-      1.0 / num_.h_over_dx, equations::wholeExponent(num_.artificial_stress_n)};
+  const batch::BatchSettings settings{num_.density,
+                                      num_.density_weighted_stress,
+                                      geom_.axisymmetric(),
+                                      num_.gradient_correction,
+                                      conjugateSolid(),
+                                      num_.av_alpha,
+                                      num_.av_beta,
+                                      num_.artificial_stress_n,
+                                      1.0 / num_.h_over_dx,
+                                      equations::wholeExponent(num_.artificial_stress_n),
+                                      conjugateSolid() && solidKernel(num_) != num_.kernel};
   const KernelKind kernel = num_.kernel;
   const double support = num_.kernel == KernelKind::WendlandC2 ? WendlandC2<Dim>::kSupport
                                                                : CubicSpline<Dim>::kSupport;
@@ -464,7 +479,7 @@ void PairRates<Dim>::finishSolidStress() {
         return node;
       },
       [&](std::size_t k) { return !((batched ? set.flags[k] : set.in[k].flags) & kGhost); },
-      num_.kernel);
+      solidKernel(num_));
 }
 
 template <int Dim>

@@ -282,7 +282,7 @@ SphericalFreeFieldResult freeFieldSphericalCharge(const std::string& case_path, 
 }
 
 ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, SolidGradient solid,
-                              KernelKind kernel) {
+                              KernelKind kernel, std::optional<KernelKind> solid_kernel) {
   Material steel = materialPreset("steel");
   steel.strength = StrengthModel::Elastic;
   steel.failure.model = failure::Model::None;
@@ -292,6 +292,7 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, So
   num.cfl = cfl;
   num.solid_gradient = solid;
   num.kernel = kernel;
+  num.solid_kernel = solid_kernel;
   const double L = across * num.dx_m;
   // Mirror walls on all four sides: the tension cannot relax, as in a periodic box.
   num.symmetry = {{0, -0.5 * L}, {0, 0.5 * L}, {1, -0.5 * L}, {1, 0.5 * L}};
@@ -326,7 +327,8 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, So
 }
 
 ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradient_correction,
-                                double v0, SolidGradient solid, KernelKind kernel) {
+                                double v0, SolidGradient solid, KernelKind kernel,
+                                std::optional<KernelKind> solid_kernel) {
   Material steel = materialPreset("steel");
   steel.strength = StrengthModel::Elastic;
   steel.failure.model = failure::Model::None;
@@ -337,6 +339,7 @@ ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradien
   num.gradient_correction = gradient_correction;
   num.solid_gradient = solid;
   num.kernel = kernel;
+  num.solid_kernel = solid_kernel;
   num.symmetry = {{0, -0.5 * L}, {0, 0.5 * L}};
   const int along = 10 * across;
   InitialParticles<2> init;

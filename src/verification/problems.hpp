@@ -3,6 +3,7 @@
 // one problem, one function, each returning its error against the exact solution and its cost.
 #pragma once
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -132,10 +133,12 @@ TaylorBarResult taylorBar(const std::string& case_path, int across, double end_t
 // for 50 µs (≈ 300 acoustic crossings of a particle spacing): the SPH tensile-instability
 // regime (Swegle et al. 1995: unstable where p·W'' > 0, here q = dx/h = 0.77 > 2/3).
 // error = the smallest particle distance at the end over dx (pairing: clumping particles ≪ 1).
-// solid: numerics.solid_gradient (sph/solid_stress.hpp); kernel: numerics.kernel.
+// solid: numerics.solid_gradient (sph/solid_stress.hpp); kernel / solid_kernel: numerics.kernel
+// and numerics.solid_kernel.
 ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl = 0.3,
                               SolidGradient solid = SolidGradient::Kernel,
-                              KernelKind kernel = KernelKind::CubicSpline);
+                              KernelKind kernel = KernelKind::CubicSpline,
+                              std::optional<KernelKind> solid_kernel = std::nullopt);
 
 // A thin elastic steel plate (plane strain) `across` particles thick (t = 8 mm, dx = t/across),
 // 10 t long between two mirror planes, set vibrating in its first mode of wavelength L: v_y =
@@ -147,11 +150,12 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl = 0
 // bend like a plate. min_distance_dx / max_gap_dx: pairing / a crack opening through the thickness.
 // With gradient_correction the velocity gradient is normalised (Numerics::gradient_correction).
 // v0: the velocity amplitude [m/s] (50 m/s: peak bending stress ≈ 3 GPa, still elastic here).
-// solid: numerics.solid_gradient (sph/solid_stress.hpp); kernel: numerics.kernel (the pair
-// kernel, which also weighs the solid gradient's fit).
+// solid: numerics.solid_gradient (sph/solid_stress.hpp); kernel / solid_kernel: numerics.kernel
+// and numerics.solid_kernel (the strong pairs' kernel; empty: `kernel`).
 ProblemResult steelPlateBending(int across, bool artificial_stress,
                                 bool gradient_correction = false, double v0 = 5.0,
                                 SolidGradient solid = SolidGradient::Kernel,
-                                KernelKind kernel = KernelKind::CubicSpline);
+                                KernelKind kernel = KernelKind::CubicSpline,
+                                std::optional<KernelKind> solid_kernel = std::nullopt);
 
 }  // namespace undex::verification

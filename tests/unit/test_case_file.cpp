@@ -337,6 +337,13 @@ std::vector<BadCase> badCases() {
        "got an array"},
       {"unknown solid gradient", edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_gradient = \"cubic\""),
        5, "numerics.solid_gradient", "unknown value 'cubic'"},
+      {"solid kernel without a conjugate solid gradient",
+       edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_kernel = \"wendland_c2\""), 5,
+       "numerics.solid_kernel", "needs solid_gradient = \"quadratic\" or \"linear\""},
+      {"unknown solid kernel",
+       edit("dx = \"5 mm\"",
+            "dx = \"5 mm\"\nsolid_gradient = \"quadratic\"\nsolid_kernel = \"wendland\""),
+       6, "numerics.solid_kernel", "unknown value 'wendland'"},
       {"solid gradient in r-z",
        edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"\nsolid_gradient = \"linear\""), 6,
        "numerics.solid_gradient", "is for plane strain and 3D so far"},
@@ -699,6 +706,24 @@ TEST(CaseFile, PairKernelAutoTakesTheVectorLoop) {
   EXPECT_FALSE(usesVectorPairLoop(sc.numerics));
   sc = parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\npair_kernel = \"vector\""), "k.toml");
   EXPECT_TRUE(usesVectorPairLoop(sc.numerics));
+}
+
+// numerics.solid_kernel: the strong pairs' kernel, the scene's kernel unless given.
+TEST(CaseFile, SolidKernel) {
+  Scene sc =
+      parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_gradient = \"quadratic\""), "k.toml");
+  EXPECT_FALSE(sc.numerics.solid_kernel.has_value());
+  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::CubicSpline);
+  sc = parseCase(
+      edit("dx = \"5 mm\"", "dx = \"5 mm\"\nkernel = \"wendland_c2\"\nsolid_gradient = \"linear\""),
+      "k.toml");
+  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::WendlandC2);
+  sc = parseCase(edit("dx = \"5 mm\"",
+                      "dx = \"5 mm\"\nsolid_gradient = "
+                      "\"quadratic\"\nsolid_kernel = \"wendland_c2\""),
+                 "k.toml");
+  EXPECT_EQ(sc.numerics.kernel, KernelKind::CubicSpline);
+  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::WendlandC2);
 }
 
 // Errors found when the scene is built rather than parsed: overlapping bodies and particle

@@ -11,6 +11,7 @@
 // all active by then (asserted, so that the comparison is not vacuous).
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <optional>
 
 #include <algorithm>
 #include <cmath>
@@ -29,8 +30,9 @@ struct Variant {
   KernelKind kernel = KernelKind::CubicSpline;
   bool density_weighted = true;
   bool gradient_correction = false;
-  AxialForce axial_force = AxialForce::Compatible;  // r–z only
-  SolidGradient solid = SolidGradient::Kernel;      // plane strain and 3D
+  AxialForce axial_force = AxialForce::Compatible;        // r–z only
+  SolidGradient solid = SolidGradient::Kernel;            // plane strain and 3D
+  std::optional<KernelKind> solid_kernel = std::nullopt;  // numerics.solid_kernel
 };
 
 Simulation<2> plateBlast(const Variant& var, PairKernel pair_kernel) {
@@ -43,6 +45,7 @@ Simulation<2> plateBlast(const Variant& var, PairKernel pair_kernel) {
   num.gradient_correction = var.gradient_correction;
   num.rz_axial_force = var.axial_force;
   num.solid_gradient = var.solid;
+  num.solid_kernel = var.solid_kernel;
   num.pair_kernel = pair_kernel;
   // Plane strain: the plane x = 0 (half model, keep x < 0); r–z: the axis (keep r ≥ 0).
   const bool rz = var.geometry == GeometryKind::Axisymmetric;
@@ -88,7 +91,10 @@ std::string name(const Variant& v) {
          (v.axial_force == AxialForce::AreaWeighted ? ", area axial force" : "") +
          (v.solid == SolidGradient::Quadratic ? ", quadratic solid gradient"
           : v.solid == SolidGradient::Linear  ? ", linear solid gradient"
-                                              : "");
+                                              : "") +
+         (!v.solid_kernel                             ? ""
+          : *v.solid_kernel == KernelKind::WendlandC2 ? ", Wendland solid pairs"
+                                                      : ", cubic solid pairs");
 }
 
 void expectSameBits(const Variant& var, int steps = 40) {
@@ -130,6 +136,25 @@ TEST(PairBatch, SameBitsAsTheScalarLoopWithTheConjugateSolidGradients) {
   expectSameBits({.density_weighted = false, .solid = SolidGradient::Quadratic});
   expectSameBits({.precision = PairPrecision::Float32, .solid = SolidGradient::Quadratic});
   expectSameBits({.kernel = KernelKind::WendlandC2, .solid = SolidGradient::Linear});
+}
+
+// numerics.solid_kernel: the strong pairs take the other kernel in both loops (their fits, ∇W
+// and artificial stress weights), the fluid pairs and the steel–fluid pairs keep the scene's.
+TEST(PairBatch, SameBitsAsTheScalarLoopWithTheSolidPairsOwnKernel) {
+  const Variant wendland_solid{.solid = SolidGradient::Quadratic,
+                               .solid_kernel = KernelKind::WendlandC2};
+  expectSameBits(wendland_solid);
+  expectSameBits({.precision = PairPrecision::Float32,
+                  .solid = SolidGradient::Quadratic,
+                  .solid_kernel = KernelKind::WendlandC2});
+  expectSameBits({.kernel = KernelKind::WendlandC2,
+                  .solid = SolidGradient::Quadratic,
+                  .solid_kernel = KernelKind::CubicSpline});
+  // Not vacuous: the solid pairs' kernel changes the run.
+  Simulation<2> a = plateBlast({.solid = SolidGradient::Quadratic}, PairKernel::Vector);
+  Simulation<2> b = plateBlast(wendland_solid, PairKernel::Vector);
+  for (int s = 0; s < 40; ++s) a.step(), b.step();
+  EXPECT_GT(differing(a.particles(), b.particles()), 0);
 }
 
 TEST(PairBatch, SameBitsAsTheScalarLoopAxisymmetric) {

@@ -88,31 +88,35 @@ TEST(Stability, ThinPlateBendingConvergesToBeamTheory) {
 }
 
 // The consistent solid gradient (numerics.solid_gradient = "quadratic", sph/solid_stress.hpp) on
-// the same plate: the energy-conjugate force of a second-order least-squares gradient, whose fit
-// is weighted with the pair kernel. Measured half-period errors, cubic spline / Wendland C2
-// (numerics.kernel): 5.03 / 4.68 % at 4 particles across, 1.91 / 1.76 % at 6 (the kernel form:
-// 32.4 and 20.5 %); both converge to the beam formula (0.85 / 0.78 % at 8, −0.08 / −0.10 % at 16).
-// Wendland C2 is more peaked than the cubic spline over the same 2h support, so the fit weighs its
-// nearest neighbours more. At 4 across the thickness's mid-point quadrature alone (Σ y² dA =
-// 5 dx⁴ against t³/12 = 5.33 dx⁴) makes the period 3.3 % long, and a gradient exact on the mode
-// with that quadrature is at least that soft (the mode's Rayleigh quotient bounds the discrete
-// frequency from above). Bounds: the 5 % at 4 and 3 % at 6 with Wendland C2 (4.68 % is
-// 0.32 points inside; the period does not move with the time step or the viscosity: 4.68 % at
-// CFL 0.15 and 0.3, at av_alpha 0.5 and 1); the cubic spline's 5.03 % is held at 6.5 %, which
-// catches any regression toward the kernel form's 32 %, and 3 % at 6. Energy: the conjugate pair
-// conserves it exactly in the semi-discrete equations; measured drift 3e-5 over the half period,
-// bound 1e-3 as above. No pairing (nearest 1.000 dx measured).
+// the same plate: the energy-conjugate force of a second-order least-squares gradient. Its strong
+// pairs (the fit's weight, their artificial viscosity and stress) take numerics.solid_kernel.
+// Measured half-period errors, cubic spline / Wendland C2 for the solid pairs: 5.03 / 4.68 % at 4
+// particles across, 1.91 / 1.76 % at 6 (the kernel form: 32.4 and 20.5 %); both converge to the
+// beam formula (0.85 / 0.78 % at 8, −0.08 / −0.10 % at 16). Wendland C2 is more peaked than the
+// cubic spline over the same 2h support, so the fit weighs its nearest neighbours more. At 4
+// across the thickness's mid-point quadrature alone (Σ y² dA = 5 dx⁴ against t³/12 = 5.33 dx⁴)
+// makes the period 3.3 % long, and a gradient exact on the mode with that quadrature is at least
+// that soft (the mode's Rayleigh quotient bounds the discrete frequency from above). Bounds: the
+// issue's 5 % at 4 and 3 % at 6 with Wendland C2 solid pairs (4.68 % is 0.32 points inside; the
+// period does not move with the time step or the viscosity: 4.68 % at CFL 0.15 and 0.3, at
+// av_alpha 0.5 and 1); the cubic spline's 5.03 % is held at 6.5 %, which catches any regression
+// toward the kernel form's 32 %, and 3 % at 6. The scene's kernel stays the cubic spline: on a
+// plate of steel alone every pair is a solid pair, so `kernel = "wendland_c2"` reads the same
+// 4.68 / 1.76 % (measured). Energy: the conjugate pair conserves it exactly in the semi-discrete
+// equations; measured drift 3e-5 over the half period, bound 1e-3 as above. No pairing (nearest
+// 1.000 dx measured).
 TEST(Stability, QuadraticSolidGradientBendsThinPlatesLikeBeams) {
-  auto plate = [](int across, KernelKind kernel) {
-    return steelPlateBending(across, false, false, 5.0, SolidGradient::Quadratic, kernel);
+  auto plate = [](int across, KernelKind solid_kernel) {
+    return steelPlateBending(across, false, false, 5.0, SolidGradient::Quadratic,
+                             KernelKind::CubicSpline, solid_kernel);
   };
   const ProblemResult four = plate(4, KernelKind::WendlandC2),
                       six = plate(6, KernelKind::WendlandC2);
   const ProblemResult four_cubic = plate(4, KernelKind::CubicSpline);
   const ProblemResult six_cubic = plate(6, KernelKind::CubicSpline);
   std::printf(
-      "quadratic solid gradient, period error at 4 / 6 across: Wendland C2 %.4f / %.4f, cubic "
-      "spline %.4f / %.4f (drift %.3g, %.3g)\n",
+      "quadratic solid gradient, period error at 4 / 6 across: Wendland C2 solid pairs %.4f / "
+      "%.4f, cubic spline %.4f / %.4f (drift %.3g, %.3g)\n",
       four.error, six.error, four_cubic.error, six_cubic.error, four.energy_drift,
       six.energy_drift);
   for (const ProblemResult* r : {&four, &six, &four_cubic, &six_cubic}) {
@@ -129,8 +133,9 @@ TEST(Stability, QuadraticSolidGradientBendsThinPlatesLikeBeams) {
 // A driver, not a check: the plate's period error at the particle counts of UNDEX_PLATE_ACROSS
 // (space-separated, default "4 6"), for the solid gradient UNDEX_PLATE_GRADIENT (kernel, linear,
 // quadratic; default quadratic), the kernel UNDEX_PLATE_KERNEL (cubic_spline, wendland_c2; default
-// cubic_spline), with artificial stress where UNDEX_PLATE_AS=1, at v0 =
-// UNDEX_PLATE_V0 m/s (default 5). Run with --gtest_also_run_disabled_tests.
+// cubic_spline) and its solid pairs' UNDEX_PLATE_SOLID_KERNEL (default: the same), with artificial
+// stress where UNDEX_PLATE_AS=1, at v0 = UNDEX_PLATE_V0 m/s (default 5). Run with
+// --gtest_also_run_disabled_tests.
 TEST(Stability, DISABLED_MeasurePlate) {
   auto env = [](const char* k, const char* fallback) {
     const char* v = std::getenv(k);
@@ -144,10 +149,14 @@ TEST(Stability, DISABLED_MeasurePlate) {
   const KernelKind kernel = env("UNDEX_PLATE_KERNEL", "cubic_spline") == "wendland_c2"
                                 ? KernelKind::WendlandC2
                                 : KernelKind::CubicSpline;
+  const std::string sk = env("UNDEX_PLATE_SOLID_KERNEL", "");
+  std::optional<KernelKind> solid_kernel;
+  if (!sk.empty())
+    solid_kernel = sk == "wendland_c2" ? KernelKind::WendlandC2 : KernelKind::CubicSpline;
   const double v0 = std::stod(env("UNDEX_PLATE_V0", "5"));
   std::istringstream across(env("UNDEX_PLATE_ACROSS", "4 6"));
   for (int n; across >> n;) {
-    const ProblemResult r = steelPlateBending(n, art, false, v0, solid, kernel);
+    const ProblemResult r = steelPlateBending(n, art, false, v0, solid, kernel, solid_kernel);
     std::printf("plate %s, %d across: period error %.4f, drift %.3g, nearest %.3f dx%s\n",
                 g.c_str(), n, r.error, r.energy_drift, r.min_distance_dx,
                 r.blew_up ? " (blew up)" : "");
