@@ -218,14 +218,23 @@ TEST(PairBatch, SameBitsAsTheScalarLoop1D) {
 // to each field's largest value (measured 2.7e-16): bound 1e-12, far below any real difference of
 // a pair term.
 // The quadratic solid gradient in 3D likewise (its fits' sums are SolidStress's, the same in
-// both loops), with the same bound.
+// both loops), with the same bound, with the scene's kernel and with Wendland C2 solid pairs.
 TEST(PairBatch, RoundOffAgreementWithTheScalarLoop3D) {
-  for (SolidGradient solid : {SolidGradient::Kernel, SolidGradient::Quadratic}) {
-    auto blast = [solid](PairKernel kernel) {
+  struct Form {
+    SolidGradient solid;
+    std::optional<KernelKind> solid_kernel;
+    const char* name;
+  };
+  for (const Form& form : {Form{SolidGradient::Kernel, std::nullopt, "kernel"},
+                           Form{SolidGradient::Quadratic, std::nullopt, "quadratic"},
+                           Form{SolidGradient::Quadratic, KernelKind::WendlandC2,
+                                "quadratic, Wendland C2 solid pairs"}}) {
+    auto blast = [&form](PairKernel kernel) {
       Numerics num;
       num.dx_m = 3e-3;
       num.pair_kernel = kernel;
-      num.solid_gradient = solid;
+      num.solid_gradient = form.solid;
+      num.solid_kernel = form.solid_kernel;
       num.symmetry = {SymmetryPlane{0, 0.0}, SymmetryPlane{2, 0.0, true}};
       InitialParticles<3> init;
       for (double x = -0.0015; x > -0.036; x -= num.dx_m)
@@ -267,9 +276,9 @@ TEST(PairBatch, RoundOffAgreementWithTheScalarLoop3D) {
                        (P.S[i] - Q.S[i]).cwiseAbs().maxCoeff() / s_max,
                        (P.x[i] - Q.x[i]).norm() / 3e-3});
     std::printf(
-        "3D vector against scalar loop after 30 steps (%s solid gradient): largest "
+        "3D vector against scalar loop after 30 steps (solid gradient: %s): largest "
         "relative difference %.2e\n",
-        solid == SolidGradient::Kernel ? "kernel" : "quadratic", diff);
+        form.name, diff);
     EXPECT_LT(diff, 1e-12);
   }
 }
