@@ -115,7 +115,7 @@ TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
   EXPECT_EQ(header,
             "hull,setting,label,dx_mm,particles,steps,wall_s,energy_drift,K,lost,H,failed,K_inner,"
             "H_inner,N_A,N_B,reused,status");
-  ASSERT_EQ(rows.size(), 2u * 7u);  // 2 hulls × 7 settings, the baseline at one resolution
+  ASSERT_EQ(rows.size(), 2u * 8u);  // 2 hulls × 8 settings, the baseline at one resolution
   std::map<std::string, std::vector<std::string>> single;  // setting → row of the single hull
   for (const auto& r : rows) {
     ASSERT_EQ(r.size(), 18u);
@@ -123,7 +123,7 @@ TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
     EXPECT_EQ(r[16], "0");
     if (r[0] == "single_hull") single[r[1]] = r;
   }
-  ASSERT_EQ(single.size(), 7u);
+  ASSERT_EQ(single.size(), 8u);
   auto failed = [&](const char* s) { return std::stod(single[s][11]); };
   // Measured 0.0082, 0.0070, 0.0056, 0.0048: the same load fails more of the shell the lower the
   // strain it takes. Equal neighbours are allowed (a coarse ring fails whole particles).
@@ -132,6 +132,9 @@ TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
   EXPECT_GE(failed("ef0.3"), failed("ef0.5"));
   EXPECT_GT(failed("ef0.1"), failed("ef0.5"));
   EXPECT_GT(std::stod(single["quadratic"][5]), 1.3 * std::stod(single["ef0.3"][5]));  // 138 / 79
+  EXPECT_GT(std::stod(single["quadratic_wendland"][5]), 1.3 * std::stod(single["ef0.3"][5]));
+  // The solid pairs' kernel reaches the solver: another run than the quadratic one.
+  EXPECT_NE(single["quadratic_wendland"][10], single["quadratic"][10]);  // H
   for (const char* h : {"single_hull", "double_hull_100"})
     for (const char* m : {"K", "lost", "N_A", "N_B", "H", "failed"})
       EXPECT_TRUE(fs::exists(out / (std::string("damage_") + h + "_" + m + ".png"))) << h << m;
@@ -178,7 +181,7 @@ TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
                      log),
             0);
   const auto collected = readCsvRows(out3 / "damage.csv", header);
-  ASSERT_EQ(collected.size(), 2u * 7u);
+  ASSERT_EQ(collected.size(), 2u * 8u);
   for (const auto& r : collected) EXPECT_EQ(r[17], "not run");
   EXPECT_FALSE(fs::exists(out3 / "damage_runs"));
 }
