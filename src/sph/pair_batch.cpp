@@ -333,16 +333,15 @@ void computeForm(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBat
       computeOn<Kernel, false, true, Isotropic>(S, set, B);
     else
       computeOn<Kernel, false, false, Isotropic>(S, set, B);
-    return;
-  }
-  if (rz && dw)
+  } else if (rz && dw) {
     computeOn<Kernel, true, true, Isotropic>(S, set, B);
-  else if (rz)
+  } else if (rz) {
     computeOn<Kernel, true, false, Isotropic>(S, set, B);
-  else if (dw)
+  } else if (dw) {
     computeOn<Kernel, false, true, Isotropic>(S, set, B);
-  else
+  } else {
     computeOn<Kernel, false, false, Isotropic>(S, set, B);
+  }
 }
 
 template <class Kernel, class R, int Dim>

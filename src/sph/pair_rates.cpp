@@ -232,10 +232,14 @@ void PairRates<Dim>::pairLoop() {
     SlotOut<R>& ob = slot_out[l];
     const R r = std::sqrt(r2);
     const bool strong = conj && strongPair(k, l);
+    // The pair's kernel (numerics.solid_kernel for a strong pair, else numerics.kernel).
     const bool other = other_for_strong && strong;
-    const VecR gradW = dx * ((other ? Other::template derivative<R>(r, hij)
-                                    : Kernel::template derivative<R>(r, hij)) /
-                             r);
+    auto W = [other](R q, R h) {
+      return other ? Other::template value<R>(q, h) : Kernel::template value<R>(q, h);
+    };
+    const R dW =
+        other ? Other::template derivative<R>(r, hij) : Kernel::template derivative<R>(r, hij);
+    const VecR gradW = dx * (dW / r);
     const VecR vij = A.v - B.v;
     const R vdot = vij.dot(gradW);
     const R Vi = A.V, Vj = B.V;
@@ -252,12 +256,7 @@ void PairRates<Dim>::pairLoop() {
     MatR si = A.sigma, sj = B.sigma;
     if (strong) si.setZero(), sj.setZero();  // SolidStress has their stress
     if ((A.flags | B.flags) & kArtStress) {
-      const R fn = other ? equations::artificialStressFactor(
-                               Other::template value<R>(r, hij),
-                               Other::template value<R>(hij * inv_hdx, hij), an, whole_n)
-                         : equations::artificialStressFactor(
-                               Kernel::template value<R>(r, hij),
-                               Kernel::template value<R>(hij * inv_hdx, hij), an, whole_n);
+      const R fn = equations::artificialStressFactor(W(r, hij), W(hij * inv_hdx, hij), an, whole_n);
       si += fn * A.art;
       sj += fn * B.art;
     }
