@@ -98,8 +98,8 @@ TEST(Stability, ThinPlateBendingConvergesToBeamTheory) {
 // makes the period 3.3 % long, and a gradient exact on the mode with that quadrature is at least
 // that soft (the mode's Rayleigh quotient bounds the discrete frequency from above). Bounds: the
 // issue's 5 % at 4 and 3 % at 6 with Wendland C2 solid pairs (4.68 % is 0.32 points inside; the
-// period does not move with the time step or the viscosity: 4.68 % at CFL 0.15 and 0.3, at
-// av_alpha 0.5 and 1); the cubic spline's 5.03 % is held at 6.5 %, which catches any regression
+// period does not move with the time step or the viscosity: 4.68 % at CFL 0.15 and 0.3, 4.69 % at
+// av_alpha 0.5); the cubic spline's 5.03 % is held at 6.5 %, which catches any regression
 // toward the kernel form's 32 %, and 3 % at 6. The scene's kernel stays the cubic spline: on a
 // plate of steel alone every pair is a solid pair, so `kernel = "wendland_c2"` reads the same
 // 4.68 / 1.76 % (measured). Energy: the conjugate pair conserves it exactly in the semi-discrete
