@@ -470,14 +470,15 @@ void parseNumerics(const Reader& top, Scene& scene) {
                                    "' is for plane strain and 3D so far; with geometry = "
                                    "\"axisymmetric\" use \"kernel\"");
   }
-  if (r.has("solid_kernel"))
-    nm.solid_kernel = r.choice("solid_kernel", {"cubic_spline", "wendland_c2"}, "") == "wendland_c2"
+  if (r.has("solid_kernel")) {
+    if (nm.solid_gradient == SolidGradient::Kernel)
+      r.fail("solid_kernel",
+             "is the kernel of a conjugate solid gradient's pairs: it needs solid_gradient = "
+             "\"quadratic\" or \"linear\"");
+    nm.solid_kernel = r.choice("solid_kernel", {"cubic_spline", "wendland_c2"}) == "wendland_c2"
                           ? KernelKind::WendlandC2
                           : KernelKind::CubicSpline;
-  if (r.has("solid_kernel") && nm.solid_gradient == SolidGradient::Kernel)
-    r.fail("solid_kernel",
-           "is the kernel of a conjugate solid gradient's pairs: it needs solid_gradient = "
-           "\"quadratic\" or \"linear\"");
+  }
   nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
   r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);
   nm.av_alpha = r.quantity("av_alpha", Dimension::Dimensionless, nm.av_alpha);

@@ -222,16 +222,17 @@ void PairRates<Dim>::pairLoop() {
   if (conj) beginSolidStress(slot_in.size(), [&](std::size_t k) { return slot_in[k].flags; });
   // numerics.solid_kernel ≠ kernel: the strong pairs take the other kernel (same 2h support).
   using Other = typename OtherKernel<Kernel>::type;
-  const bool other_for_strong = conj && solidKernel(num_) != num_.kernel;
-  // One pair (slots k, l) within the kernel support: returns whether it interacted.
-  auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij) -> bool {
+  const bool other_for_strong = solidPairsTakeOtherKernel();
+  // One pair (slots k, l) within the kernel support, `strong` whether SolidStress has its stress
+  // (strongPair): returns whether it interacted.
+  auto interact = [&](std::uint32_t k, std::uint32_t l, const VecR& dx, R r2, R hij,
+                      bool strong) -> bool {
     const SlotIn<R>& A = slot_in[k];
     const SlotIn<R>& B = slot_in[l];
     if (A.flags & B.flags & kGhost) return false;  // ghost–ghost pairs act on no real particle
     SlotOut<R>& oa = slot_out[k];
     SlotOut<R>& ob = slot_out[l];
     const R r = std::sqrt(r2);
-    const bool strong = conj && strongPair(k, l);
     // The pair's kernel (numerics.solid_kernel for a strong pair, else numerics.kernel).
     const bool other = other_for_strong && strong;
     auto W = [other](R q, R h) {
@@ -311,11 +312,12 @@ void PairRates<Dim>::pairLoop() {
     forEachPairInSupport(
         stripe, Kernel::kSupport,
         [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2, double hij) {
-          if (conj && strongPair(k, l)) solid_.addPair(std::size_t(stripe), k, l);
+          const bool strong = conj && strongPair(k, l);
+          if (strong) solid_.addPair(std::size_t(stripe), k, l);
           if constexpr (std::is_same_v<R, double>)
-            local += interact(k, l, dx, r2, hij);
+            local += interact(k, l, dx, r2, hij, strong);
           else
-            local += interact(k, l, dx.template cast<R>(), R(r2), R(hij));
+            local += interact(k, l, dx.template cast<R>(), R(r2), R(hij), strong);
         });
     return local;
   });
@@ -411,7 +413,7 @@ void PairRates<Dim>::pairLoopBatched() {
                                       num_.artificial_stress_n,
                                       1.0 / num_.h_over_dx,
                                       equations::wholeExponent(num_.artificial_stress_n),
-                                      conjugateSolid() && solidKernel(num_) != num_.kernel};
+                                      solidPairsTakeOtherKernel()};
   const KernelKind kernel = num_.kernel;
   const double support = num_.kernel == KernelKind::WendlandC2 ? WendlandC2<Dim>::kSupport
                                                                : CubicSpline<Dim>::kSupport;

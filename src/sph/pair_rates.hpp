@@ -150,6 +150,10 @@ class PairRates {
   // numerics.solid_gradient ≠ kernel: the stress divergence of same-material pairs that both carry
   // strength, their velocity gradient and density rate (sph/solid_stress.hpp).
   bool conjugateSolid() const { return num_.solid_gradient != SolidGradient::Kernel; }
+  // numerics.solid_kernel ≠ kernel: the strong pairs take the other kernel (OtherKernel).
+  bool solidPairsTakeOtherKernel() const {
+    return conjugateSolid() && solidKernel(num_) != num_.kernel;
+  }
   SolidStress<Dim> solid_;
   std::vector<unsigned char> cell_active_;     // cell holds a non-quiescent particle
   std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]
