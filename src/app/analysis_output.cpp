@@ -20,14 +20,22 @@ std::string pairLoopName(const Numerics& num) {
                                  : std::string("scalar");
 }
 
+std::string solidStressName(const Numerics& num) {
+  if (num.solid_gradient == SolidGradient::Kernel) return "kernel";
+  return fmt::format("{}, {} solid pairs",
+                     num.solid_gradient == SolidGradient::Quadratic ? "quadratic" : "linear",
+                     solidKernel(num) == KernelKind::WendlandC2 ? "wendland_c2" : "cubic_spline");
+}
+
 void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double resolution_factor,
                   std::size_t particles) {
   render::writeTextAtomically(
       out / "run_info.toml",
       fmt::format("{}; case.toml is the case file as given\n"
-                  "dx_m = {:.9g}\nresolution_factor = {:.9g}\nparticles = {}\npair_loop = \"{}\"\n",
+                  "dx_m = {:.9g}\nresolution_factor = {:.9g}\nparticles = {}\npair_loop = \"{}\"\n"
+                  "solid_stress = \"{}\"\n",
                   io::kRunInfoMark, scene.numerics.dx_m, resolution_factor, particles,
-                  pairLoopName(scene.numerics)));
+                  pairLoopName(scene.numerics), solidStressName(scene.numerics)));
 }
 
 double runInfoNumber(const std::filesystem::path& folder, const std::string& key, double fallback) {
@@ -43,6 +51,16 @@ double runInfoNumber(const std::filesystem::path& folder, const std::string& key
       }
     }
   return fallback;
+}
+
+std::string runInfoString(const std::filesystem::path& folder, const std::string& key) {
+  std::ifstream info(folder / "run_info.toml");
+  const std::string lead = key + " = \"";
+  std::string line;
+  while (std::getline(info, line))
+    if (line.rfind(lead, 0) == 0 && line.size() > lead.size() && line.back() == '"')
+      return line.substr(lead.size(), line.size() - lead.size() - 1);
+  return {};
 }
 
 double runInfoDx(const std::filesystem::path& folder, double fallback) {

@@ -16,15 +16,21 @@ namespace undex::app {
 // The pair loop a run with these numerics takes: "scalar", or "vector, <instruction set>"
 // (numerics.pair_kernel; "auto" resolved).
 std::string pairLoopName(const Numerics& num);
+// The solids' stress divergence of a run with these numerics, defaults resolved:
+// "kernel", or "<solid_gradient>, <solid_kernel> solid pairs" (numerics.solid_gradient).
+std::string solidStressName(const Numerics& num);
 // Writes <out>/run_info.toml: what the output folder's case.toml does not say about this run
-// (dx after --resolution, the resolution factor, the particle count, the pair loop), for `undex
-// report` and the reader.
+// (dx after --resolution, the resolution factor, the particle count, the pair loop, the solids'
+// stress divergence as the defaults of the version that ran resolved it), for `undex report`
+// and the reader.
 void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double resolution_factor,
                   std::size_t particles);
 // dx the run used, from <folder>/run_info.toml; `fallback` (case.toml's dx) without that file.
 double runInfoDx(const std::filesystem::path& folder, double fallback);
 // The number `key = value` of <folder>/run_info.toml; `fallback` without it.
 double runInfoNumber(const std::filesystem::path& folder, const std::string& key, double fallback);
+// The string `key = "value"` of <folder>/run_info.toml; empty without it.
+std::string runInfoString(const std::filesystem::path& folder, const std::string& key);
 
 // Writes <out>/damage.csv; with `plots`, damage_K.png, damage_N.png and damage_H.png (shells),
 // damage_plate.png (plates on the axis of an r–z scene), each with a .csv of the plotted numbers

@@ -76,6 +76,15 @@ double trimRadiusFor(Scene scene, long target) {
 // The same scene as an axisymmetric one on the same particles: mirrored about x = 0 (the
 // half models keep x < 0, r–z keeps r = x ≥ 0), the plane x = 0 becoming the axis. The particle
 // set and its pairs are the mirror image, so the two geometries' costs compare like for like.
+// The case with the bench's shell form (BenchOptions::solid_gradient).
+Scene withSolidGradient(Scene scene, const BenchOptions& options) {
+  if (options.solid_gradient == "kernel") {
+    scene.numerics.solid_gradient = SolidGradient::Kernel;
+    scene.numerics.solid_kernel.reset();
+  }
+  return scene;
+}
+
 Scene asAxisymmetric(Scene scene) {
   auto flip = [](Vec3& p) { p.x() = -p.x(); };
   auto flipShape = [&](Shape& s) {
@@ -95,6 +104,8 @@ Scene asAxisymmetric(Scene scene) {
     if (pl.axis != 0) planes.push_back(pl);
   scene.numerics.symmetry = planes;
   scene.numerics.geometry = GeometryKind::Axisymmetric;
+  scene.numerics.solid_gradient = SolidGradient::Kernel;  // r–z has the kernel form only
+  scene.numerics.solid_kernel.reset();
   scene.domain.given = false;
   return scene;
 }
@@ -382,7 +393,7 @@ int runBenchOnRanks(const BenchOptions& options) {
   const std::string case_path = options.case_path.empty()
                                     ? std::string(UNDEX_SOURCE_DIR) + "/cases/single_hull.toml"
                                     : options.case_path;
-  const Scene base = loadCase(case_path);
+  const Scene base = withSolidGradient(loadCase(case_path), options);
   const auto trimmedTo = [&](long count) {
     Scene scene = base;
     scaleTrim(scene, trimRadiusFor(scene, count));
@@ -437,6 +448,7 @@ int runBenchRanks(const BenchOptions& options) {
     for (const auto& k : options.kernels) args.push_back(k);
     args.push_back("--geometry");
     for (const auto& g : options.geometries) args.push_back(g);
+    args.insert(args.end(), {"--solid-gradient", options.solid_gradient});
     const pid_t pid = fork();
     if (pid == 0) {
       if (getuid() == 0) {  // OpenMPI refuses root unless told (containers, CI)
@@ -470,7 +482,7 @@ int runBench(const BenchOptions& options) {
   const std::string case_path = options.case_path.empty()
                                     ? std::string(UNDEX_SOURCE_DIR) + "/cases/single_hull.toml"
                                     : options.case_path;
-  const Scene base = loadCase(case_path);
+  const Scene base = withSolidGradient(loadCase(case_path), options);
   bool trimmable = false;
   for (const Body& b : base.bodies) trimmable |= !b.within.empty();
   if (!trimmable)

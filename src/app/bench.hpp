@@ -23,6 +23,10 @@ struct BenchOptions {
   // plane_strain, axisymmetric (the case mirrored to r–z on the same particles) and/or 3d (the
   // case extruded into a slab of 10 particle layers between mirror planes z = 0 and z = 10 dx)
   std::vector<std::string> geometries = {"plane_strain"};
+  // The stress divergence of the solids (numerics.solid_gradient): "kernel", the paper's pair
+  // form (the bench's figures so far; r–z has only this one), whatever the case file says, or
+  // "case", the case file's own (its default for steel: "quadratic", case_file.cpp).
+  std::string solid_gradient = "kernel";
   std::filesystem::path output = "output/bench";
   // `--ranks 1 2 4`: the MPI scaling bench instead (each count under mpirun, started by undex).
   std::vector<int> ranks;

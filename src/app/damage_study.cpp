@@ -15,6 +15,7 @@
 #include "app/analysis_output.hpp"
 #include "app/run_case.hpp"
 #include "app/run_results.hpp"
+#include "case/case_file.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "render/line_plot.hpp"
@@ -60,30 +61,48 @@ failure::Params weldox460E() {
 std::vector<Setting> settings() {
   std::vector<Setting> s;
   // The baseline first: the case files' own failure model (plastic strain, εf = 0.3).
-  s.push_back({"ef0.3", "plastic strain eps_f 0.3 (baseline)",
-               [](Scene& sc) { setFailure(sc, plasticStrain(0.3)); }});
-  for (double e : {0.1, 0.2, 0.5})
-    s.push_back({fmt::format("ef{:g}", e), fmt::format("plastic strain eps_f {:g}", e),
-                 [e](Scene& sc) { setFailure(sc, plasticStrain(e)); }});
+  // The one-factor-at-a-time baseline is the paper's scheme: its failure model (plastic strain,
+  // εf = 0.3) with the kernel form of the solid stress, so each row pins its shell form whatever
+  // the case file's default (case_file.cpp, settleSolidGradient).
+  const auto kernelForm = [](Scene& sc) {
+    sc.numerics.solid_gradient = SolidGradient::Kernel;
+    sc.numerics.solid_kernel.reset();
+  };
   s.push_back(
-      {"jc_weldox", "JC damage, Weldox 460 E", [](Scene& sc) { setFailure(sc, weldox460E()); }});
+      {"ef0.3", "plastic strain eps_f 0.3, kernel solid gradient (baseline)", [=](Scene& sc) {
+         setFailure(sc, plasticStrain(0.3));
+         kernelForm(sc);
+       }});
+  for (double e : {0.1, 0.2, 0.5})
+    s.push_back(
+        {fmt::format("ef{:g}", e), fmt::format("plastic strain eps_f {:g}", e), [=](Scene& sc) {
+           setFailure(sc, plasticStrain(e));
+           kernelForm(sc);
+         }});
+  s.push_back({"jc_weldox", "JC damage, Weldox 460 E", [=](Scene& sc) {
+                 setFailure(sc, weldox460E());
+                 kernelForm(sc);
+               }});
   s.push_back({"quadratic", "quadratic solid gradient", [](Scene& sc) {
                  setFailure(sc, plasticStrain(0.3));
                  sc.numerics.solid_gradient = SolidGradient::Quadratic;
+                 sc.numerics.solid_kernel = sc.numerics.kernel;
                }});
-  s.push_back({"wendland", "Wendland C2 kernel", [](Scene& sc) {
+  s.push_back({"wendland", "Wendland C2 kernel", [=](Scene& sc) {
                  setFailure(sc, plasticStrain(0.3));
+                 kernelForm(sc);
                  sc.numerics.kernel = KernelKind::WendlandC2;
                }});
   // The shell form that meets the plate's 5 % at 4 particles across
-  // (Stability.QuadraticSolidGradientBendsThinPlatesLikeBeams): the quadratic gradient with
-  // Wendland C2 for the steel's own pairs, the cubic spline for the water and the products.
-  s.push_back(
-      {"quadratic_wendland", "quadratic solid gradient, Wendland C2 solid pairs", [](Scene& sc) {
-         setFailure(sc, plasticStrain(0.3));
-         sc.numerics.solid_gradient = SolidGradient::Quadratic;
-         sc.numerics.solid_kernel = KernelKind::WendlandC2;
-       }});
+  // (Stability.QuadraticSolidGradientBendsThinPlatesLikeBeams), the case files' default for
+  // solids: the quadratic gradient with Wendland C2 for the steel's own pairs, the cubic spline
+  // for the water and the products.
+  s.push_back({"quadratic_wendland",
+               "quadratic solid gradient, Wendland C2 solid pairs (the default)", [](Scene& sc) {
+                 setFailure(sc, plasticStrain(0.3));
+                 sc.numerics.solid_gradient = SolidGradient::Quadratic;
+                 sc.numerics.solid_kernel = KernelKind::WendlandC2;
+               }});
   return s;
 }
 
@@ -117,6 +136,20 @@ bool finishedRun(const fs::path& folder, double dx_m, double end_time_s) {
   const auto damage = readTimeColumns(folder / "damage.csv");
   if (damage.empty() || damage.begin()->second.t.empty()) return false;
   return ranAtDx(folder, dx_m) && damage.begin()->second.t.back() >= end_time_s * (1 - 1e-6);
+}
+
+// Whether the run in `folder` stressed its solids as `num` says: its run_info.toml's record, or
+// for a run older than that record, its case.toml as it parses now (a run of a case that relied
+// on the default then had the kernel form, but reads as today's default: not taken).
+bool sameShellForm(const fs::path& folder, const Numerics& num) {
+  const std::string recorded = runInfoString(folder, "solid_stress");
+  if (!recorded.empty()) return recorded == solidStressName(num);
+  try {
+    return solidStressName(loadCase((folder / "case.toml").string()).numerics) ==
+           solidStressName(num);
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 // The metrics at `end_time_s` (a run that went on longer is read at that time); the status from
@@ -187,9 +220,11 @@ Result runOne(const StudyOptions& o, const std::string& hull, const Setting& s, 
                           s.id, s.label) +
                       scene.source_text;
   const fs::path folder = ro.output_root / scene.name;
-  // The baseline may come from an earlier plain `undex run` of the case at this dx.
+  // The baseline may come from an earlier plain `undex run` of the case at this dx, if that ran
+  // with the baseline's shell form (a run since the case files' default changed did not).
   if (baseline && !o.reuse.empty() &&
-      finishedRun(o.reuse / hull, scene.numerics.dx_m, scene.numerics.end_time_s)) {
+      finishedRun(o.reuse / hull, scene.numerics.dx_m, scene.numerics.end_time_s) &&
+      sameShellForm(o.reuse / hull, scene.numerics)) {
     fmt::print("undex study damage: {} at dx {:g} mm from {}\n", hull, r.dx_mm,
                (o.reuse / hull).string());
     readResult(o.reuse / hull, scene, scene.numerics.end_time_s, r);

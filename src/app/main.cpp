@@ -86,6 +86,12 @@ int main(int argc, char** argv) {
                    "and/or 3d (the case extruded into a 10-layer slab between mirror planes)")
       ->check(CLI::IsMember({"plane_strain", "axisymmetric", "3d"}))
       ->capture_default_str();
+  bench
+      ->add_option("--solid-gradient", bench_opts.solid_gradient,
+                   "the solids' stress divergence: kernel (the paper's pair form, whatever the "
+                   "case says) or case (the case file's, its default quadratic for steel)")
+      ->check(CLI::IsMember({"kernel", "case"}))
+      ->capture_default_str();
   bench->add_option("--output", bench_opts.output, "output folder")->capture_default_str();
   bool rank_worker = false;  // set by `--ranks` for the runs it starts (also on one rank)
   bench->add_flag("--rank-worker", rank_worker)->group("");

@@ -143,8 +143,8 @@ class Report {
   }
 
   void runsTable() {
-    md_ << "## Runs\n\n| case | folder | status | dx [m] | particles | interlayer fill | last "
-           "output [ms] |\n|---|---|---|---|---|---|---|\n";
+    md_ << "## Runs\n\n| case | folder | status | dx [m] | particles | interlayer fill | solid "
+           "stress | last output [ms] |\n|---|---|---|---|---|---|---|---|\n";
     for (const Run& r : runs_) {
       double t_last = kNaN;
       for (const auto& [k, s] : r.damage)
@@ -155,11 +155,13 @@ class Report {
           !r.fill ? "—"
                   : fmt::format("{} %{}", *r.fill,
                                 r.fill_reading.empty() ? "" : " (" + r.fill_reading + ")");
-      md_ << fmt::format("| {} | `{}` | {} | {} | {} | {} | {} |\n", r.name, r.folder.string(),
+      // As the version that ran resolved it (run_info.toml); runs older than that record: "—".
+      const std::string solid = runInfoString(r.folder, "solid_stress");
+      md_ << fmt::format("| {} | `{}` | {} | {} | {} | {} | {} | {} |\n", r.name, r.folder.string(),
                          r.ran ? "run" : "not run (" + r.note + ")",
                          std::isfinite(r.dx_m) ? fmt::format("{:.4g}", r.dx_m) : "—",
                          std::isfinite(r.particles) ? fmt::format("{:.0f}", r.particles) : "—",
-                         fill, fmtValue(t_last * 1e3, 3));
+                         fill, solid.empty() ? "—" : solid, fmtValue(t_last * 1e3, 3));
     }
     md_ << "\nThe paper's resolution is dx = 5 mm (free field 10 mm); a coarser run is not "
            "converged and its numbers are indicative only.\n\n";

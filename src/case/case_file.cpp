@@ -391,7 +391,15 @@ SymmetryPlane parseSymmetry(const Reader& r, const toml::node& n, const std::str
   return pl;
 }
 
-void parseNumerics(const Reader& top, Scene& scene) {
+// Where the case file gave numerics.solid_gradient and solid_kernel (0: not given), for the
+// defaults that depend on the materials (settleSolidGradient).
+struct SolidGradientChoice {
+  int solid_gradient_line = 0;
+  int solid_kernel_line = 0;
+};
+
+SolidGradientChoice parseNumerics(const Reader& top, Scene& scene) {
+  SolidGradientChoice choice;
   const toml::table* t = top.optTable("numerics");
   if (!t)
     throw InputError(top.file(), 0, "numerics",
@@ -458,26 +466,26 @@ void parseNumerics(const Reader& top, Scene& scene) {
                    : pair_kernel == "scalar" ? PairKernel::Scalar
                                              : PairKernel::Auto;
   nm.gradient_correction = r.boolean("gradient_correction", nm.gradient_correction);
-  const std::string solid = r.choice("solid_gradient", {"kernel", "linear", "quadratic"}, "kernel");
-  nm.solid_gradient = solid == "quadratic" ? SolidGradient::Quadratic
-                      : solid == "linear"  ? SolidGradient::Linear
-                                           : SolidGradient::Kernel;
-  if (nm.solid_gradient != SolidGradient::Kernel) {
+  // numerics.solid_gradient and solid_kernel: read here, their defaults settled once the
+  // materials are known (settleSolidGradient).
+  if (r.has("solid_gradient")) {
+    const std::string solid = r.choice("solid_gradient", {"kernel", "linear", "quadratic"});
+    nm.solid_gradient = solid == "quadratic" ? SolidGradient::Quadratic
+                        : solid == "linear"  ? SolidGradient::Linear
+                                             : SolidGradient::Kernel;
     // The conjugate solid force (sph/solid_stress.hpp) is written for the plane and 3D so far:
     // r–z needs its hoop work in the conjugate form.
-    if (nm.geometry == GeometryKind::Axisymmetric)
+    if (nm.solid_gradient != SolidGradient::Kernel && nm.geometry == GeometryKind::Axisymmetric)
       r.fail("solid_gradient", "'" + solid +
                                    "' is for plane strain and 3D so far; with geometry = "
                                    "\"axisymmetric\" use \"kernel\"");
+    choice.solid_gradient_line = r.lineOf("solid_gradient");
   }
   if (r.has("solid_kernel")) {
-    if (nm.solid_gradient == SolidGradient::Kernel)
-      r.fail("solid_kernel",
-             "is the kernel of a conjugate solid gradient's pairs: it needs solid_gradient = "
-             "\"quadratic\" or \"linear\"");
     nm.solid_kernel = r.choice("solid_kernel", {"cubic_spline", "wendland_c2"}) == "wendland_c2"
                           ? KernelKind::WendlandC2
                           : KernelKind::CubicSpline;
+    choice.solid_kernel_line = r.lineOf("solid_kernel");
   }
   nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
   r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);
@@ -576,6 +584,36 @@ void parseNumerics(const Reader& top, Scene& scene) {
   // The r–z axis: a mirror plane at r = 0 that keeps r ≥ 0 (sph/geometry.hpp).
   if (nm.geometry == GeometryKind::Axisymmetric)
     nm.symmetry.insert(nm.symmetry.begin(), SymmetryPlane{0, 0.0, true});
+  return choice;
+}
+
+// The defaults of numerics.solid_gradient and solid_kernel (SCHEMA.md), once the materials are
+// known. A scene with a material with strength, in plane strain or 3D, takes the shell form that
+// bends a plate 4 particles thick within 5 % of beam theory (Stability.
+// QuadraticSolidGradientBendsThinPlatesLikeBeams): the quadratic solid gradient with Wendland C2
+// for the solid's own pairs. r–z keeps the kernel form (the conjugate force has no hoop work
+// there yet); a scene without strength has no solid pairs, and the kernel form keeps its ghost
+// layer at one support (Simulation::computeRates) instead of two.
+void settleSolidGradient(const std::string& file, const SolidGradientChoice& choice, Scene& scene) {
+  Numerics& nm = scene.numerics;
+  const bool strength = std::any_of(scene.materials.begin(), scene.materials.end(),
+                                    [](const Material& m) { return m.hasStrength(); });
+  if (!choice.solid_gradient_line && strength && nm.geometry != GeometryKind::Axisymmetric)
+    nm.solid_gradient = SolidGradient::Quadratic;
+  if (nm.solid_gradient == SolidGradient::Kernel) {
+    if (choice.solid_kernel_line)
+      throw InputError(
+          file, choice.solid_kernel_line, "numerics.solid_kernel",
+          std::string("is the kernel of a conjugate solid gradient's pairs: it needs "
+                      "solid_gradient = \"quadratic\" or \"linear\"") +
+              (choice.solid_gradient_line ? std::string()
+               : strength                 ? std::string(" (r–z has the kernel form only)")
+                          : std::string(" (the default without a material with strength is "
+                                        "\"kernel\")")));
+    nm.solid_kernel.reset();
+  } else if (!nm.solid_kernel) {
+    nm.solid_kernel = KernelKind::WendlandC2;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1518,9 +1556,10 @@ Scene parseCase(const std::string& text, const std::string& source_name) {
                    {"case", "numerics", "materials", "bodies", "detonation", "probes", "output",
                     "checkpoint", "analysis"});
   const CaseInfo info = parseCaseTable(top, scene);
-  parseNumerics(top, scene);
+  const SolidGradientChoice solid = parseNumerics(top, scene);
   scene.numerics.end_time_s = info.end_time_s;
   parseMaterials(top, scene);
+  settleSolidGradient(top.file(), solid, scene);
   parseBodies(top, scene);
   // Charge radius for the normalised damage metrics: given, or the first explosive disk's.
   scene.charge_radius_m = 0.1;

@@ -151,6 +151,9 @@ struct Numerics {
   // (Randles & Libersky 1996), exact for linear fields at free surfaces. Off by default (the
   // paper's scheme); `undex study stability --only shell` charts what it does to a thin plate.
   bool gradient_correction = false;
+  // Kernel here (the paper's scheme, what a scene built in code gets); a case file's default is
+  // Quadratic with solid_kernel Wendland C2 wherever a material has strength, in plane strain
+  // and 3D (case_file.cpp, settleSolidGradient).
   SolidGradient solid_gradient = SolidGradient::Kernel;
   // With solid_gradient ≠ kernel: the kernel of the pairs of two strong particles of one material
   // (their fit's weight, their artificial viscosity and stress), whatever `kernel` the rest of the

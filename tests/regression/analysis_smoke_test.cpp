@@ -144,6 +144,13 @@ TEST(AnalysisSmoke, RunWritesDamageAndReportComparesCases) {
   EXPECT_GT(last[7], 0.0);  // the plate over the charge has moved
   EXPECT_GT(last[4], 0.0);  // and seen more than σ_A = 355 MPa at the contact point
   EXPECT_NE(read(dir / "output/smoke_plate/run_info.toml").find("dx_m = 0.004"), std::string::npos);
+  // The steel's stress divergence as the case-file defaults resolved it (plane strain, strength:
+  // the quadratic gradient with Wendland C2 solid pairs); no strength: the kernel form.
+  EXPECT_NE(read(dir / "output/smoke_plate/run_info.toml")
+                .find("solid_stress = \"quadratic, wendland_c2 solid pairs\""),
+            std::string::npos);
+  EXPECT_NE(read(dir / "output/free_field/run_info.toml").find("solid_stress = \"kernel\""),
+            std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "output/smoke_plate/damage_K.png"));
   EXPECT_TRUE(fs::exists(dir / "output/smoke_plate/damage_N.png"));
   EXPECT_FALSE(fs::exists(dir / "output/free_field/damage.csv"));  // no shell: no damage file
@@ -154,6 +161,7 @@ TEST(AnalysisSmoke, RunWritesDamageAndReportComparesCases) {
             0);
   const std::string md = read(rep / "report.md");
   EXPECT_NE(md.find("| smoke_plate |"), std::string::npos);
+  EXPECT_NE(md.find("| quadratic, wendland_c2 solid pairs | 0.020 |"), std::string::npos) << md;
   EXPECT_NE(md.find("not run (folder does not exist)"), std::string::npos);
   EXPECT_NE(md.find("| p1 |"), std::string::npos);  // the free-field table
   EXPECT_NE(md.find("| smoke_plate | `K_plate_over_R` |"), std::string::npos);  // all metrics

@@ -151,23 +151,44 @@ TEST(StudySmoke, DamageStudyRunsEverySettingAndResumes) {
   ASSERT_EQ(rows_again.size(), rows.size());
   for (std::size_t k = 0; k < rows.size(); ++k) EXPECT_EQ(rows_again[k][16], "1");
 
-  // --reuse: a plain run of the case at the same dx and end time is the baseline.
+  // --reuse: a plain run of the case at the same dx and end time is the baseline if it ran with
+  // the baseline's kernel form of the solid stress; the case file as it is relies on the default
+  // (the quadratic gradient with Wendland C2 solid pairs), so it is not taken.
   const fs::path plain = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_damage_plain";
-  fs::remove_all(plain);
-  ASSERT_EQ(runUndex(std::string("run ") + UNDEX_SOURCE_DIR +
-                         "/cases/single_hull.toml --resolution 8 --end-time \"20 us\" --threads 1 "
-                         "--no-frames --output " +
-                         plain.string(),
-                     log),
-            0);
   const fs::path out2 = fs::path(UNDEX_TEST_OUTPUT_DIR) / "study_damage_reuse";
-  fs::remove_all(out2);
-  ASSERT_EQ(runUndex("study damage --only single_hull,ef0.3 --resolution 8 --resolutions 8 "
-                     "--end-time \"20 us\" --threads 1 --reuse " +
-                         plain.string() + " --output " + out2.string(),
-                     log),
-            0);
-  const auto reused = readCsvRows(out2 / "damage.csv", header);
+  const auto plainRunThenReuse = [&](const std::string& case_path) {
+    fs::remove_all(plain);
+    fs::remove_all(out2);
+    EXPECT_EQ(
+        runUndex("run " + case_path +
+                     " --resolution 8 --end-time \"20 us\" --threads 1 --no-frames --output " +
+                     plain.string(),
+                 log),
+        0);
+    EXPECT_EQ(runUndex("study damage --only single_hull,ef0.3 --resolution 8 --resolutions 8 "
+                       "--end-time \"20 us\" --threads 1 --reuse " +
+                           plain.string() + " --output " + out2.string(),
+                       log),
+              0);
+    return readCsvRows(out2 / "damage.csv", header);
+  };
+  const std::string case_text = [] {
+    std::ifstream in(std::string(UNDEX_SOURCE_DIR) + "/cases/single_hull.toml");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  const fs::path kernel_case = fs::path(UNDEX_TEST_OUTPUT_DIR) / "single_hull.toml";
+  {
+    std::string text = case_text;
+    const std::size_t at = text.find("[numerics]\n");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + 11, "solid_gradient = \"kernel\"\n");
+    std::ofstream(kernel_case) << text;
+  }
+  auto reused = plainRunThenReuse(std::string(UNDEX_SOURCE_DIR) + "/cases/single_hull.toml");
+  ASSERT_EQ(reused.size(), 1u);
+  EXPECT_EQ(reused[0][16], "0");  // run, not reused
+  EXPECT_TRUE(fs::exists(out2 / "damage_runs"));
+  reused = plainRunThenReuse(kernel_case.string());
   ASSERT_EQ(reused.size(), 1u);
   EXPECT_EQ(reused[0][16], "1");
   for (std::size_t c = 8; c < 16; ++c) EXPECT_EQ(reused[0][c], single["ef0.3"][c]) << c;

@@ -340,6 +340,10 @@ std::vector<BadCase> badCases() {
       {"solid kernel without a conjugate solid gradient",
        edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_kernel = \"wendland_c2\""), 5,
        "numerics.solid_kernel", "needs solid_gradient = \"quadratic\" or \"linear\""},
+      {"solid kernel with the kernel form",
+       edit("dx = \"5 mm\"",
+            "dx = \"5 mm\"\nsolid_gradient = \"kernel\"\nsolid_kernel = \"wendland_c2\""),
+       6, "numerics.solid_kernel", "needs solid_gradient = \"quadratic\" or \"linear\""},
       {"unknown solid kernel",
        edit("dx = \"5 mm\"",
             "dx = \"5 mm\"\nsolid_gradient = \"quadratic\"\nsolid_kernel = \"wendland\""),
@@ -708,22 +712,54 @@ TEST(CaseFile, PairKernelAutoTakesTheVectorLoop) {
   EXPECT_TRUE(usesVectorPairLoop(sc.numerics));
 }
 
-// numerics.solid_kernel: the strong pairs' kernel, the scene's kernel unless given.
+// numerics.solid_gradient and solid_kernel: a scene with a material with strength, in plane
+// strain or 3D, gets the quadratic solid gradient with Wendland C2 solid pairs by default (the
+// form that bends a plate 4 particles thick within 5 %); without strength, or in r–z, "kernel".
+TEST(CaseFile, SolidGradientDefaults) {
+  const std::string steel = "[materials.steel]\npreset = \"steel\"\n[detonation]";
+  Scene sc = parseCase(kBase, "k.toml");  // no strength
+  EXPECT_EQ(sc.numerics.solid_gradient, SolidGradient::Kernel);
+  EXPECT_FALSE(sc.numerics.solid_kernel.has_value());
+  sc = parseCase(edit("[detonation]", steel), "k.toml");
+  EXPECT_EQ(sc.numerics.solid_gradient, SolidGradient::Quadratic);
+  EXPECT_EQ(sc.numerics.kernel, KernelKind::CubicSpline);  // the water's and the products'
+  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::WendlandC2);
+  // Given values are kept.
+  std::string text = edit("[detonation]", steel);
+  text.replace(text.find("dx = \"5 mm\"\n"), 11, "dx = \"5 mm\"\nsolid_gradient = \"kernel\"\n");
+  sc = parseCase(text, "k.toml");
+  EXPECT_EQ(sc.numerics.solid_gradient, SolidGradient::Kernel);
+  EXPECT_FALSE(sc.numerics.solid_kernel.has_value());
+  text = edit("[detonation]", steel);
+  text.replace(text.find("dx = \"5 mm\"\n"), 11,
+               "dx = \"5 mm\"\nsolid_kernel = \"cubic_spline\"\n");
+  sc = parseCase(text, "k.toml");
+  EXPECT_EQ(sc.numerics.solid_gradient, SolidGradient::Quadratic);
+  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::CubicSpline);
+  // r–z: the kernel form only, also with steel.
+  text = edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"");
+  text.replace(text.find("[detonation]"), 12, steel);
+  text.replace(text.find("position = [-0.2, 0]"), 20, "position = [0.2, 0]");  // r ≥ 0
+  sc = parseCase(text, "k.toml");
+  EXPECT_EQ(sc.numerics.solid_gradient, SolidGradient::Kernel);
+  EXPECT_FALSE(sc.numerics.solid_kernel.has_value());
+}
+
+// numerics.solid_kernel: the strong pairs' kernel, Wendland C2 unless given.
 TEST(CaseFile, SolidKernel) {
   Scene sc =
       parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_gradient = \"quadratic\""), "k.toml");
-  EXPECT_FALSE(sc.numerics.solid_kernel.has_value());
-  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::CubicSpline);
+  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::WendlandC2);
   sc = parseCase(
       edit("dx = \"5 mm\"", "dx = \"5 mm\"\nkernel = \"wendland_c2\"\nsolid_gradient = \"linear\""),
       "k.toml");
   EXPECT_EQ(solidKernel(sc.numerics), KernelKind::WendlandC2);
   sc = parseCase(edit("dx = \"5 mm\"",
                       "dx = \"5 mm\"\nsolid_gradient = "
-                      "\"quadratic\"\nsolid_kernel = \"wendland_c2\""),
+                      "\"quadratic\"\nsolid_kernel = \"cubic_spline\""),
                  "k.toml");
   EXPECT_EQ(sc.numerics.kernel, KernelKind::CubicSpline);
-  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::WendlandC2);
+  EXPECT_EQ(solidKernel(sc.numerics), KernelKind::CubicSpline);
 }
 
 // Errors found when the scene is built rather than parsed: overlapping bodies and particle
