@@ -4,20 +4,39 @@
 # interlayer fill") and `undex report` on them. The folders are those scripts/validation_record.sh
 # takes as --runs.
 #   scripts/paper_study.sh [resolution factor, default 1 = paper resolution] [output root]
+#                          [--no-frames]
+# Called again on the same root it goes on where it stopped: a scene it finished before is not
+# run again (<root>/<scene>.done, written after the run's exit code 0), a scene interrupted after
+# its first checkpoint (every 10 min of wall time) resumes from it, any other starts afresh.
 # Run times on this 2-vCPU machine: README, "The paper's study".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 res="${1:-1}"
 root="${2:-output}"
-B=./build/release/src/app/undex
+frames=()
+[ "${3:-}" = "--no-frames" ] && frames=(--no-frames)
+B="${UNDEX_BIN:-./build/release/src/app/undex}"
 [ -x "$B" ] || { echo "build first: ./scripts/setup.sh" >&2; exit 1; }
 unset DISPLAY
 cases=(free_field single_hull double_hull_0 double_hull_modelled_25 double_hull_modelled_50
   double_hull_modelled_75 double_hull_100)
 start=$(date +%s)
 for c in "${cases[@]}"; do
+  done_mark="$root/$c.done"
+  # A finished scene counts only for this resolution and this case file.
+  want="resolution $res, case sha256 $(sha256sum "cases/$c.toml" | cut -d' ' -f1)"
+  if [ -f "$done_mark" ] && [ "$(cat "$done_mark")" = "$want" ]; then
+    echo "paper_study: $c finished before ($done_mark), not run again"
+    continue
+  fi
+  rm -f "$done_mark"
   t0=$(date +%s)
-  "$B" run "cases/$c.toml" --resolution "$res" --output "$root" --overwrite
+  if [ -f "$root/$c/checkpoint.h5" ]; then
+    "$B" run --resume "$root/$c" "${frames[@]}"
+  else
+    "$B" run "cases/$c.toml" --resolution "$res" --output "$root" --overwrite "${frames[@]}"
+  fi
+  echo "$want" > "$done_mark"
   echo "paper_study: $c took $(( $(date +%s) - t0 )) s"
 done
 folders=()
