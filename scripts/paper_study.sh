@@ -31,11 +31,17 @@ for c in "${cases[@]}"; do
   fi
   rm -f "$done_mark"
   t0=$(date +%s)
+  rc=0
   if [ -f "$root/$c/checkpoint.h5" ]; then
-    "$B" run --resume "$root/$c" "${frames[@]}"
-  else
-    "$B" run "cases/$c.toml" --resolution "$res" --output "$root" --overwrite "${frames[@]}"
+    "$B" run --resume "$root/$c" "${frames[@]}" || rc=$?
+    # 2: the checkpoint does not fit this binary (another undex version or format): afresh.
+    [ "$rc" -eq 2 ] && echo "paper_study: $c cannot be resumed (above), run from t = 0"
   fi
+  if [ ! -f "$root/$c/checkpoint.h5" ] || [ "$rc" -eq 2 ]; then
+    rc=0
+    "$B" run "cases/$c.toml" --resolution "$res" --output "$root" --overwrite "${frames[@]}" || rc=$?
+  fi
+  [ "$rc" -eq 0 ] || exit "$rc"
   echo "$want" > "$done_mark"
   echo "paper_study: $c took $(( $(date +%s) - t0 )) s"
 done

@@ -73,9 +73,6 @@ double trimRadiusFor(Scene scene, long target) {
   return 0.5 * (lo + hi);
 }
 
-// The same scene as an axisymmetric one on the same particles: mirrored about x = 0 (the
-// half models keep x < 0, r–z keeps r = x ≥ 0), the plane x = 0 becoming the axis. The particle
-// set and its pairs are the mirror image, so the two geometries' costs compare like for like.
 // The case with the bench's shell form (BenchOptions::solid_gradient).
 Scene withSolidGradient(Scene scene, const BenchOptions& options) {
   if (options.solid_gradient == "kernel") {
@@ -85,6 +82,9 @@ Scene withSolidGradient(Scene scene, const BenchOptions& options) {
   return scene;
 }
 
+// The same scene as an axisymmetric one on the same particles: mirrored about x = 0 (the
+// half models keep x < 0, r–z keeps r = x ≥ 0), the plane x = 0 becoming the axis. The particle
+// set and its pairs are the mirror image, so the two geometries' costs compare like for like.
 Scene asAxisymmetric(Scene scene) {
   auto flip = [](Vec3& p) { p.x() = -p.x(); };
   auto flipShape = [&](Shape& s) {

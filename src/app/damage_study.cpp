@@ -60,10 +60,10 @@ failure::Params weldox460E() {
 
 std::vector<Setting> settings() {
   std::vector<Setting> s;
-  // The baseline first: the case files' own failure model (plastic strain, εf = 0.3).
-  // The one-factor-at-a-time baseline is the paper's scheme: its failure model (plastic strain,
-  // εf = 0.3) with the kernel form of the solid stress, so each row pins its shell form whatever
-  // the case file's default (case_file.cpp, settleSolidGradient).
+  // The baseline first, the paper's scheme: the case files' own failure model (plastic strain,
+  // εf = 0.3) with the kernel form of the solid stress. Each row pins its shell form, whatever
+  // the case files' default (case_file.cpp, settleSolidGradient), so that the study stays one
+  // factor at a time.
   const auto kernelForm = [](Scene& sc) {
     sc.numerics.solid_gradient = SolidGradient::Kernel;
     sc.numerics.solid_kernel.reset();
