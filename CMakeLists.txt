@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.22)
 # C is enabled on purpose: Debian's VTK 9.1 CMake config links VTK::mpi to MPI::MPI_C, which
 # find_package(VTK) cannot resolve in a CXX-only project.
-project(undex VERSION 0.1.0 LANGUAGES C CXX)
+project(undex VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

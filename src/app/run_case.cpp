@@ -244,8 +244,9 @@ int checkBuilt(const Scene& scene, const Lattice& lat) {
       "one step took {:.3f} s here: estimated run time {} (dt grows or shrinks as waves "
       "develop)\n",
       wall, fmtDuration(wall * steps));
-  fmt::print("solver memory after one step: {}; pair loop {}\n",
-             humanBytes(double(sim.memoryBytes())), pairLoopName(scene.numerics));
+  fmt::print("solver memory after one step: {}; pair loop {}; solid stress {}\n",
+             humanBytes(double(sim.memoryBytes())), pairLoopName(scene.numerics),
+             solidStressName(scene.numerics));
   return 0;
 }
 }  // namespace
@@ -957,11 +958,11 @@ int startRun(const Scene& scene, const RunOptions& options, const fs::path& out,
     writeRunInfo(out, scene, options.resolution_factor, lat.size());
     fmt::print(
         "undex: case '{}', {} particles, dx = {:.4g} m, end time {:.4g} s, {} threads{}, pair "
-        "loop {}, output {}\n",
+        "loop {}, solid stress {}, output {}\n",
         scene.name, lat.size(), scene.numerics.dx_m, scene.numerics.end_time_s,
         omp_get_max_threads(),
         comm.distributed() ? fmt::format(" on each of {} ranks", comm.size()) : std::string(),
-        pairLoopName(scene.numerics), out.string());
+        pairLoopName(scene.numerics), solidStressName(scene.numerics), out.string());
   });
   auto sim = makeSimulation(scene, lat, comm);
   return execute(scene, options, out, sim, domainBox(scene.domain, lat.position_m), nullptr);
