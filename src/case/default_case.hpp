@@ -9,7 +9,7 @@ inline constexpr const char* kDefaultCaseToml =
     R"toml(# Default scene (`undex run` with no argument; embedded as kDefaultCaseToml in
 # src/case/default_case.hpp, kept identical by a unit test): a small TNT charge against a
 # 12 mm steel plate, water below, void above; coarse dx = 2 mm, about 28 000 particles; runs in
-# about a minute on one core. Shows the plate bulging and thinning over the charge and the
+# one to two minutes on one core. Shows the plate bulging and thinning over the charge and the
 # shock running through the water. Half model (x < 0 kept). Schema: src/case/SCHEMA.md.
 
 [case]
