@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,29 +39,33 @@ void writeRunInfo(const std::filesystem::path& out, const Scene& scene, double r
                   pairLoopName(scene.numerics), solidStressName(scene.numerics)));
 }
 
-double runInfoNumber(const std::filesystem::path& folder, const std::string& key, double fallback) {
+namespace {
+// The text after `key = ` on its line of <folder>/run_info.toml; nullopt without it.
+std::optional<std::string> runInfoValue(const std::filesystem::path& folder,
+                                        const std::string& key) {
   std::ifstream info(folder / "run_info.toml");
   const std::string lead = key + " = ";
   std::string line;
   while (std::getline(info, line))
-    if (line.rfind(lead, 0) == 0) {
-      try {
-        return std::stod(line.substr(lead.size()));
-      } catch (const std::exception&) {
-        return fallback;
-      }
-    }
-  return fallback;
+    if (line.rfind(lead, 0) == 0) return line.substr(lead.size());
+  return std::nullopt;
+}
+}  // namespace
+
+double runInfoNumber(const std::filesystem::path& folder, const std::string& key, double fallback) {
+  const auto v = runInfoValue(folder, key);
+  if (!v) return fallback;
+  try {
+    return std::stod(*v);
+  } catch (const std::exception&) {
+    return fallback;
+  }
 }
 
 std::string runInfoString(const std::filesystem::path& folder, const std::string& key) {
-  std::ifstream info(folder / "run_info.toml");
-  const std::string lead = key + " = \"";
-  std::string line;
-  while (std::getline(info, line))
-    if (line.rfind(lead, 0) == 0 && line.size() > lead.size() && line.back() == '"')
-      return line.substr(lead.size(), line.size() - lead.size() - 1);
-  return {};
+  const auto v = runInfoValue(folder, key);
+  if (!v || v->size() < 2 || v->front() != '"' || v->back() != '"') return {};
+  return v->substr(1, v->size() - 2);
 }
 
 double runInfoDx(const std::filesystem::path& folder, double fallback) {
