@@ -20,8 +20,8 @@
 # unless --ctest-log gives their results.
 # Update mode (--update, or no --runs): the existing record is kept but for the sections given
 # here (with --runs the paper's scenes and their figures, with --axisymmetric the r–z section,
-# with --ctest-log the verification tests), which are replaced, and a line under its header says
-# which sections were regenerated when, from which commit.
+# with --ctest-log the verification tests; reasons.md always), which are replaced, and a line
+# under its header says which sections were regenerated when, from which commit.
 # tests/validation/reasons.md, the measured reasons for the differences, is kept by hand and
 # copied in as it is.
 set -euo pipefail
@@ -154,6 +154,11 @@ if [ -n "$update" ]; then
     verification_section > "$work/verif.md"
     replace_section "The verification tests" "$work/verif.md" "Why ours differ, measured"
     updated+=("the verification tests")
+  fi
+  # reasons.md, kept by hand, is copied in as it is now.
+  if [ -f "$dest/reasons.md" ]; then
+    replace_section "Why ours differ, measured" "$dest/reasons.md" ""
+    updated+=("reasons.md")
   fi
   note="Updated by \`scripts/validation_record.sh\` on $(date -u +%Y-%m-%d) from commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown): $(IFS=,; echo "${updated[*]}" | sed 's/,/, /g')."
   # Newest first, the earlier updates' lines kept.
