@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The paper's whole study in one command: the seven scenes (free field, single hull, double hull
-# at 0/25/50/75/100 % interlayer water, the part fills in the `modelled` reading: README, "The
+# at 0/25/50/75/100 % interlayer water, the part fills in the `modelled` fill reading: README, "The
 # interlayer fill") and `undex report` on them. The folders are those scripts/validation_record.sh
-# takes as --runs.
+# takes as --runs. With --fills it runs instead the double hull in every fill reading (0 and
+# 100 %, and 25/50/75 % as modelled, layer_inner, layer_outer and whole_gap: 14 scenes), the
+# folders validation_record.sh takes as --fill-runs.
 #   scripts/paper_study.sh [resolution factor, default 1 = paper resolution] [output root]
-#                          [--no-frames]
+#                          [--no-frames] [--fills]
 # Called again on the same root it goes on where it stopped: a scene it finished before is not
 # run again (<root>/<scene>.done, written after the run's exit code 0), a scene interrupted after
 # its first checkpoint (every 10 min of wall time) resumes from it, any other starts afresh.
@@ -14,12 +16,25 @@ cd "$(dirname "$0")/.."
 res="${1:-1}"
 root="${2:-output}"
 frames=()
-[ "${3:-}" = "--no-frames" ] && frames=(--no-frames)
+cases=(free_field single_hull double_hull_0 double_hull_modelled_25 double_hull_modelled_50
+  double_hull_modelled_75 double_hull_100)
+what="all seven scenes"
+for flag in "${@:3}"; do
+  case "$flag" in
+    --no-frames) frames=(--no-frames) ;;
+    --fills)
+      cases=(double_hull_0 double_hull_100)
+      # whole_gap last: near the charge its fills hold the same water as 100 % (README).
+      for r in modelled_ layer_inner_ layer_outer_ ""; do
+        for p in 25 50 75; do cases+=("double_hull_$r$p"); done
+      done
+      what="all ${#cases[@]} fill scenes" ;;
+    *) echo "paper_study.sh: unknown option '$flag' (see the script's header)" >&2; exit 2 ;;
+  esac
+done
 B="${UNDEX_BIN:-./build/release/src/app/undex}"
 [ -x "$B" ] || { echo "build first: ./scripts/setup.sh" >&2; exit 1; }
 unset DISPLAY
-cases=(free_field single_hull double_hull_0 double_hull_modelled_25 double_hull_modelled_50
-  double_hull_modelled_75 double_hull_100)
 start=$(date +%s)
 for c in "${cases[@]}"; do
   done_mark="$root/$c.done"
@@ -48,4 +63,4 @@ done
 folders=()
 for c in "${cases[@]}"; do folders+=("$root/$c"); done
 "$B" report "${folders[@]}" --output "$root/report"
-echo "paper_study: all seven scenes and the report in $(( $(date +%s) - start )) s; see $root/report/report.md"
+echo "paper_study: $what and the report in $(( $(date +%s) - start )) s; see $root/report/report.md"

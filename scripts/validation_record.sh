@@ -3,7 +3,8 @@
 # folders (nothing here runs the scenes; scripts/paper_study.sh and `undex study damage` do):
 #   scripts/validation_record.sh --runs DIR [--fill-runs DIR] [--damage DIR] [--study DIR]
 #                                [--axisymmetric DIR] [--ctest-log FILE]
-#   scripts/validation_record.sh --update [--runs DIR] [--axisymmetric DIR] [--ctest-log FILE]
+#   scripts/validation_record.sh --update [--runs DIR] [--fill-runs DIR] [--axisymmetric DIR]
+#                                [--ctest-log FILE]
 #   scripts/validation_record.sh --axisymmetric DIR [--ctest-log FILE]   (update mode too)
 #     --runs       output root of the paper-resolution runs: free_field, single_hull,
 #                  double_hull_0, double_hull_modelled_{25,50,75}, double_hull_100 (the fill of
@@ -19,7 +20,8 @@
 # The verification tests' table comes from running build/release's `ctest -L verification`
 # unless --ctest-log gives their results.
 # Update mode (--update, or no --runs): the existing record is kept but for the sections given
-# here (with --runs the paper's scenes and their figures, with --axisymmetric the r–z section,
+# here (with --runs the paper's scenes and their figures, with --fill-runs the fill readings,
+# with --axisymmetric the r–z section,
 # with --ctest-log the verification tests; reasons.md always), which are replaced, and a line
 # under its header says which sections were regenerated when, from which commit.
 # tests/validation/reasons.md, the measured reasons for the differences, is kept by hand and
@@ -40,8 +42,8 @@ while [ $# -gt 1 ]; do
   esac
 done
 [ $# -eq 0 ] || { echo "validation_record.sh: unknown argument '$1' (see the script's header)" >&2; exit 2; }
-[ -n "$runs" ] || [ -n "$axi" ] ||
-  { echo "validation_record.sh: --runs DIR (or, to update the record, --axisymmetric DIR) is needed" >&2; exit 2; }
+[ -n "$runs" ] || [ -n "$axi" ] || [ -n "$fills" ] ||
+  { echo "validation_record.sh: --runs DIR (or, to update the record, --fill-runs or --axisymmetric DIR) is needed" >&2; exit 2; }
 [ -n "$runs" ] || update=1
 [ -z "$axi" ] || [ -f "$axi/axisymmetric.md" ] ||
   { echo "validation_record.sh: no axisymmetric.md in $axi (run \`undex study axisymmetric\`)" >&2; exit 1; }
@@ -122,6 +124,20 @@ paper_section() {
   echo
 }
 
+# The fill readings' section: `undex report` on every double_hull_* folder under --fill-runs.
+fill_section() {
+  local ffolders=() d
+  for d in "$fills"/double_hull_*; do [ -d "$d" ] && ffolders+=("$d"); done
+  [ "${#ffolders[@]}" -gt 0 ] || { echo "validation_record.sh: no double_hull_* runs in $fills" >&2; exit 1; }
+  "$B" report "${ffolders[@]}" --output "$work/fills" > /dev/null
+  echo "## The interlayer fill readings"
+  echo
+  echo "Every fill reading, run from \`$fills\` (dx in the runs table)."
+  echo
+  section "$work/fills/report.md" "Runs" | sed '1s/^## /### /'
+  section "$work/fills/report.md" "The paper's orderings between cases" | sed '1s/^## /### /'
+}
+
 if [ -n "$update" ]; then
   # Update mode: replace the given sections of the existing record.
   [ -f "$dest/REPORT.md" ] || { echo "validation_record.sh: no $dest/REPORT.md to update" >&2; exit 1; }
@@ -143,6 +159,12 @@ if [ -n "$update" ]; then
     replace_section "The paper's scenes at the paper's resolution" "$work/paper.md" \
       "The interlayer fill readings"
     updated+=("the paper's scenes (runs in $runs)")
+  fi
+  if [ -n "$fills" ]; then
+    fill_section > "$work/fills.md"
+    replace_section "The interlayer fill readings" "$work/fills.md" \
+      "Damage against failure model, method and dx (\`undex study damage\`)"
+    updated+=("the fill readings (runs in $fills)")
   fi
   if [ -n "$axi" ]; then
     axi_title="$(head -1 "$axi/axisymmetric.md" | sed 's/^## //')"
@@ -180,19 +202,7 @@ fi
   echo "the run folders; the reasons for the differences (reasons.md) are the measured ones."
   echo
   paper_section
-  ffolders=()
-  if [ -n "$fills" ]; then
-    for d in "$fills"/double_hull_*; do [ -d "$d" ] && ffolders+=("$d"); done
-  fi
-  if [ "${#ffolders[@]}" -gt 0 ]; then
-    "$B" report "${ffolders[@]}" --output "$work/fills" > /dev/null
-    echo "## The interlayer fill readings"
-    echo
-    echo "Every fill reading, run from \`$fills\` (dx in the runs table)."
-    echo
-    section "$work/fills/report.md" "Runs" | sed '1s/^## /### /'
-    section "$work/fills/report.md" "The paper's orderings between cases" | sed '1s/^## /### /'
-  fi
+  [ -z "$fills" ] || fill_section
   if [ -n "$damage" ] && [ -f "$damage/damage.md" ]; then
     echo "## Damage against failure model, method and dx (\`undex study damage\`)"
     echo
