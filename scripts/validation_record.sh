@@ -184,7 +184,7 @@ if [ -n "$update" ]; then
   fi
   note="Updated by \`scripts/validation_record.sh\` on $(date -u +%Y-%m-%d) from commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown): $(IFS=,; echo "${updated[*]}" | sed 's/,/, /g')."
   # Newest first, the earlier updates' lines kept.
-  awk -v n="$note" 'NR == 1 { print; print ""; print n; print ""; next } { print }' "$new" > "$new.tmp" && mv "$new.tmp" "$new"
+  awk -v n="$note" 'NR == 1 { print; print ""; print n; next } { print }' "$new" > "$new.tmp" && mv "$new.tmp" "$new"
   [ -z "$axi" ] || rm -f "$dest"/figures/axisymmetric_*.png
   [ -z "$runs" ] || rm -f "$dest"/figures/report_*.png
   for f in "$work"/figures/*.png; do [ -f "$f" ] && cp "$f" "$dest/figures/"; done

@@ -366,15 +366,20 @@ class Report {
     }
     const Run* s = find("single_hull");
     const Run* d0 = doubleHullAt(0);
-    const double ks = s ? at(s, "K_" + s->inner_shell + "_over_R", nullptr) : kNaN;
-    const double k0 = d0 ? at(d0, "K_" + d0->inner_shell + "_over_R", nullptr) : kNaN;
+    // The rate claim by each crevasse's mean rate since it opened [R per ms].
+    auto rate = [&](const Run* r) {
+      const Series* k = r ? r->column("K_" + r->inner_shell + "_over_R") : nullptr;
+      return k ? 1e-3 * growthRateSinceOpening(*k, opt_.compare_time_s) : kNaN;
+    };
+    const double ks = rate(s), k0 = rate(d0);
     orderingLine(
-        "inner-shell crevasse of the empty double hull grows faster than the single hull's",
+        "inner-shell crevasse of the empty double hull grows faster than the single hull's "
+        "[R/ms since it opened]",
         "Fig. 9", {{"single", ks}, {"double 0 % (inner)", k0}}, 2, [&] { return k0 > ks; });
-    md_ << "\nOrderings are checked on the values at the comparison time (the crevasse-rate claim "
-           "by the crevasse reached then); values within 1 % of each other count as equal. The "
-           "paper does not say which shell of the double hull "
-           "its H refers to; both are shown.\n\n";
+    md_ << "\nOrderings are checked on the values at the comparison time, the crevasse-rate claim "
+           "on each crevasse's mean growth rate since it opened (K then over the time since K "
+           "first exceeded zero); values within 1 % of each other count as equal. The paper does "
+           "not say which shell of the double hull its H refers to; both are shown.\n\n";
   }
 
   // Every damage.csv column of every run at the comparison time.

@@ -32,6 +32,14 @@ double valueAt(const TimeSeries& s, double t, bool* ended_early) {
   return s.v.back();
 }
 
+double growthRateSinceOpening(const TimeSeries& s, double t) {
+  if (s.t.empty()) return std::numeric_limits<double>::quiet_NaN();
+  // Opened after the last sample at which it was still closed (the first sample if open then).
+  for (std::size_t k = 0; k < s.t.size() && s.t[k] < t; ++k)
+    if (s.v[k] > 0) return valueAt(s, t) / (t - s.t[k > 0 ? k - 1 : 0]);
+  return 0.0;
+}
+
 std::map<std::string, TimeSeries> readTimeColumns(const std::filesystem::path& csv_file) {
   std::map<std::string, TimeSeries> out;
   std::ifstream in(csv_file);

@@ -23,6 +23,12 @@ double numberOrNaN(const std::string& cell);
 // (`ended_early` set). NaN for an empty series.
 double valueAt(const TimeSeries& s, double t, bool* ended_early = nullptr);
 
+// A crevasse's mean growth rate up to time `t` [value per s]: its value at t over the time since
+// it opened, counted from the last sample at which it was still zero (the first sample if it is
+// open from the start). The paper's Fig. 9 compares the growth rates of crevasses that open at
+// different times. 0 where it has not opened by t; NaN for an empty series.
+double growthRateSinceOpening(const TimeSeries& s, double t);
+
 // Column name → series of a CSV file whose first column is the time (damage.csv, energy.csv).
 // Empty when the file is missing; rows with the wrong number of cells are skipped.
 std::map<std::string, TimeSeries> readTimeColumns(const std::filesystem::path& csv_file);
