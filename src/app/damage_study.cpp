@@ -337,9 +337,8 @@ std::string markdown(const StudyOptions& o, const std::vector<Result>& results) 
       "scheme: plastic-strain failure at eps_f = 0.3, the kernel form of the solid stress, cubic "
       "spline; the case files' default before undex 0.2.0, whose default is the "
       "quadratic_wendland row) at each resolution. K, lost, H and failed are of the shell the "
-      "charge touches (the outer "
-      "shell of the double hull); K_in and H_in of the double hull's inner shell. Runs reused "
-      "from an earlier study or `undex run` have no wall time here.\n\n",
+      "charge touches (the outer shell of the double hull); K_in and H_in of the double hull's "
+      "inner shell. Runs reused from an earlier study or `undex run` have no wall time here.\n\n",
       o.end_time.empty() ? "" : " (" + o.end_time + ")", o.resolution);
   md +=
       "| hull | setting | dx [mm] | status | particles | steps | wall [s] | drift | K | lost | "

@@ -378,7 +378,7 @@ class Report {
         "Fig. 9", {{"single", ks}, {"double 0 % (inner)", k0}}, 2, [&] { return k0 > ks; });
     md_ << "\nOrderings are checked on the values at the comparison time, the crevasse-rate claim "
            "on each crevasse's mean growth rate since it opened (K then over the time since K "
-           "first exceeded zero); values within 1 % of each other count as equal. The paper does "
+           "was last zero); values within 1 % of each other count as equal. The paper does "
            "not say which shell of the double hull its H refers to; both are shown.\n\n";
   }
 
