@@ -127,7 +127,12 @@ std::vector<int> bondedComponents(const ShellParticles& shell, double bond) {
 
 }  // namespace
 
-std::vector<char> intactMainBody(const ShellParticles& shell, double bond) {
+namespace {
+
+// The bonded components that hold the largest one's particles or an anchored non-failed
+// particle: per particle, whether it is in one of them (failed particles never are).
+std::vector<char> componentsHolding(const ShellParticles& shell, double bond,
+                                    const std::vector<char>& anchored) {
   const std::size_t n = shell.size();
   const std::vector<int> parent = bondedComponents(shell, bond);
   std::vector<int> size(n, 0);
@@ -138,16 +143,54 @@ std::vector<char> intactMainBody(const ShellParticles& shell, double bond) {
     if (++size[static_cast<std::size_t>(r)] > (best < 0 ? 0 : size[static_cast<std::size_t>(best)]))
       best = r;
   }
+  std::vector<char> keep(n, 0);  // per root
+  if (best >= 0) keep[static_cast<std::size_t>(best)] = 1;
+  for (std::size_t i = 0; i < anchored.size(); ++i)
+    if (anchored[i] && !shell.failed[i]) keep[static_cast<std::size_t>(parent[i])] = 1;
   std::vector<char> main(n, 0);
-  for (std::size_t i = 0; i < n; ++i) main[i] = !shell.failed[i] && parent[i] == best;
+  for (std::size_t i = 0; i < n; ++i)
+    main[i] = !shell.failed[i] && keep[static_cast<std::size_t>(parent[i])];
   return main;
 }
 
-Crevasse crevasse(const ShellFrame& frame, const ShellParticles& shell, double dx, double bond) {
+}  // namespace
+
+std::vector<char> intactMainBody(const ShellParticles& shell, double bond) {
+  return componentsHolding(shell, bond, {});
+}
+
+std::vector<char> heldHull(const ShellFrame& frame, const ShellParticles& shell, double dx,
+                           double bond, const std::vector<MirrorPlane>& planes) {
+  std::vector<char> anchored;
+  if (frame.kind == ShellFrame::Kind::Plate && shell.size() > 0) {
+    const double w = frame.binWidth(dx);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Vec2& p : shell.x0)
+      lo = std::min(lo, frame.along(p)), hi = std::max(hi, frame.along(p));
+    // An end on a symmetry plane normal to the plate is the middle of the full model's plate.
+    auto onPlane = [&](double s_end) {
+      for (const MirrorPlane& pl : planes)
+        if (pl.axis == frame.along_axis &&
+            std::abs(frame.contact_coord_m + s_end - pl.offset_m) <= w)
+          return true;
+      return false;
+    };
+    const bool lo_held = !onPlane(lo), hi_held = !onPlane(hi);
+    anchored.assign(shell.size(), 0);
+    for (std::size_t i = 0; i < shell.size(); ++i) {
+      const double s = frame.along(shell.x0[i]);
+      anchored[i] = (lo_held && s - lo <= w) || (hi_held && hi - s <= w);
+    }
+  }
+  return componentsHolding(shell, bond, anchored);
+}
+
+Crevasse crevasse(const ShellFrame& frame, const ShellParticles& shell, double dx, double bond,
+                  const std::vector<MirrorPlane>& planes) {
   Crevasse c;
   if (shell.size() == 0) return c;
   const double w = frame.binWidth(dx);
-  const std::vector<char> main = intactMainBody(shell, bond);
+  const std::vector<char> main = heldHull(frame, shell, dx, bond, planes);
   const Bins bins = binParticles(frame, shell.x0, w);
   std::vector<char> occupied(bins.count(), 0), closed(bins.count(), 0);
   for (std::size_t i = 0; i < shell.size(); ++i) {
@@ -168,7 +211,7 @@ Opening opening(const ShellFrame& frame, const ShellParticles& shell, double dx,
   Opening o;
   if (shell.size() == 0) return o;
   const double w = frame.binWidth(dx);
-  const std::vector<char> main = intactMainBody(shell, bond);
+  const std::vector<char> main = heldHull(frame, shell, dx, bond, planes);
   const Bins bins = binParticles(frame, shell.x0, w);
   const long n = static_cast<long>(bins.count());
   // Per bin: 0 no particle, 1 open, 2 closed (holds a main-body particle); its members.

@@ -51,10 +51,24 @@ struct ShellParticles {
   std::size_t size() const { return x.size(); }
 };
 
+// A symmetry plane x[axis] = offset_m of a half (or quarter) model.
+struct MirrorPlane {
+  int axis = 0;
+  double offset_m = 0.0;
+};
+
 // Connected components of the non-failed particles, two being bonded while |x_i − x_j| <
 // bond_distance (current positions). Returns, per particle, whether it belongs to the largest
 // component (the hull that still holds together); failed particles are never in it.
 std::vector<char> intactMainBody(const ShellParticles& shell, double bond_distance_m);
+
+// The hull that still holds, what crevasse() and opening() count as closed: intactMainBody,
+// and for a plate also every bonded piece that holds a particle of an end of the plate (initially
+// within one bin width of it) not on a symmetry plane of `planes`: where a plate joins the
+// structure round it. So a plate cut through is two pieces of hull with the opening between
+// them, and a plug punched out of its middle is a fragment. An annulus: intactMainBody.
+std::vector<char> heldHull(const ShellFrame& frame, const ShellParticles& shell, double dx,
+                           double bond_distance_m, const std::vector<MirrorPlane>& planes);
 
 struct Crevasse {
   double open_length_m = 0.0;  // on the modelled part (half model: half the full model's)
@@ -62,17 +76,11 @@ struct Crevasse {
   int bins = 0;  // bins that hold shell material initially
 };
 // Lost-material length: bins the shell by s(x0) (width frame.binWidth(dx)); a bin is open when
-// none of the particles initially in it belongs to intactMainBody: every one has failed or has
-// been torn off with a fragment. The open length is the number of open bins × bin width, over
-// the whole modelled shell (every crack).
+// none of the particles initially in it belongs to heldHull: every one has failed or has been
+// torn off with a fragment. The open length is the number of open bins × bin width, over the
+// whole modelled shell (every crack).
 Crevasse crevasse(const ShellFrame& frame, const ShellParticles& shell, double dx,
-                  double bond_distance_m);
-
-// A symmetry plane x[axis] = offset_m of a half (or quarter) model.
-struct MirrorPlane {
-  int axis = 0;
-  double offset_m = 0.0;
-};
+                  double bond_distance_m, const std::vector<MirrorPlane>& planes = {});
 
 // The crevasse K as the opening of the hull: how far apart the torn edges are now.
 struct Opening {
@@ -89,10 +97,10 @@ struct Opening {
 };
 // K(t) · R: the width of the opening between the torn edges of the main bonded hull nearest
 // the contact point, in the full model. Bins as crevasse() does (open: no particle of the bin in
-// intactMainBody; bins holding no particle neither end nor extend a run). The open run is the
+// heldHull; bins holding no particle neither end nor extend a run). The open run is the
 // run of open bins that contains the contact point or, if the bins next to it are closed, the
 // first run outward (the nearest in |s|; on a tie, the s < 0 side). Beyond each end of the run
-// lies an edge: the intactMainBody particles of the first closed bin. Where the run reaches an
+// lies an edge: the heldHull particles of the first closed bin. Where the run reaches an
 // end of the modelled shell on a symmetry plane of `planes` that crosses the shell (normal to a
 // plate's long side, or through an annulus's hole; some particle of the end bin within one bin
 // width of it, initial positions), the edge on that side is the mirror image of the other edge,
@@ -100,7 +108,7 @@ struct Opening {
 // round (a full ring). The tips are the closest pair of edge particles, one on each edge, in
 // current positions; width = their distance. So with the contact point on a plane (half model),
 // width = 2 × the distance from the plane of the edge particle nearest it. Fragments (particles
-// not in intactMainBody) are never edges, and only this one opening counts, not other cracks.
+// not in heldHull) are never edges, and only this one opening counts, not other cracks.
 Opening opening(const ShellFrame& frame, const ShellParticles& shell, double dx,
                 double bond_distance_m, const std::vector<MirrorPlane>& planes);
 

@@ -169,7 +169,7 @@ void DamageTracker::observe(double t_s, const Particles<2>& P) {
   ShellParticles sp;
   for (const Shell& s : shells_) {
     gather(P, s.ids, sp);
-    const Crevasse c = crevasse(s.frame, sp, dx_, bond_);
+    const Crevasse c = crevasse(s.frame, sp, dx_, bond_, planes_);
     const Partition part = pressurePartition(s.frame, sp, dx_, sigma_a_, sigma_b_);
     long failed = 0;
     for (int f : sp.failed) failed += f != 0;

@@ -58,8 +58,10 @@ void checkInsideDomain(const Simulation<Dim>& sim, const DomainBox<Dim>& box) {
     if (box.contains(P.x[i])) continue;
     throw SolverError(fmt::format(
         "particle left the domain at step {}, t = {:.6g} s: {} is outside the domain box "
-        "{} to {} m (numerics.domain / domain_margin); runaway particles usually mean an "
-        "unstable run (reduce cfl or dx) or a missing body",
+        "{} to {} m (numerics.domain / domain_margin); material thrown out for real (spall "
+        "from a free surface, spray, fragments) needs a larger numerics.domain, a particle far "
+        "faster than the flow round it means an unstable run (reduce cfl or dx) or a missing "
+        "body",
         sim.stepCount(), sim.time(), describe(sim, i), components<Dim>(box.lo),
         components<Dim>(box.hi)));
   }

@@ -354,6 +354,65 @@ TEST(Opening, PlateHalfModelAndFreeEnd) {
   EXPECT_TRUE(std::isnan(opening(f, end, dx, 1.5 * dx, planes).width_m));
 }
 
+// A whole plate (no symmetry plane) |x| < 0.248 of 124 columns × 3 particles, x0 = −0.248 +
+// (i + ½) dx (dx = 4 mm: ±2, ±6, … mm): the charge at x = 0 puts column i in bin i − 62 (s = x0,
+// bin width dx).
+ShellParticles wholePlate(double dx) {
+  ShellParticles s;
+  for (int i = 0; i < 124; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 p(-0.248 + (i + 0.5) * dx, (k + 0.5) * dx);
+      s.x.push_back(p), s.x0.push_back(p);
+    }
+  s.failed.assign(s.size(), 0), s.eps_p.assign(s.size(), 0.0), s.p_peak.assign(s.size(), 0.0);
+  return s;
+}
+
+// A plate cut through at the contact point is two pieces of hull, each held at its end: the
+// opening is the gap between them, the lost length the cut alone (with the largest piece alone
+// as the hull, one half would count as lost and the run would end off its free end: NaN).
+TEST(Opening, PlateCutThroughIsTwoPiecesOfHull) {
+  const double dx = 0.004;
+  ShellParticles s = wholePlate(dx);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (std::abs(s.x0[i].x()) < dx) s.failed[i] = 1;  // the columns at ±dx/2
+    s.x[i].x() += s.x0[i].x() > 0 ? 0.01 : -0.01;     // the halves pulled apart
+  }
+  const ShellFrame f = ShellFrame::plate(Vec2(-0.248, 0.0), Vec2(0.248, 0.012), Vec2(0.0, -0.015));
+  // Edges: the columns at x0 = ±1.5 dx, now at ±(0.006 + 0.01).
+  EXPECT_NEAR(opening(f, s, dx, 1.5 * dx, {}).width_m, 0.032, 1e-12);
+  EXPECT_NEAR(crevasse(f, s, dx, 1.5 * dx, {}).open_length_m, 2 * dx, 1e-12);
+}
+
+// A plug punched out of the middle reaches no end of the plate: a fragment, open, whether the
+// model is whole or a half model whose symmetry plane cuts the plug (a plate's end on a symmetry
+// plane is its middle, not a held end).
+TEST(Opening, PlugPunchedOutOfAPlateIsAFragment) {
+  const double dx = 0.004;
+  ShellParticles whole = wholePlate(dx);
+  // Cuts at |x0| = 0.022 and 0.026 (two columns each side) around a plug |x0| < 0.02.
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    const double a = std::abs(whole.x0[i].x());
+    if (a > 0.02 && a < 0.028) whole.failed[i] = 1;
+  }
+  const ShellFrame fw = ShellFrame::plate(Vec2(-0.248, 0.0), Vec2(0.248, 0.012), Vec2(0.0, -0.015));
+  // Edges at x0 = ±0.030; open: the plug's 10 bins and the cuts' 4.
+  EXPECT_NEAR(opening(fw, whole, dx, 1.5 * dx, {}).width_m, 0.060, 1e-12);
+  EXPECT_NEAR(crevasse(fw, whole, dx, 1.5 * dx, {}).open_length_m, 14 * dx, 1e-12);
+  ShellParticles half;
+  for (std::size_t i = 0; i < whole.size(); ++i)
+    if (whole.x0[i].x() < 0) {
+      half.x.push_back(whole.x[i]), half.x0.push_back(whole.x0[i]);
+      half.failed.push_back(whole.failed[i]);
+    }
+  half.eps_p.assign(half.size(), 0.0), half.p_peak.assign(half.size(), 0.0);
+  const ShellFrame fh = ShellFrame::plate(Vec2(-0.248, 0.0), Vec2(0.0, 0.012), Vec2(0.0, -0.015));
+  const std::vector<MirrorPlane> planes = {{0, 0.0}};
+  // The edge at x0 = −0.030 and its mirror image: the whole plate's opening.
+  EXPECT_NEAR(opening(fh, half, dx, 1.5 * dx, planes).width_m, 0.060, 1e-12);
+  EXPECT_NEAR(crevasse(fh, half, dx, 1.5 * dx, planes).open_length_m, 7 * dx, 1e-12);
+}
+
 // Nothing of the shell left intact: every bin open, no edge on either side: NaN.
 TEST(Opening, NoHullLeftHasNoOpeningToMeasure) {
   Columns c(false);
