@@ -15,6 +15,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 res="${1:-1}"
 root="${2:-output}"
+[[ "$res" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
+  { echo "paper_study.sh: the first argument is the resolution factor (1 = the paper's dx), not '$res'" >&2; exit 2; }
 frames=()
 cases=(free_field single_hull double_hull_0 double_hull_modelled_25 double_hull_modelled_50
   double_hull_modelled_75 double_hull_100)
