@@ -134,8 +134,11 @@ fill_section() {
   echo
   echo "Every fill reading, run from \`$fills\` (dx in the runs table)."
   echo
-  section "$work/fills/report.md" "Runs" | sed '1s/^## /### /'
-  section "$work/fills/report.md" "The paper's orderings between cases" | sed '1s/^## /### /'
+  local t
+  # The single hull's rows are the paper section's (no single hull among these runs).
+  for t in "Runs" "Our values next to the paper's" "The paper's orderings between cases"; do
+    section "$work/fills/report.md" "$t" | sed '1s/^## /### /' | grep -v -e '^| single' -e 'single = —'
+  done
 }
 
 if [ -n "$update" ]; then
