@@ -129,8 +129,8 @@ std::vector<int> bondedComponents(const ShellParticles& shell, double bond) {
 
 namespace {
 
-// The bonded components that hold the largest one's particles or an anchored non-failed
-// particle: per particle, whether it is in one of them (failed particles never are).
+// The bonded components that hold an anchored non-failed particle, or, where there is none, the
+// largest component: per particle, whether it is in one of them (failed particles never are).
 std::vector<char> componentsHolding(const ShellParticles& shell, double bond,
                                     const std::vector<char>& anchored) {
   const std::size_t n = shell.size();
@@ -144,9 +144,11 @@ std::vector<char> componentsHolding(const ShellParticles& shell, double bond,
       best = r;
   }
   std::vector<char> keep(n, 0);  // per root
-  if (best >= 0) keep[static_cast<std::size_t>(best)] = 1;
+  bool any_anchored = false;
   for (std::size_t i = 0; i < anchored.size(); ++i)
-    if (anchored[i] && !shell.failed[i]) keep[static_cast<std::size_t>(parent[i])] = 1;
+    if (anchored[i] && !shell.failed[i])
+      keep[static_cast<std::size_t>(parent[i])] = 1, any_anchored = true;
+  if (!any_anchored && best >= 0) keep[static_cast<std::size_t>(best)] = 1;
   std::vector<char> main(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     main[i] = !shell.failed[i] && keep[static_cast<std::size_t>(parent[i])];

@@ -62,11 +62,12 @@ struct MirrorPlane {
 // component (the hull that still holds together); failed particles are never in it.
 std::vector<char> intactMainBody(const ShellParticles& shell, double bond_distance_m);
 
-// The hull that still holds, what crevasse() and opening() count as closed: intactMainBody,
-// and for a plate also every bonded piece that holds a particle of an end of the plate (initially
-// within one bin width of it) not on a symmetry plane of `planes`: where a plate joins the
-// structure round it. So a plate cut through is two pieces of hull with the opening between
-// them, and a plug punched out of its middle is a fragment. An annulus: intactMainBody.
+// The hull that still holds, what crevasse() and opening() count as closed. A plate: every
+// bonded piece that holds a non-failed particle of an end of the plate (initially within one bin
+// width of it) not on a symmetry plane of `planes`, where a plate joins the structure round it:
+// so a plate cut through is two pieces of hull with the opening between them, and a plug punched
+// out of its middle is a fragment however large. An annulus, or a plate with nothing left at its
+// held ends: intactMainBody.
 std::vector<char> heldHull(const ShellFrame& frame, const ShellParticles& shell, double dx,
                            double bond_distance_m, const std::vector<MirrorPlane>& planes);
 

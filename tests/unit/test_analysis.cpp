@@ -399,6 +399,15 @@ TEST(Opening, PlugPunchedOutOfAPlateIsAFragment) {
   // Edges at x0 = ±0.030; open: the plug's 10 bins and the cuts' 4.
   EXPECT_NEAR(opening(fw, whole, dx, 1.5 * dx, {}).width_m, 0.060, 1e-12);
   EXPECT_NEAR(crevasse(fw, whole, dx, 1.5 * dx, {}).open_length_m, 14 * dx, 1e-12);
+  // A plug longer than what is left at the ends is a fragment too: cut at |x0| = 0.238 (the
+  // columns at ±0.238 and ±0.242), the ends' stubs, a column each, are the hull.
+  ShellParticles big = wholePlate(dx);
+  for (std::size_t i = 0; i < big.size(); ++i) {
+    const double a = std::abs(big.x0[i].x());
+    if (a > 0.236 && a < 0.244) big.failed[i] = 1;
+  }
+  // Edges: the stubs' inner columns at ±0.246.
+  EXPECT_NEAR(opening(fw, big, dx, 1.5 * dx, {}).width_m, 0.492, 1e-12);
   ShellParticles half;
   for (std::size_t i = 0; i < whole.size(); ++i)
     if (whole.x0[i].x() < 0) {
