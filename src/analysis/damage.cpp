@@ -166,9 +166,10 @@ std::vector<char> heldHull(const ShellFrame& frame, const ShellParticles& shell,
   std::vector<char> anchored;
   if (frame.kind == ShellFrame::Kind::Plate && shell.size() > 0) {
     const double w = frame.binWidth(dx);
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const Vec2& p : shell.x0)
-      lo = std::min(lo, frame.along(p)), hi = std::max(hi, frame.along(p));
+    std::vector<double> s_of(shell.size());
+    for (std::size_t i = 0; i < shell.size(); ++i) s_of[i] = frame.along(shell.x0[i]);
+    const auto [lo_it, hi_it] = std::minmax_element(s_of.begin(), s_of.end());
+    const double lo = *lo_it, hi = *hi_it;
     // An end on a symmetry plane normal to the plate is the middle of the full model's plate.
     auto onPlane = [&](double s_end) {
       for (const MirrorPlane& pl : planes)
@@ -179,10 +180,8 @@ std::vector<char> heldHull(const ShellFrame& frame, const ShellParticles& shell,
     };
     const bool lo_held = !onPlane(lo), hi_held = !onPlane(hi);
     anchored.assign(shell.size(), 0);
-    for (std::size_t i = 0; i < shell.size(); ++i) {
-      const double s = frame.along(shell.x0[i]);
-      anchored[i] = (lo_held && s - lo <= w) || (hi_held && hi - s <= w);
-    }
+    for (std::size_t i = 0; i < shell.size(); ++i)
+      anchored[i] = (lo_held && s_of[i] - lo <= w) || (hi_held && hi - s_of[i] <= w);
   }
   return componentsHolding(shell, bond, anchored);
 }

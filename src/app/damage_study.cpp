@@ -335,7 +335,7 @@ std::string markdown(const StudyOptions& o, const std::vector<Result>& results) 
       "(cases/single_hull.toml, cases/double_hull_100.toml), over R = charge radius. One factor "
       "at a time: each setting at the base resolution (dx × {:g}), the baseline (the paper's "
       "scheme: plastic-strain failure at eps_f = 0.3, the kernel form of the solid stress, cubic "
-      "spline; the case files' default before undex 0.2.0, whose default is the "
+      "spline; the case files' default before undex 0.2.0; today's default is the "
       "quadratic_wendland row) at each resolution. K, lost, H and failed are of the shell the "
       "charge touches (the outer shell of the double hull); K_in and H_in of the double hull's "
       "inner shell. Runs reused from an earlier study or `undex run` have no wall time here.\n\n",
