@@ -98,9 +98,15 @@ std::string pvtpText(vtkPolyData* like, const std::vector<std::string>& pieces) 
   return t;
 }
 
+// The file is encoded in memory and written by writeTextAtomically, not by VTK itself:
+// vtkXMLPolyDataWriter 9.1 crashes (a double free in DeletePositionArrays) when the disk fills
+// in the middle of an appended-mode file, where our own write reports ENOSPC as an error and
+// leaves the previous file in place. The cost is the encoded frame held in memory twice
+// (VTK's buffer and its copy) for the moment of the write, a few tens of MB at paper resolution.
 void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding,
               VtpCompression compression) {
-  writeFileAtomically(path, [&](const fs::path& temp) {
+  std::string encoded;
+  {
     vtkNew<vtkXMLPolyDataWriter> writer;
     std::string errors;
     vtkNew<vtkCallbackCommand> on_error;
@@ -108,7 +114,7 @@ void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding
     on_error->SetClientData(&errors);
     writer->AddObserver(vtkCommand::ErrorEvent, on_error);
     writer->SetInputData(particles);
-    writer->SetFileName(temp.c_str());
+    writer->WriteToOutputStringOn();
     if (encoding == VtpEncoding::Appended) {
       writer->SetDataModeToAppended();
       writer->EncodeAppendedDataOff();  // raw binary
@@ -128,7 +134,10 @@ void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding
                       vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()),
                       errors.empty() ? "" : ": " + errors));
     }
-  });
+    encoded = writer->GetOutputString();
+  }
+  if (encoded.empty()) throw std::runtime_error("vtkXMLPolyDataWriter wrote nothing");
+  writeTextAtomically(path, encoded);
 }
 
 VtpSeriesWriter::VtpSeriesWriter(fs::path output_case_dir)

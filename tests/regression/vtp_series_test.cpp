@@ -1,22 +1,33 @@
 // VTK XML series: exact round trip of every array and time, the .pvd index, mirror mode, and
 // atomic writes that fail loudly without damaging earlier files.
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/mount.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
+#include <vtkCellArray.h>
 #include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include "render/image_io.hpp"
 #include "render/poly_data.hpp"
 #include "render/pvd.hpp"
 #include "render/vtp_series_writer.hpp"
@@ -439,6 +450,132 @@ TEST(VtpSeries, FailedWriteLeavesPreviousFilesIntact) {
   EXPECT_EQ(entries[1].file, "vtp/particles_00001.vtp");
   EXPECT_EQ(entries[1].time_s, 2e-4);
   EXPECT_EQ(stepOf(readBack(second)), 20);
+}
+
+// A particle cloud as large as a small run's (the synthetic state's 2100 particles fit VTK's
+// buffers whole; the crash needed arrays of several compression blocks): `n` points on a line
+// with smooth double fields, shifted by `phase`.
+vtkSmartPointer<vtkPolyData> largeCloud(int n, double phase) {
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> verts;
+  for (int i = 0; i < n; ++i) {
+    points->InsertNextPoint(1e-3 * i, std::sin(1e-3 * i + phase), 0.0);
+    const vtkIdType id = i;
+    verts->InsertNextCell(1, &id);
+  }
+  pd->SetPoints(points);
+  pd->SetVerts(verts);
+  for (const char* name : {"pressure_Pa", "density_kg_m3", "energy_J_kg", "plastic_strain"}) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfValues(n);
+    for (int i = 0; i < n; ++i) a->SetValue(i, std::cos(2e-4 * i * (name[0] - 'a') + phase));
+    pd->GetPointData()->AddArray(a);
+  }
+  return pd;
+}
+
+// Runs `body` in a child process whose `dir` is a private tmpfs of `bytes` (a real file system
+// that fills: writes fail with ENOSPC, which a file-size limit does not reproduce). Returns the
+// child's exit code, 100 + the signal if it died, or 77 where this machine cannot mount one
+// (mounting needs root or unprivileged user namespaces).
+int withFullDisk(const fs::path& dir, std::size_t bytes, const std::function<int()>& body) {
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return 78;
+  if (pid == 0) {
+    const bool root = geteuid() == 0;
+    if (unshare(root ? CLONE_NEWNS : (CLONE_NEWUSER | CLONE_NEWNS)) != 0) _exit(77);
+    if (mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) _exit(77);
+    const std::string options = "size=" + std::to_string(bytes);
+    if (mount("tmpfs", dir.c_str(), "tmpfs", 0, options.c_str()) != 0) _exit(77);
+    _exit(body());
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return 79;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 100 + WTERMSIG(status);
+}
+
+// A disk that fills part-way through a file. VTK 9.1's own file writer crashed (a double free
+// in vtkXMLUnstructuredDataWriter::DeletePositionArrays, SIGSEGV) when its stream hit ENOSPC,
+// which is how a paper-resolution run died on a full disk; the writer now encodes in memory and
+// writes with our own checked write. The good file written before must survive, no temporary
+// file may remain, and the error must name the file.
+TEST(VtpSeries, FullDiskPartWayThroughAFileIsAnErrorNotACrash) {
+  for (const VtpEncoding encoding : {VtpEncoding::InlineBinary, VtpEncoding::Appended}) {
+    const fs::path dir = freshDir("disk_full_part_way");
+    writeVtp(largeCloud(30000, 0.0), dir / "size.vtp", encoding);
+    const std::size_t file_bytes = fs::file_size(dir / "size.vtp");
+    ASSERT_GT(file_bytes, 200000u);
+    for (const double fraction : {0.2, 0.5, 0.8}) {
+      // Room for one file and `fraction` of the next (tmpfs rounds up to 4 kB pages).
+      const auto room =
+          static_cast<std::size_t>((1.0 + fraction) * static_cast<double>(file_bytes));
+      const int code = withFullDisk(dir, room, [&]() -> int {
+        const fs::path path = dir / "p.vtp";
+        try {
+          writeVtp(largeCloud(30000, 0.0), path, encoding);
+        } catch (const std::exception&) {
+          return 3;  // the first file should have fitted
+        }
+        const std::string good = slurp(path);
+        try {
+          writeVtp(largeCloud(30000, 1.0), path, encoding);
+          return 4;  // the second should not have
+        } catch (const std::runtime_error& e) {
+          const std::string m = e.what();
+          if (m.find("cannot write " + path.string()) != 0) return 5;
+          if (m.find("No space left on device") == std::string::npos) return 6;
+        }
+        if (slurp(path) != good) return 7;
+        for (const auto& e : fs::directory_iterator(dir))
+          if (e.path().filename().string().find(".tmp") != std::string::npos) return 8;
+        return 0;
+      });
+      if (code == 77)
+        GTEST_SKIP() << "cannot mount a small tmpfs here (needs root or user namespaces)";
+      EXPECT_EQ(code, 0) << "encoding " << static_cast<int>(encoding) << ", room " << room
+                         << " bytes (exit codes: 100 + signal; 3..8 the checks in order)";
+    }
+  }
+}
+
+// The PNG frames: VTK's PNG writer already turns a full disk into an error (the old code passes
+// this test); kept so that it stays so.
+TEST(VtpSeries, FullDiskWhileWritingAPngIsAnErrorNotACrash) {
+  const fs::path dir = freshDir("disk_full_png");
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(400, 400, 1);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  auto* pixel = static_cast<unsigned char*>(image->GetScalarPointer());
+  unsigned state = 12345;  // noise, so that the PNG does not compress to nothing
+  for (int i = 0; i < 400 * 400 * 3; ++i) pixel[i] = (state = state * 1103515245u + 12345u) >> 24;
+  writePng(image, dir / "size.png");
+  const std::size_t file_bytes = fs::file_size(dir / "size.png");
+  const int code = withFullDisk(dir, file_bytes + file_bytes / 2, [&]() -> int {
+    const fs::path path = dir / "frame.png";
+    try {
+      writePng(image, path);
+    } catch (const std::exception&) {
+      return 3;
+    }
+    const std::string good = slurp(path);
+    try {
+      writePng(image, dir / "frame2.png");
+      return 4;
+    } catch (const std::runtime_error& e) {
+      if (std::string(e.what()).find("cannot write " + (dir / "frame2.png").string()) != 0)
+        return 5;
+    }
+    if (slurp(path) != good || fs::exists(dir / "frame2.png")) return 7;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().find(".tmp") != std::string::npos) return 8;
+    return 0;
+  });
+  if (code == 77) GTEST_SKIP() << "cannot mount a small tmpfs here (needs root or user namespaces)";
+  EXPECT_EQ(code, 0) << "exit codes: 100 + signal; 3..8 the checks in order";
 }
 
 TEST(Pvd, ParsesParaViewStyleCollections) {
