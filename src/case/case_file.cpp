@@ -396,6 +396,7 @@ SymmetryPlane parseSymmetry(const Reader& r, const toml::node& n, const std::str
 struct SolidGradientChoice {
   int solid_gradient_line = 0;
   int solid_kernel_line = 0;
+  int solid_dt_bound_line = 0;
 };
 
 SolidGradientChoice parseNumerics(const Reader& top, Scene& scene) {
@@ -417,6 +418,7 @@ SolidGradientChoice parseNumerics(const Reader& top, Scene& scene) {
             "gradient_correction",
             "solid_gradient",
             "solid_kernel",
+            "solid_dt_bound",
             "cfl",
             "av_alpha",
             "av_beta",
@@ -486,6 +488,12 @@ SolidGradientChoice parseNumerics(const Reader& top, Scene& scene) {
                           ? KernelKind::WendlandC2
                           : KernelKind::CubicSpline;
     choice.solid_kernel_line = r.lineOf("solid_kernel");
+  }
+  if (r.has("solid_dt_bound")) {
+    nm.solid_dt_bound = r.choice("solid_dt_bound", {"row_sum", "two_hop"}) == "two_hop"
+                            ? SolidDtBound::TwoHop
+                            : SolidDtBound::RowSum;
+    choice.solid_dt_bound_line = r.lineOf("solid_dt_bound");
   }
   nm.cfl = r.quantity("cfl", Dimension::Dimensionless, nm.cfl);
   r.require("cfl", nm.cfl > 0.0 && nm.cfl <= 1.0, "within (0, 1]", nm.cfl);
@@ -610,6 +618,10 @@ void settleSolidGradient(const std::string& file, const SolidGradientChoice& cho
                : strength                 ? std::string(" (r–z has the kernel form only)")
                           : std::string(" (the default without a material with strength is "
                                         "\"kernel\")")));
+    if (choice.solid_dt_bound_line)
+      throw InputError(file, choice.solid_dt_bound_line, "numerics.solid_dt_bound",
+                       "is the time-step bound of a conjugate solid gradient's particles: it "
+                       "needs solid_gradient = \"quadratic\" or \"linear\"");
     nm.solid_kernel.reset();
   } else if (!nm.solid_kernel) {
     nm.solid_kernel = KernelKind::WendlandC2;

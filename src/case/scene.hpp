@@ -110,6 +110,10 @@ enum class PairKernel { Auto, Scalar, Vector };
 // kernel gradient) or for quadratic ones (quadratic: a least-squares fit on the second-order
 // Taylor basis), which is what lets a plate a few particles thick bend as a plate.
 enum class SolidGradient { Kernel, Linear, Quadratic };
+// The time-step bound of a conjugate solid gradient's particles (PairRates::scatterRates): from
+// the row sum of their gradient weights alone (RowSum), or also from the two-hop sum of the
+// elastic operator GᵀG where that allows a longer step (TwoHop; README, "The time step").
+enum class SolidDtBound { RowSum, TwoHop };
 
 struct SymmetryPlane {
   int axis = 0;  // 0: plane x = offset (normal along x); 1: plane y = offset; 2 (3D): z = offset
@@ -160,6 +164,7 @@ struct Numerics {
   // scene uses. Wendland C2 bends a plate 4 particles thick within 4.7 % of beam theory, the cubic
   // spline within 5.0 % (sph/solid_stress.hpp). Empty: `kernel` (solidKernel below).
   std::optional<KernelKind> solid_kernel = std::nullopt;
+  SolidDtBound solid_dt_bound = SolidDtBound::RowSum;
   // Pair stress: each particle's own (false) or the Hu & Adams (2006) density-weighted average.
   bool density_weighted_stress = true;
   double av_alpha = 1.0, av_beta = 2.0;  // Monaghan artificial viscosity

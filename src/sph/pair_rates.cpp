@@ -33,6 +33,14 @@ constexpr double kKernelStiffness = 15.0 / 7.0;
 // With the factor 1.5 the worst surface particle runs at an effective CFL 0.16 (margin 1.25)
 // and interior particles keep the kernel form's bound.
 constexpr double kSolidStiffnessScale = 1.5;
+// numerics.solid_dt_bound = "two_hop": the bound kTwoHopScale·(15/7)/(h √τ), τ = Σ_j |g_ji| s_j
+// (SolidStress::Rates::two_hop). Measured on the same plate without any bound (drift of the total
+// energy ≤ 1e-3): CFL·h√τ_max is stable to 1.18 / 1.33 / 1.23 / 1.23 and not from 1.29 / 1.42 /
+// 1.31 / 1.31 at 3 / 4 / 6 / 12 across (h√τ_max 5.37 / 4.74 / 4.10 /
+// 4.10), where CFL·h s_max (5.94 at every thickness) spreads over 1.31 … 1.78: τ sees what makes a
+// thin plate stiffer, the row sum does not. The factor puts CFL·h√τ at 0.3·1.35·(15/7) = 0.87,
+// the row-sum bound's margin (1.36) below the smallest stable value (1.18, 3 across).
+constexpr double kTwoHopScale = 1.35;
 
 }  // namespace
 
@@ -43,6 +51,7 @@ PairRates<Dim>::PairRates(std::vector<Material> materials, Numerics numerics)
       geom_{num_.geometry, num_.rz_axial_force},
       solid_(num_.solid_gradient == SolidGradient::Linear ? SolidGradient::Linear
                                                           : SolidGradient::Quadratic) {
+  solid_.twoHop(num_.solid_dt_bound == SolidDtBound::TwoHop);
   // Quiescence thresholds per material, from its reference state (see Numerics::skip_quiescent).
   for (const Material& mat : mats_) {
     const double c2 = eos::evaluate(mat.eos, mat.density0_kg_m3, mat.e0_J_kg).sound_speed2;
@@ -73,7 +82,7 @@ typename PairRates<Dim>::Result PairRates<Dim>::evaluate(Particles<Dim>& P,
     scatterRates<double>(revert_hdt);
   }
   P_ = nullptr, grid_ = nullptr, integrator_ = nullptr;
-  return {dt_bound_, pairs_};
+  return {dt_bound_, pairs_, dt_solid_row_sum_, dt_solid_two_hop_};
 }
 
 template <int Dim>
@@ -515,7 +524,9 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     return so;
   };
   double dt_bound = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(static) reduction(min : dt_bound)
+  double dt_row_sum = std::numeric_limits<double>::infinity(), dt_two_hop = dt_row_sum;
+  const bool two_hop = conjugateSolid() && num_.solid_dt_bound == SolidDtBound::TwoHop;
+#pragma omp parallel for schedule(static) reduction(min : dt_bound, dt_row_sum, dt_two_hop)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     if (i >= nr) continue;
@@ -577,12 +588,26 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
       // The consistent gradient's operator is stiffer than the kernel's where the support is cut
       // (h Σ|g| 5.9 at a plate's surface, 2.2 inside, against the kernel form's 15/7): the
       // signal-speed bound scaled by kSolidStiffnessScale·(15/7)/(h Σ|g|) where that is below 1.
-      const double ratio =
-          kSolidStiffnessScale * kKernelStiffness / (h * solid_.rates(k).stiffness);
-      if (ratio < 1.0) dt_bound = std::min(dt_bound, dt_cv * ratio);
+      const auto& sr = solid_.rates(k);
+      const double ratio = kSolidStiffnessScale * kKernelStiffness / (h * sr.stiffness);
+      if (!two_hop) {
+        if (ratio < 1.0) dt_bound = std::min(dt_bound, dt_cv * ratio);
+      } else {
+        // Both bounds over the whole model, then the larger (Simulation::computeRates): the
+        // two-hop bound is the better-founded one, but where its minimum is the shorter step
+        // (the shocked shell under a charge, where the surface fits lean hard on the row below
+        // it: h√τ up to 7.1 on the paper's single hull) the row-sum bound is what every run was
+        // stable with before it. A particle-wise max would not do: the particle the two-hop
+        // bound finds critical (a thin plate's inner row) is one the row sum leaves unbounded.
+        dt_row_sum = std::min(dt_row_sum, dt_cv * std::min(ratio, 1.0));
+        const double ratio_two_hop =
+            sr.two_hop > 0.0 ? kTwoHopScale * kKernelStiffness / (h * std::sqrt(sr.two_hop)) : 1.0;
+        dt_two_hop = std::min(dt_two_hop, dt_cv * std::min(ratio_two_hop, 1.0));
+      }
     }
   }
   dt_bound_ = dt_bound;  // this process's; Simulation reduces it
+  dt_solid_row_sum_ = dt_row_sum, dt_solid_two_hop_ = dt_two_hop;
 }
 
 template class PairRates<1>;

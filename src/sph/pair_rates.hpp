@@ -17,6 +17,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -39,6 +40,11 @@ class PairRates {
   struct Result {
     double dt_bound_s;  // min over this process's particles of the signal and force bounds
     std::size_t pairs;  // interacting pairs
+    // numerics.solid_dt_bound = "two_hop" only (else +inf, and the row-sum bound is in
+    // dt_bound_s): the min over this process's strong particles of the row-sum bound and of the
+    // two-hop bound; the step takes the larger of the two global minima (Simulation).
+    double dt_solid_row_sum_s = std::numeric_limits<double>::infinity();
+    double dt_solid_two_hop_s = std::numeric_limits<double>::infinity();
   };
   // P holds the real particles [0, n_real) and their ghosts; `grid` is built over all of them.
   Result evaluate(Particles<Dim>& P, const CellGrid<Dim>& grid, PredictorCorrector<Dim>& integrator,
@@ -92,6 +98,7 @@ class PairRates {
   const CellGrid<Dim>* grid_ = nullptr;
   PredictorCorrector<Dim>* integrator_ = nullptr;
   double dt_bound_ = 0.0;
+  double dt_solid_row_sum_ = 0.0, dt_solid_two_hop_ = 0.0;  // Result's
   std::size_t pairs_ = 0;
 
   // Pair-loop working set, gathered in cell order (slot k holds particle grid_->order()[k]) at each

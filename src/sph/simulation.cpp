@@ -257,6 +257,9 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
     result = rates_.evaluate(P_, grid_, integrator_, revert_hdt);
   }
   dt_bound_ = reduce_.min(result.dt_bound_s);
+  if (num_.solid_dt_bound == SolidDtBound::TwoHop)  // PairRates::Result: the larger global minimum
+    dt_bound_ = std::min(dt_bound_, std::max(reduce_.min(result.dt_solid_row_sum_s),
+                                             reduce_.min(result.dt_solid_two_hop_s)));
   pairs_ = result.pairs;
   timings_.pairs += secondsSince(t0);
   P_.resize(nr);  // drop the ghosts (capacity is kept: no allocation per step)

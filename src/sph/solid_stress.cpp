@@ -215,6 +215,34 @@ void SolidStress<Dim>::conjugateRates() {
   }
 }
 
+// Σ_j |g_ji| s_j for every real node. The neighbours' s_j over their own rows, ghosts included:
+// a ghost's fit is complete within 2h of the real particles (the ghost layer is 4h deep), so its
+// s_j is what its real twin (or, under MPI, its own rank) computes.
+template <int Dim>
+void SolidStress<Dim>::twoHopStiffness() {
+  const std::size_t ns = strong_.size();
+  row_stiffness_.resize(ns);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t b = 0; b < ns; ++b) {
+    Vec<Dim> sum_g = Vec<Dim>::Zero();
+    double sum_abs_g = 0.0;
+    for (std::uint32_t n = row_[b]; n < row_[b + 1]; ++n) sum_g += g_[n], sum_abs_g += g_[n].norm();
+    row_stiffness_[b] = sum_abs_g + sum_g.norm();
+  }
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t a = 0; a < ns; ++a) {
+    if (!real_[a]) continue;
+    double two_hop = 0.0;
+    for (std::uint32_t n = row_[a]; n < row_[a + 1]; ++n) {
+      const std::uint32_t b = nbr_[n];
+      const auto first = nbr_.begin() + row_[b], last = nbr_.begin() + row_[b + 1];
+      const auto at = std::lower_bound(first, last, std::uint32_t(a));
+      two_hop += g_[std::size_t(at - nbr_.begin())].norm() * row_stiffness_[b];
+    }
+    rates_[a].two_hop = two_hop;
+  }
+}
+
 template <int Dim>
 std::vector<Vec<Dim>> SolidStress<Dim>::gradientWeights(SolidGradient kind, KernelKind kernel,
                                                         const std::vector<Node>& nodes) {
@@ -232,14 +260,17 @@ std::size_t SolidStress<Dim>::bytes() const {
   std::size_t b = index_.capacity() * 4 + strong_.capacity() * 4 +
                   nodes_.capacity() * sizeof(Node) + real_.capacity() +
                   (row_.capacity() + fill_.capacity() + nbr_.capacity()) * 4 +
-                  g_.capacity() * sizeof(Vec<Dim>) + rates_.capacity() * sizeof(Rates);
+                  g_.capacity() * sizeof(Vec<Dim>) + rates_.capacity() * sizeof(Rates) +
+                  row_stiffness_.capacity() * sizeof(double);
   for (const auto& p : stripe_pairs_) b += p.capacity() * sizeof(p[0]);
   return b;
 }
 
 template <int Dim>
 void SolidStress<Dim>::release() {
+  const bool two_hop = two_hop_;
   *this = SolidStress<Dim>(kind_);
+  two_hop_ = two_hop;
 }
 
 template class SolidStress<1>;

@@ -40,6 +40,8 @@ template <int Dim>
 class SolidStress {
  public:
   explicit SolidStress(SolidGradient kind = SolidGradient::Quadratic) : kind_(kind) {}
+  // Whether finish() also computes Rates::two_hop (one more pass over the strong pairs).
+  void twoHop(bool on) { two_hop_ = on; }
 
   // One slot that carries strength, at the state the rates are evaluated at.
   struct Node {
@@ -58,6 +60,10 @@ class SolidStress {
     // Σ_j |g_ij| + |Σ_j g_ij| [1/m]: a Gershgorin bound on the square root of the largest
     // eigenvalue of the gradient operator at i, for the time-step bound (PairRates).
     double stiffness;
+    // With twoHop(true) only: Σ_j |g_ji| s_j [1/m²], s_j the neighbours' `stiffness`: the
+    // Gershgorin row sum of the second-order operator GᵀG (the elastic stiffness) at i, which also
+    // sees how strongly the neighbours' fits lean on i (numerics.solid_dt_bound = "two_hop").
+    double two_hop = 0.0;
   };
 
   // Starts an evaluation over `n_slots` slots, of which those with strong(k) carry strength;
@@ -92,6 +98,7 @@ class SolidStress {
     buildNeighbours();
     fitWeights(kernel);
     conjugateRates();
+    if (two_hop_) twoHopStiffness();
   }
   // Slot k's rates (zero for a slot without strength).
   bool has(std::size_t k) const {
@@ -113,8 +120,10 @@ class SolidStress {
   void buildNeighbours();
   void fitWeights(KernelKind kernel);
   void conjugateRates();
+  void twoHopStiffness();
 
   SolidGradient kind_;
+  bool two_hop_ = false;
   std::vector<std::int32_t> index_;    // slot → strong index (−1: no strength)
   std::vector<std::uint32_t> strong_;  // strong index → slot
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> stripe_pairs_;
@@ -124,6 +133,7 @@ class SolidStress {
   std::vector<std::uint32_t> row_, fill_, nbr_;
   std::vector<Vec<Dim>> g_;
   std::vector<Rates> rates_;
+  std::vector<double> row_stiffness_;  // every node's Rates::stiffness, ghosts too (two_hop)
 };
 
 extern template class SolidStress<1>;

@@ -328,7 +328,8 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl, So
 
 ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradient_correction,
                                 double v0, SolidGradient solid, KernelKind kernel,
-                                std::optional<KernelKind> solid_kernel) {
+                                std::optional<KernelKind> solid_kernel, SolidDtBound dt_bound,
+                                double cfl) {
   Material steel = materialPreset("steel");
   steel.strength = StrengthModel::Elastic;
   steel.failure.model = failure::Model::None;
@@ -336,6 +337,8 @@ ProblemResult steelPlateBending(int across, bool artificial_stress, bool gradien
   const double t = 8e-3, L = 10.0 * t;
   Numerics num;
   num.dx_m = t / across;
+  num.cfl = cfl;
+  num.solid_dt_bound = dt_bound;
   num.gradient_correction = gradient_correction;
   num.solid_gradient = solid;
   num.kernel = kernel;

@@ -151,11 +151,13 @@ ProblemResult steelTensionBox(int across, bool artificial_stress, double cfl = 0
 // With gradient_correction the velocity gradient is normalised (Numerics::gradient_correction).
 // v0: the velocity amplitude [m/s] (50 m/s: peak bending stress ≈ 3 GPa, still elastic here).
 // solid: numerics.solid_gradient (sph/solid_stress.hpp); kernel / solid_kernel: numerics.kernel
-// and numerics.solid_kernel (the strong pairs' kernel; empty: `kernel`).
+// and numerics.solid_kernel (the strong pairs' kernel; empty: `kernel`); dt_bound and cfl:
+// numerics.solid_dt_bound and numerics.cfl.
 ProblemResult steelPlateBending(int across, bool artificial_stress,
                                 bool gradient_correction = false, double v0 = 5.0,
                                 SolidGradient solid = SolidGradient::Kernel,
                                 KernelKind kernel = KernelKind::CubicSpline,
-                                std::optional<KernelKind> solid_kernel = std::nullopt);
+                                std::optional<KernelKind> solid_kernel = std::nullopt,
+                                SolidDtBound dt_bound = SolidDtBound::RowSum, double cfl = 0.3);
 
 }  // namespace undex::verification

@@ -348,6 +348,13 @@ std::vector<BadCase> badCases() {
        edit("dx = \"5 mm\"",
             "dx = \"5 mm\"\nsolid_gradient = \"quadratic\"\nsolid_kernel = \"wendland\""),
        6, "numerics.solid_kernel", "unknown value 'wendland'"},
+      {"solid dt bound without a conjugate solid gradient",
+       edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_dt_bound = \"two_hop\""), 5,
+       "numerics.solid_dt_bound", "needs solid_gradient = \"quadratic\" or \"linear\""},
+      {"unknown solid dt bound",
+       edit("dx = \"5 mm\"",
+            "dx = \"5 mm\"\nsolid_gradient = \"quadratic\"\nsolid_dt_bound = \"twohop\""),
+       6, "numerics.solid_dt_bound", "unknown value 'twohop'"},
       {"solid gradient in r-z",
        edit("symmetry = [\"x=0\"]", "geometry = \"axisymmetric\"\nsolid_gradient = \"linear\""), 6,
        "numerics.solid_gradient", "is for plane strain and 3D so far"},
@@ -743,6 +750,18 @@ TEST(CaseFile, SolidGradientDefaults) {
   sc = parseCase(text, "k.toml");
   EXPECT_EQ(sc.numerics.solid_gradient, SolidGradient::Kernel);
   EXPECT_FALSE(sc.numerics.solid_kernel.has_value());
+}
+
+// numerics.solid_dt_bound: the row sum unless given.
+TEST(CaseFile, SolidDtBound) {
+  Scene sc =
+      parseCase(edit("dx = \"5 mm\"", "dx = \"5 mm\"\nsolid_gradient = \"quadratic\""), "k.toml");
+  EXPECT_EQ(sc.numerics.solid_dt_bound, SolidDtBound::RowSum);
+  sc =
+      parseCase(edit("dx = \"5 mm\"",
+                     "dx = \"5 mm\"\nsolid_gradient = \"quadratic\"\nsolid_dt_bound = \"two_hop\""),
+                "k.toml");
+  EXPECT_EQ(sc.numerics.solid_dt_bound, SolidDtBound::TwoHop);
 }
 
 // numerics.solid_kernel: the strong pairs' kernel, Wendland C2 unless given.

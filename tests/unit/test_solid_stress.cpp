@@ -4,6 +4,7 @@
 // has u = −κxy, a bilinear field).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -123,5 +124,69 @@ TEST(SolidStress, ConjugateForceConservesMomentumAngularMomentumAndEnergy) {
     EXPECT_LT(force.norm(), 1e-9 * scale_f) << int(kind);
     EXPECT_LT(std::abs(torque), 1e-9 * 7.0 * scale_f) << int(kind);  // lever arm ≤ 7
     EXPECT_LT(std::abs(power), 1e-9 * scale_p) << int(kind);
+  }
+}
+
+// Rates::two_hop = Σ_j |g_ji| s_j (s_j = Σ_k |g_jk| + |Σ_k g_jk|, the neighbour's row stiffness),
+// the time-step measure of numerics.solid_dt_bound = "two_hop". Checked against a brute-force
+// evaluation from each neighbour's own fit (gradientWeights) on a plate 4 rows thick, at every
+// particle of the middle column (surface rows and inner rows), and, inside a full lattice (a
+// particle 7 rows deep in a 15 × 15 block), against its exact value s²: there g_ji = −g_ij by the
+// lattice's symmetry and Σ_j g_ij = 0, so τ = s · Σ_j |g_ij| = s². Round-off bound as kExact.
+TEST(SolidStress, TwoHopStiffnessIsTheNeighboursRowSumsWeightedByTheirFitsOfI) {
+  for (const int rows : {4, 15}) {
+    const int cols = 15;
+    std::vector<Node> nodes;
+    for (int ix = 0; ix < cols; ++ix)
+      for (int iy = 0; iy < rows; ++iy) {
+        Node n;
+        n.x = Vec2(ix, iy), n.h = 1.3, n.V = 1.0, n.rho = 7800.0;
+        nodes.push_back(n);
+      }
+    auto within = [&](std::size_t a, std::size_t b) {
+      return (nodes[a].x - nodes[b].x).norm() < 2.0 * 0.5 * (nodes[a].h + nodes[b].h);
+    };
+    SolidStress<2> solid(SolidGradient::Quadratic);
+    solid.twoHop(true);
+    solid.begin(
+        nodes.size(), [](std::size_t) { return true; }, 1);
+    for (std::uint32_t k = 0; k < nodes.size(); ++k)
+      for (std::uint32_t l = k + 1; l < nodes.size(); ++l)
+        if (within(k, l)) solid.addPair(0, k, l);
+    solid.finish([&](std::size_t k) { return nodes[k]; }, [](std::size_t) { return true; },
+                 KernelKind::CubicSpline);
+    // Node j's weights over its neighbours in ascending order, as the class holds them.
+    auto fitOf = [&](std::size_t j, std::vector<std::size_t>& order) {
+      std::vector<Node> local{nodes[j]};
+      order.clear();
+      for (std::size_t k = 0; k < nodes.size(); ++k)
+        if (k != j && within(j, k)) local.push_back(nodes[k]), order.push_back(k);
+      return SolidStress<2>::gradientWeights(SolidGradient::Quadratic, KernelKind::CubicSpline,
+                                             local);
+    };
+    auto rowStiffness = [](const std::vector<Vec2>& g) {
+      double sum_abs = 0.0;
+      Vec2 sum = Vec2::Zero();
+      for (const Vec2& w : g) sum_abs += w.norm(), sum += w;
+      return sum_abs + sum.norm();
+    };
+    const int x_mid = cols / 2;
+    for (int iy = 0; iy < rows; ++iy) {
+      const std::size_t i = std::size_t(x_mid * rows + iy);
+      std::vector<std::size_t> order_i, order_j;
+      fitOf(i, order_i);
+      double expected = 0.0;
+      for (const std::size_t j : order_i) {
+        const std::vector<Vec2> g_j = fitOf(j, order_j);
+        const auto at = std::find(order_j.begin(), order_j.end(), i) - order_j.begin();
+        expected += g_j[std::size_t(at)].norm() * rowStiffness(g_j);
+      }
+      const auto& r = solid.rates(i);
+      EXPECT_NEAR(r.two_hop, expected, kExact * expected) << rows << " rows, row " << iy;
+      EXPECT_NEAR(r.stiffness, rowStiffness(fitOf(i, order_i)), kExact * r.stiffness);
+      if (rows == 15 && iy == 7) {
+        EXPECT_NEAR(std::sqrt(r.two_hop), r.stiffness, kExact * r.stiffness) << "full lattice";
+      }
+    }
   }
 }

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "verification/problems.hpp"
 
@@ -130,11 +131,47 @@ TEST(Stability, QuadraticSolidGradientBendsThinPlatesLikeBeams) {
   EXPECT_LT(std::abs(six_cubic.error), 0.03);
 }
 
+// numerics.solid_dt_bound = "two_hop" on the plate of the test above (steel preset: artificial
+// stress on, Wendland C2 solid pairs, CFL 0.3). Measured without any bound (a temporary switch),
+// the plate stays stable (energy drift ≤ 1e-3) up to CFL·h√τ_max = 1.18 / 1.33 / 1.23 / 1.23 at
+// 3 / 4 / 6 / 12 across, where CFL·h s_max spreads over 1.31 … 1.78 (README, "The time step");
+// the two-hop bound puts CFL·h√τ at 0.87. Checked: (1) at 3 across its minimum is below the
+// row sum's, so the step is the row sum's and the run is the same to the bit (same steps, same
+// drift); (2) at 4 and 6 across it takes 1.13× and 1.24× fewer steps (measured 1068 → 947 and
+// 1555 → 1256; asserted ≥ 1.08× and ≥ 1.18×, so a bound that stops lengthening the step fails)
+// with the same period to 1e-3 (measured equal to 4 digits: the period does not move with the
+// time step, 4.68 % at CFL 0.15 and 0.3) and a drift within the 1e-3 of the test above
+// (measured 4.4e-5 and 2.1e-5).
+TEST(Stability, TwoHopTimeStepBoundLengthensThePlatesStepWhereItIsSafe) {
+  auto plate = [](int across, SolidDtBound bound) {
+    return steelPlateBending(across, true, false, 5.0, SolidGradient::Quadratic,
+                             KernelKind::CubicSpline, KernelKind::WendlandC2, bound);
+  };
+  const ProblemResult three_row = plate(3, SolidDtBound::RowSum),
+                      three_hop = plate(3, SolidDtBound::TwoHop);
+  EXPECT_EQ(three_hop.steps, three_row.steps);
+  EXPECT_EQ(three_hop.energy_drift, three_row.energy_drift);
+  for (const auto& [across, least_gain] : {std::pair{4, 1.08}, std::pair{6, 1.18}}) {
+    const ProblemResult row = plate(across, SolidDtBound::RowSum),
+                        hop = plate(across, SolidDtBound::TwoHop);
+    std::printf(
+        "plate %d across: row sum %ld steps (period error %.4f, drift %.3g), two-hop %ld "
+        "steps (%.4f, %.3g)\n",
+        across, row.steps, row.error, row.energy_drift, hop.steps, hop.error, hop.energy_drift);
+    ASSERT_FALSE(hop.blew_up);
+    EXPECT_GE(double(row.steps) / double(hop.steps), least_gain) << across;
+    EXPECT_NEAR(hop.error, row.error, 1e-3) << across;
+    EXPECT_LT(std::abs(hop.energy_drift), 1e-3) << across;
+    EXPECT_GT(hop.min_distance_dx, 0.9) << across;
+  }
+}
+
 // A driver, not a check: the plate's period error at the particle counts of UNDEX_PLATE_ACROSS
 // (space-separated, default "4 6"), for the solid gradient UNDEX_PLATE_GRADIENT (kernel, linear,
 // quadratic; default quadratic), the kernel UNDEX_PLATE_KERNEL (cubic_spline, wendland_c2; default
 // cubic_spline) and its solid pairs' UNDEX_PLATE_SOLID_KERNEL (default: the same), with artificial
-// stress where UNDEX_PLATE_AS=1, at v0 = UNDEX_PLATE_V0 m/s (default 5). Run with
+// stress where UNDEX_PLATE_AS=1, at v0 = UNDEX_PLATE_V0 m/s (default 5), CFL UNDEX_PLATE_CFL
+// (default 0.3) and numerics.solid_dt_bound UNDEX_PLATE_DT_BOUND (row_sum, two_hop). Run with
 // --gtest_also_run_disabled_tests.
 TEST(Stability, DISABLED_MeasurePlate) {
   auto env = [](const char* k, const char* fallback) {
@@ -154,11 +191,17 @@ TEST(Stability, DISABLED_MeasurePlate) {
   if (!sk.empty())
     solid_kernel = sk == "wendland_c2" ? KernelKind::WendlandC2 : KernelKind::CubicSpline;
   const double v0 = std::stod(env("UNDEX_PLATE_V0", "5"));
+  const double cfl = std::stod(env("UNDEX_PLATE_CFL", "0.3"));
+  const SolidDtBound bound = env("UNDEX_PLATE_DT_BOUND", "row_sum") == "two_hop"
+                                 ? SolidDtBound::TwoHop
+                                 : SolidDtBound::RowSum;
   std::istringstream across(env("UNDEX_PLATE_ACROSS", "4 6"));
   for (int n; across >> n;) {
-    const ProblemResult r = steelPlateBending(n, art, false, v0, solid, kernel, solid_kernel);
-    std::printf("plate %s, %d across: period error %.4f, drift %.3g, nearest %.3f dx%s\n",
-                g.c_str(), n, r.error, r.energy_drift, r.min_distance_dx,
-                r.blew_up ? " (blew up)" : "");
+    const ProblemResult r =
+        steelPlateBending(n, art, false, v0, solid, kernel, solid_kernel, bound, cfl);
+    std::printf(
+        "plate %s, %d across: period error %.4f, drift %.3g, nearest %.3f dx, %ld steps%s\n",
+        g.c_str(), n, r.error, r.energy_drift, r.min_distance_dx, r.steps,
+        r.blew_up ? " (blew up)" : "");
   }
 }
