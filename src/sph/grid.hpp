@@ -7,6 +7,10 @@
 #include <cstdint>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "core/types.hpp"
 
 namespace undex {
@@ -37,9 +41,21 @@ class CellGrid {
     cell_size_ = cell_size;
     lo_ = x[0];
     Vec<Dim> hi = x[0];
-    for (std::size_t i = 1; i < n; ++i) {
-      lo_ = lo_.cwiseMin(x[i]);
-      hi = hi.cwiseMax(x[i]);
+    // The bounding box: min and max are exact in any order, so the threads' partial boxes merge
+    // to the serial loop's box.
+#pragma omp parallel
+    {
+      Vec<Dim> lo_t = x[0], hi_t = x[0];
+#pragma omp for schedule(static) nowait
+      for (std::size_t i = 1; i < n; ++i) {
+        lo_t = lo_t.cwiseMin(x[i]);
+        hi_t = hi_t.cwiseMax(x[i]);
+      }
+#pragma omp critical
+      {
+        lo_ = lo_.cwiseMin(lo_t);
+        hi = hi.cwiseMax(hi_t);
+      }
     }
     // Cell k along an axis holds (x − lo)/cell ∈ [k + skip, k + skip + 1), truncated as one
     // process does with lo its lowest particle, so that both bin every particle alike.
@@ -75,16 +91,19 @@ class CellGrid {
     }
     cell_of_.resize(n);
     cell_start_.assign(ncell + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      cell_of_[i] = static_cast<std::uint32_t>(cellIndex(x[i]));
-      ++cell_start_[cell_of_[i] + 1];
-    }
-    for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
     order_.resize(n);
-    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    if (const int* key = layout.key)  // a few particles per cell: insertion sort, stable
+    if (!countingSortInParallel(x, n, ncell)) {
+      for (std::size_t i = 0; i < n; ++i) {
+        cell_of_[i] = static_cast<std::uint32_t>(cellIndex(x[i]));
+        ++cell_start_[cell_of_[i] + 1];
+      }
+      for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+      fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+      for (std::size_t i = 0; i < n; ++i)
+        order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    }
+    if (const int* key = layout.key) {  // a few particles per cell: insertion sort, stable
+#pragma omp parallel for schedule(static)
       for (std::size_t c = 0; c < ncell; ++c)
         for (std::uint32_t k = cell_start_[c] + 1; k < cell_start_[c + 1]; ++k) {
           const std::uint32_t moving = order_[k];
@@ -93,6 +112,7 @@ class CellGrid {
             order_[j] = order_[j - 1];
           order_[j] = moving;
         }
+    }
   }
 
   // Visit each unordered pair of slots (k, l) — positions in `order()`, i.e. particles
@@ -153,25 +173,35 @@ class CellGrid {
 
   // Cell rows (along the last grid axis: 2D y, 3D the physical axis with the most cells; 1D: 1)
   // and cells.
-  std::int64_t rows() const { return Dim >= 2 ? dims_[Dim - 1] : 1; }
+  std::int64_t rows() const {
+    return Dim >= 2 ? dims_[Dim - 1] : 1;
+  }
   // The row of the origin's lattice that is this grid's row 0 (0 unless Layout::origin).
-  std::int64_t firstRow() const { return Dim >= 2 ? skip_[axis_[Dim - 1]] : 0; }
-  std::size_t cellCount() const { return cell_start_.size() - 1; }
+  std::int64_t firstRow() const {
+    return Dim >= 2 ? skip_[axis_[Dim - 1]] : 0;
+  }
+  std::size_t cellCount() const {
+    return cell_start_.size() - 1;
+  }
   // Slots [cellBegin(c), cellBegin(c + 1)) of `order()` hold the particles of cell c.
-  std::uint32_t cellBegin(std::size_t c) const { return cell_start_[c]; }
+  std::uint32_t cellBegin(std::size_t c) const {
+    return cell_start_[c];
+  }
 
   // Frees the arrays (the next build allocates them again).
   void release() {
-    for (auto* a : {&cell_of_, &cell_start_, &fill_, &order_})
+    for (auto* a : {&cell_of_, &cell_start_, &fill_, &order_, &block_count_})
       std::vector<std::uint32_t>().swap(*a);
   }
   std::size_t bytes() const {
-    return 4 *
-           (cell_of_.capacity() + cell_start_.capacity() + fill_.capacity() + order_.capacity());
+    return 4 * (cell_of_.capacity() + cell_start_.capacity() + fill_.capacity() +
+                order_.capacity() + block_count_.capacity());
   }
 
   // Particle indices in cell order (for physical re-sorting).
-  const std::vector<std::uint32_t>& order() const { return order_; }
+  const std::vector<std::uint32_t>& order() const {
+    return order_;
+  }
 
   // Visit every particle j within the 3^Dim cells around point `p`.
   template <class F>
@@ -196,6 +226,54 @@ class CellGrid {
   }
 
  private:
+  // The counting sort of build() with the particles cut into one contiguous block per thread:
+  // each thread counts its block's particles per cell, the counts of the blocks before it give
+  // its place inside each cell, so every cell holds its particles in index order, exactly as the
+  // serial sort leaves them (the grid does not depend on the thread count). Declined (false:
+  // the caller sorts serially) on one thread, for a few particles, or where the per-thread
+  // counts would outweigh the particles (cells ≫ particles: a sparse 3D domain).
+  bool countingSortInParallel(const std::vector<Vec<Dim>>& x, std::size_t n, std::size_t ncell) {
+#ifdef _OPENMP
+    const int threads = omp_get_max_threads();
+    if (threads < 2 || n < 20000 || std::size_t(threads) * ncell > n) return false;
+    block_count_.assign(std::size_t(threads) * ncell, 0);
+    std::uint32_t* const count = block_count_.data();
+#pragma omp parallel num_threads(threads)
+    {
+      const std::size_t t = std::size_t(omp_get_thread_num());
+      const std::size_t blocks = std::size_t(omp_get_num_threads());
+      const std::size_t i0 = n * t / blocks, i1 = n * (t + 1) / blocks;
+      std::uint32_t* const mine = count + t * ncell;
+      for (std::size_t i = i0; i < i1; ++i) {
+        cell_of_[i] = static_cast<std::uint32_t>(cellIndex(x[i]));
+        ++mine[cell_of_[i]];
+      }
+#pragma omp barrier
+      // Per cell: its size, and each block's count turned into the block's offset in the cell.
+#pragma omp for schedule(static)
+      for (std::size_t c = 0; c < ncell; ++c) {
+        std::uint32_t run = 0;
+        for (std::size_t b = 0; b < blocks; ++b) {
+          const std::uint32_t here = count[b * ncell + c];
+          count[b * ncell + c] = run;
+          run += here;
+        }
+        cell_start_[c + 1] = run;
+      }
+#pragma omp single
+      for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+      for (std::size_t i = i0; i < i1; ++i) {
+        const std::uint32_t c = cell_of_[i];
+        order_[cell_start_[c] + mine[c]++] = static_cast<std::uint32_t>(i);
+      }
+    }
+    return true;
+#else
+    (void)x, (void)n, (void)ncell;
+    return false;
+#endif
+  }
+
   std::int64_t cellIndex(const Vec<Dim>& p) const {
     std::int64_t c = 0, stride = 1;
     for (int d = 0; d < Dim; ++d) {
@@ -214,6 +292,7 @@ class CellGrid {
   int axis_[3] = {0, 1, 2};             // the physical axis of each grid axis
   std::vector<std::uint32_t> cell_of_;  // cell of each particle (cell counts stay below 2^32)
   std::vector<std::uint32_t> cell_start_, fill_, order_;
+  std::vector<std::uint32_t> block_count_;  // countingSortInParallel: per thread, per cell
 };
 
 }  // namespace undex

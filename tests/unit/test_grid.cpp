@@ -3,6 +3,7 @@
 // disjoint particles (what lets the pair loop run them in parallel), and forEachNear finds every
 // particle within one cell size of a point.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <random>
 #include <set>
@@ -98,6 +99,41 @@ TEST(CellGrid, RowsRunAlongTheLongestAxisIn3D) {
   });
   EXPECT_EQ(found, close);
   EXPECT_GT(close, x.size());
+}
+
+// The parallel counting sort (two threads here) leaves every cell's particles in the same order
+// as the serial one, with and without the id key, in 2D and 3D: the pair loop's order, and with it
+// every result, does not depend on the thread count. 40 000 random points (above the parallel
+// sort's 20 000) in cells of ~14 points (2D) / ~10 (3D), so that 2 × cells ≤ particles.
+template <int Dim>
+void checkParallelSortMatchesSerial(double cell) {
+  const std::size_t n = 40000;
+  const int threads_before = omp_get_max_threads();
+  const auto x = randomPoints<Dim>(n, 3u + Dim);
+  std::vector<int> key(n);
+  for (std::size_t i = 0; i < n; ++i) key[i] = int((i * 7919) % n);  // a permutation
+  for (const int* k : {static_cast<const int*>(nullptr), static_cast<const int*>(key.data())}) {
+    typename CellGrid<Dim>::Layout layout;
+    layout.key = k;
+    CellGrid<Dim> serial, parallel;
+    omp_set_num_threads(1);
+    serial.build(x, n, cell, layout);
+    omp_set_num_threads(2);
+    parallel.build(x, n, cell, layout);
+    ASSERT_LE(2 * parallel.cellCount(), n) << "the parallel sort would decline";
+    EXPECT_EQ(parallel.order(), serial.order());
+    ASSERT_EQ(parallel.cellCount(), serial.cellCount());
+    for (std::size_t c = 0; c <= serial.cellCount(); ++c)
+      ASSERT_EQ(parallel.cellBegin(c), serial.cellBegin(c)) << c;
+    EXPECT_GT(parallel.bytes(), serial.bytes());  // it did take the parallel path
+  }
+  omp_set_num_threads(threads_before);
+}
+TEST(CellGrid, ParallelSortIsTheSerialOneIn2D) {
+  checkParallelSortMatchesSerial<2>(0.03);
+}
+TEST(CellGrid, ParallelSortIsTheSerialOneIn3D) {
+  checkParallelSortMatchesSerial<3>(0.1);
 }
 
 }  // namespace
