@@ -184,6 +184,22 @@ void SolidStress<Dim>::fitWeights(KernelKind kernel) {
   }
 }
 
+// g_ba: a's weight in b's fit, found in b's ascending row (a is there: pairs are symmetric).
+template <int Dim>
+const Vec<Dim>& SolidStress<Dim>::weightInRowOf(std::uint32_t b, std::uint32_t a) const {
+  const auto first = nbr_.begin() + row_[b], last = nbr_.begin() + row_[b + 1];
+  return g_[std::size_t(std::lower_bound(first, last, a) - nbr_.begin())];
+}
+
+// Σ_j |g_aj| + |Σ_j g_aj| over node a's row (Rates::stiffness).
+template <int Dim>
+double SolidStress<Dim>::rowStiffness(std::size_t a) const {
+  Vec<Dim> sum_g = Vec<Dim>::Zero();
+  double sum_abs_g = 0.0;
+  for (std::uint32_t n = row_[a]; n < row_[a + 1]; ++n) sum_g += g_[n], sum_abs_g += g_[n].norm();
+  return sum_abs_g + sum_g.norm();
+}
+
 template <int Dim>
 void SolidStress<Dim>::conjugateRates() {
   const std::size_t ns = strong_.size();
@@ -194,23 +210,17 @@ void SolidStress<Dim>::conjugateRates() {
     const Node& A = nodes_[a];
     Rates out{Mat<Dim>::Zero(), Vec<Dim>::Zero(), 0.0, 0.0, 0.0};
     Vec<Dim> sum_g = Vec<Dim>::Zero();
-    double sum_abs_g = 0.0;
     for (std::uint32_t n = row_[a]; n < row_[a + 1]; ++n) {
       const std::uint32_t b = nbr_[n];
       const Node& B = nodes_[b];
       out.L += (B.v - A.v) * g_[n].transpose();
       sum_g += g_[n];
-      sum_abs_g += g_[n].norm();
-      // g_ba: a's place in b's (ascending) row.
-      const auto first = nbr_.begin() + row_[b], last = nbr_.begin() + row_[b + 1];
-      const auto at = std::lower_bound(first, last, std::uint32_t(a));
-      const Vec<Dim>& g_ba = g_[std::size_t(at - nbr_.begin())];
-      out.force -= B.V * (B.sigma * g_ba);
+      out.force -= B.V * (B.sigma * weightInRowOf(b, std::uint32_t(a)));
     }
     out.force += A.V * (A.sigma * sum_g);
     out.power = A.V * A.sigma.cwiseProduct(out.L).sum();
     out.drho = -A.rho * out.L.trace();
-    out.stiffness = sum_abs_g + sum_g.norm();
+    out.stiffness = rowStiffness(a);
     rates_[a] = out;
   }
 }
@@ -223,21 +233,14 @@ void SolidStress<Dim>::twoHopStiffness() {
   const std::size_t ns = strong_.size();
   row_stiffness_.resize(ns);
 #pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t b = 0; b < ns; ++b) {
-    Vec<Dim> sum_g = Vec<Dim>::Zero();
-    double sum_abs_g = 0.0;
-    for (std::uint32_t n = row_[b]; n < row_[b + 1]; ++n) sum_g += g_[n], sum_abs_g += g_[n].norm();
-    row_stiffness_[b] = sum_abs_g + sum_g.norm();
-  }
+  for (std::size_t b = 0; b < ns; ++b) row_stiffness_[b] = rowStiffness(b);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < ns; ++a) {
     if (!real_[a]) continue;
     double two_hop = 0.0;
     for (std::uint32_t n = row_[a]; n < row_[a + 1]; ++n) {
       const std::uint32_t b = nbr_[n];
-      const auto first = nbr_.begin() + row_[b], last = nbr_.begin() + row_[b + 1];
-      const auto at = std::lower_bound(first, last, std::uint32_t(a));
-      two_hop += g_[std::size_t(at - nbr_.begin())].norm() * row_stiffness_[b];
+      two_hop += weightInRowOf(b, std::uint32_t(a)).norm() * row_stiffness_[b];
     }
     rates_[a].two_hop = two_hop;
   }

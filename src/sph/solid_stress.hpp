@@ -121,6 +121,8 @@ class SolidStress {
   void fitWeights(KernelKind kernel);
   void conjugateRates();
   void twoHopStiffness();
+  const Vec<Dim>& weightInRowOf(std::uint32_t b, std::uint32_t a) const;
+  double rowStiffness(std::size_t a) const;
 
   SolidGradient kind_;
   bool two_hop_ = false;
