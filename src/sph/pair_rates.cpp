@@ -34,12 +34,12 @@ constexpr double kKernelStiffness = 15.0 / 7.0;
 // and interior particles keep the kernel form's bound.
 constexpr double kSolidStiffnessScale = 1.5;
 // numerics.solid_dt_bound = "two_hop": the bound kTwoHopScale·(15/7)/(h √τ), τ = Σ_j |g_ji| s_j
-// (SolidStress::Rates::two_hop). Measured on the same plate without any bound (drift of the total
-// energy ≤ 1e-3): CFL·h√τ_max is stable to 1.18 / 1.33 / 1.23 / 1.23 and not from 1.29 / 1.42 /
-// 1.31 / 1.31 at 3 / 4 / 6 / 12 across (h√τ_max 5.37 / 4.74 / 4.10 /
-// 4.10), where CFL·h s_max (5.94 at every thickness) spreads over 1.31 … 1.78: τ sees what makes a
-// thin plate stiffer, the row sum does not. The factor puts CFL·h√τ at 0.3·1.35·(15/7) = 0.87,
-// the row-sum bound's margin (1.36) below the smallest stable value (1.18, 3 across).
+// (SolidStress::Rates::two_hop). Measured on the same plate without any bound (stable: a drift
+// of the total energy ≤ 1e-3): CFL·h√τ_max is stable to 1.18 / 1.33 / 1.23 / 1.23 and not from
+// 1.29 / 1.42 / 1.31 / 1.31 at 3 / 4 / 6 / 12 across (h√τ_max 5.37 / 4.74 / 4.10 / 4.10), where
+// CFL·h s_max (5.94 at every thickness) spreads over 1.31 … 1.78: τ sees what makes a thin plate
+// stiffer, the row sum does not. The factor puts CFL·h√τ at 0.3·1.35·(15/7) = 0.87, the row-sum
+// bound's margin (1.36) below the smallest stable value (1.18, 3 across).
 constexpr double kTwoHopScale = 1.35;
 
 }  // namespace
