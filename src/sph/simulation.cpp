@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <sstream>
+
+#include <omp.h>
 
 #include "core/error.hpp"
 #include "parallel/reduce.hpp"
@@ -392,15 +395,49 @@ double Simulation<Dim>::totalMass() const {
 template <int Dim>
 double Simulation<Dim>::samplePressure(const Vec<Dim>& point) const {
   double num = 0.0, den = 0.0;
-  for (std::size_t j = 0; j < P_.n_real; ++j) {
+  auto add = [&](std::size_t j) {
     const double r = (P_.x[j] - point).norm();
     const double h = P_.h[j];
-    if (r >= 2.0 * h) continue;
+    if (r >= 2.0 * h) return;
     const double w = (num_.kernel == KernelKind::WendlandC2 ? WendlandC2<Dim>::value(r, h)
                                                             : CubicSpline<Dim>::value(r, h)) *
                      geom_.pairMass(P_.m[j], P_.x[j][0]) / P_.rho[j];
     num += w * P_.p[j];
     den += w;
+  };
+  // The scan for the particles within 2h runs on every thread (a probe is sampled after every
+  // step: on one thread this O(N) scan per probe was a serial part of each step), each thread
+  // over one contiguous block of indices; the sums then run over the blocks' hits in index
+  // order, the same additions in the same order as the serial loop, so the same bits on any
+  // thread count. A block with more hits than its buffer (a probe in a dense 3D support) makes
+  // the whole sum serial.
+  const std::size_t n = P_.n_real;
+  const std::size_t threads = std::size_t(omp_get_max_threads());
+  probe_hits_.resize(threads * kProbeHitsPerThread);
+  probe_hit_count_.assign(threads, 0);
+  bool overflow = false;
+#pragma omp parallel num_threads(int(threads)) reduction(|| : overflow)
+  {
+    const std::size_t t = std::size_t(omp_get_thread_num()),
+                      blocks = std::size_t(omp_get_num_threads());
+    std::uint32_t* const mine = probe_hits_.data() + t * kProbeHitsPerThread;
+    std::size_t found = 0;
+    for (std::size_t j = n * t / blocks; j < n * (t + 1) / blocks; ++j) {
+      if ((P_.x[j] - point).norm() >= 2.0 * P_.h[j]) continue;
+      if (found == kProbeHitsPerThread) {
+        overflow = true;
+        break;
+      }
+      mine[found++] = std::uint32_t(j);
+    }
+    probe_hit_count_[t] = found;
+  }
+  if (overflow) {
+    for (std::size_t j = 0; j < n; ++j) add(j);
+  } else {
+    for (std::size_t t = 0; t < threads; ++t)
+      for (std::size_t k = 0; k < probe_hit_count_[t]; ++k)
+        add(probe_hits_[t * kProbeHitsPerThread + k]);
   }
   num = reduce_.sum(num), den = reduce_.sum(den);  // a probe's kernel sum may span processes
   return den > 0.0 ? num / den : std::numeric_limits<double>::quiet_NaN();

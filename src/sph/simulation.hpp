@@ -189,6 +189,10 @@ class Simulation {
   std::vector<double> vb_pos_, vb_vel_, vb_disp_, vb_sig_, vb_vm_;
   std::vector<double> vb_mpair_;  // r–z: the pair mass ρA per particle (mass_kg_m)
   Particles<Dim> gathered_;       // MPI: gathered() and Scope::Gathered views
+  // samplePressure: each thread's particles within 2h of the probe (kProbeHitsPerThread each)
+  static constexpr std::size_t kProbeHitsPerThread = 1024;
+  mutable std::vector<std::uint32_t> probe_hits_;
+  mutable std::vector<std::size_t> probe_hit_count_;
 };
 
 extern template class Simulation<1>;
