@@ -100,9 +100,10 @@ std::string pvtpText(vtkPolyData* like, const std::vector<std::string>& pieces) 
 
 // The file is encoded in memory and written by writeTextAtomically, not by VTK itself:
 // vtkXMLPolyDataWriter 9.1 crashes (a double free in DeletePositionArrays) when the disk fills
-// in the middle of an appended-mode file, where our own write reports ENOSPC as an error and
-// leaves the previous file in place. The cost is the encoded frame held in memory twice
-// (VTK's buffer and its copy) for the moment of the write, a few tens of MB at paper resolution.
+// in the middle of an inline-binary file (the series' default; the appended encoding survived the
+// same test), where our own write reports ENOSPC as an error and leaves the previous file in place.
+// The cost is the encoded frame held in memory twice (VTK's buffer and its copy) for the moment of
+// the write, a few tens of MB at paper resolution.
 void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding,
               VtpCompression compression) {
   std::string encoded;

@@ -225,15 +225,17 @@ void SolidStress<Dim>::conjugateRates() {
   }
 }
 
-// Σ_j |g_ji| s_j for every real node. The neighbours' s_j over their own rows, ghosts included:
-// a ghost's fit is complete within 2h of the real particles (the ghost layer is 4h deep), so its
-// s_j is what its real twin (or, under MPI, its own rank) computes.
+// Σ_j |g_ji| s_j for every real node. The neighbours' s_j over their own rows, ghosts included
+// (a real node's is in its Rates already): a mirror ghost's fit is complete within 2h of the real
+// particles (the ghost layer is 4h deep), so its s_j is its real twin's. MPI halos are as deep,
+// but the two-hop bound has not been run under MPI.
 template <int Dim>
 void SolidStress<Dim>::twoHopStiffness() {
   const std::size_t ns = strong_.size();
   row_stiffness_.resize(ns);
 #pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t b = 0; b < ns; ++b) row_stiffness_[b] = rowStiffness(b);
+  for (std::size_t b = 0; b < ns; ++b)
+    row_stiffness_[b] = real_[b] ? rates_[b].stiffness : rowStiffness(b);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t a = 0; a < ns; ++a) {
     if (!real_[a]) continue;

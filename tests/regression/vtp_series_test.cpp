@@ -499,10 +499,11 @@ int withFullDisk(const fs::path& dir, std::size_t bytes, const std::function<int
 }
 
 // A disk that fills part-way through a file. VTK 9.1's own file writer crashed (a double free
-// in vtkXMLUnstructuredDataWriter::DeletePositionArrays, SIGSEGV) when its stream hit ENOSPC,
-// which is how a paper-resolution run died on a full disk; the writer now encodes in memory and
-// writes with our own checked write. The good file written before must survive, no temporary
-// file may remain, and the error must name the file.
+// in vtkXMLUnstructuredDataWriter::DeletePositionArrays, SIGSEGV) when its stream hit ENOSPC in
+// an inline-binary file, the series' default (measured at all three fill points; the appended
+// encoding came through with an error), which is how a paper-resolution run died on a full disk;
+// the writer now encodes in memory and writes with our own checked write. The good file written
+// before must survive, no temporary file may remain, and the error must name the file.
 TEST(VtpSeries, FullDiskPartWayThroughAFileIsAnErrorNotACrash) {
   for (const VtpEncoding encoding : {VtpEncoding::InlineBinary, VtpEncoding::Appended}) {
     const fs::path dir = freshDir("disk_full_part_way");
