@@ -430,6 +430,7 @@ SolidGradientChoice parseNumerics(const Reader& top, Scene& scene) {
             "rebalance_imbalance",
             "skip_quiescent",
             "quiescent_tolerance",
+            "skip_dormant",
             "threads",
             "max_steps",
             "dt_floor",
@@ -516,6 +517,7 @@ SolidGradientChoice parseNumerics(const Reader& top, Scene& scene) {
             nm.adaptive_h_max_ratio);
   nm.sort_interval = static_cast<int>(r.integer("sort_interval", nm.sort_interval, 1, 1000000));
   nm.skip_quiescent = r.boolean("skip_quiescent", nm.skip_quiescent);
+  nm.skip_dormant = r.boolean("skip_dormant", nm.skip_dormant);
   nm.quiescent_tolerance =
       r.quantity("quiescent_tolerance", Dimension::Dimensionless, nm.quiescent_tolerance);
   r.require("quiescent_tolerance", nm.quiescent_tolerance >= 0.0 && nm.quiescent_tolerance <= 1e-3,

@@ -193,7 +193,11 @@ struct Numerics {
   // any units (a Sod tube at p = 1 is not quiescent). Dropped terms: of relative size tol.
   bool skip_quiescent = true;
   double quiescent_tolerance = 1e-9;  // water: 1.5e-6 m/s, 2.2 Pa
-  int threads = 0;                    // 0: OpenMP default
+  // With skip_quiescent, in one process: a fluid particle at exact rest that no pair reaches is
+  // dormant, and its predictor, EOS, gather, scatter and corrector are skipped (PairRates::
+  // evaluate). The same bits either way; false computes every particle (for comparison).
+  bool skip_dormant = true;
+  int threads = 0;  // 0: OpenMP default
 };
 
 // Whether the pair loop runs batched in the vector units (numerics.pair_kernel): "auto" and

@@ -171,6 +171,24 @@ class CellGrid {
     }
   }
 
+  // out[c] = 1 where any cell of the 3^Dim block around c (c included) has in[·] ≠ 0, else 0:
+  // the cells whose particles forEachSlotPair(…, in, …) can pair with a particle of a cell marked
+  // in `in` (every pair it visits has both cells within one block).
+  void dilateCells(const unsigned char* in, unsigned char* out) const {
+    const std::int64_t nx = dims_[0], ny = Dim >= 2 ? dims_[1] : 1, nz = Dim == 3 ? dims_[2] : 1;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t c = 0; c < nx * ny * nz; ++c) {
+      const std::int64_t cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+      unsigned char any = 0;
+      for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
+        for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y)
+          for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, nx - 1);
+               ++x)
+            any |= in[(z * ny + y) * nx + x];
+      out[c] = any ? 1 : 0;
+    }
+  }
+
   // Cell rows (along the last grid axis: 2D y, 3D the physical axis with the most cells; 1D: 1)
   // and cells.
   std::int64_t rows() const {

@@ -22,14 +22,19 @@ class PredictorCorrector {
   // q* for the real particles [0, n_real). `min_density_ratio`: the density floor as a fraction of
   // each material's ρ0 (AUTODYN-style minimum density), held at the midpoint too: an expanding
   // products particle can overshoot below zero there (a coarse charge, 5 particles across, did).
+  // `skip` (optional, per particle): particles whose step leaves them as they are (dormant,
+  // PairRates::evaluate); their ρⁿ is still kept, for revertToStart once they wake.
   void predict(Particles<Dim>& P, double dt, const std::vector<Material>& mats,
-               double min_density_ratio) {
+               double min_density_ratio, const unsigned char* skip = nullptr) {
     const std::size_t n = P.n_real;
     const double hdt = 0.5 * dt;
     rho_n_.resize(n);
-#pragma omp parallel for schedule(static)
+    // Dynamic: the skipped (dormant) particles lie in blocks, which static blocks would give one
+    // thread.
+#pragma omp parallel for schedule(dynamic, 4096)
     for (std::size_t i = 0; i < n; ++i) {
       rho_n_[i] = P.rho[i];
+      if (skip && skip[i]) continue;
       P.x[i] += hdt * P.v[i];
       P.v[i] += hdt * P.dv[i];
       P.rho[i] =
@@ -54,11 +59,13 @@ class PredictorCorrector {
   // EOS state is held at the floor: an isolated particle far out in expanding products has too
   // few neighbours for the continuity equation), then each particle's constitutive update.
   void correct(Particles<Dim>& P, double dt, const std::vector<Material>& mats,
-               double min_density_ratio) const {
+               double min_density_ratio, const unsigned char* skip = nullptr) const {
     const std::size_t n = P.n_real;
     const double hdt = 0.5 * dt;
-#pragma omp parallel for schedule(static)
+    // Dynamic, as predict.
+#pragma omp parallel for schedule(dynamic, 4096)
     for (std::size_t i = 0; i < n; ++i) {
+      if (skip && skip[i]) continue;
       const Vec<Dim> v_new = P.v[i] + dt * P.dv[i];
       P.x[i] += hdt * (P.v[i] + v_new);
       P.v[i] = v_new;

@@ -25,6 +25,9 @@ constexpr unsigned char kIsotropic = 16;
 // r–z: the ring takes the compatible axial force (equations::ringPair): at r ≥ 2h, unless
 // numerics.rz_axial_force = "area"
 constexpr unsigned char kCompatibleAxial = 32;
+// The slot's record was gathered (gatherSlots): its cell is within one cell of a non-quiescent
+// particle's, or it carries strength. A slot without it takes part in no pair.
+constexpr unsigned char kNeeded = 64;
 // h Σ_j V_j |∇W_ij| inside a 2D lattice for the cubic spline (2πh ∫|W'| r dr = 15/7): the
 // kernel form's stiffness, which its signal-speed time-step bound is stable for.
 constexpr double kKernelStiffness = 15.0 / 7.0;
@@ -65,8 +68,10 @@ template <int Dim>
 typename PairRates<Dim>::Result PairRates<Dim>::evaluate(Particles<Dim>& P,
                                                          const CellGrid<Dim>& grid,
                                                          PredictorCorrector<Dim>& integrator,
-                                                         double revert_hdt) {
+                                                         double revert_hdt,
+                                                         std::vector<unsigned char>* dormant) {
   P_ = &P, grid_ = &grid, integrator_ = &integrator;
+  dormant_ = dormant && num_.skip_quiescent ? dormant->data() : nullptr;
   const bool wendland = num_.kernel == KernelKind::WendlandC2;
   if (num_.pair_precision == PairPrecision::Float32) {
     if (batched())
@@ -81,23 +86,36 @@ typename PairRates<Dim>::Result PairRates<Dim>::evaluate(Particles<Dim>& P,
       wendland ? pairLoop<WendlandC2<Dim>, double>() : pairLoop<CubicSpline<Dim>, double>();
     scatterRates<double>(revert_hdt);
   }
-  P_ = nullptr, grid_ = nullptr, integrator_ = nullptr;
+  P_ = nullptr, grid_ = nullptr, integrator_ = nullptr, dormant_ = nullptr;
   return {dt_bound_, pairs_, dt_solid_row_sum_, dt_solid_two_hop_};
 }
 
 template <int Dim>
 void PairRates<Dim>::release() {
   auto release = [](auto& a) { std::decay_t<decltype(a)>().swap(a); };
-  release(slot_x_), release(slot_h_), release(cell_active_);
+  release(slot_x_), release(slot_h_), release(cell_active_), release(cell_needed_);
   slots64_.release(), slots32_.release();
   solid_.release();
+}
+
+template <int Dim>
+bool PairRates<Dim>::dormantAfterRates(std::size_t i, const Material& mat) const {
+  // +0 exactly (not −0: x + (+0) turns −0 into +0, and an unchanged state is the point).
+  auto plusZero = [](double x) { return x == 0.0 && !std::signbit(x); };
+  auto noMinusZero = [](double x) { return !(x == 0.0 && std::signbit(x)); };
+  if (mat.hasStrength() || mat.explosive) return false;
+  const Particles<Dim>& P = *P_;
+  for (int a = 0; a < Dim; ++a)
+    if (!plusZero(P.v[i][a]) || !plusZero(P.dv[i][a]) || !noMinusZero(P.x[i][a])) return false;
+  return plusZero(P.drho[i]) && plusZero(P.de[i]) && noMinusZero(P.e[i]) &&
+         P.rho[i] >= num_.min_density_ratio * mat.density0_kg_m3;
 }
 
 template <int Dim>
 std::size_t PairRates<Dim>::bytes() const {
   auto b = [](const auto& a) { return a.capacity() * sizeof(a[0]); };
   return b(slot_x_) + b(slot_h_) + slots64_.bytes() + slots32_.bytes() + b(cell_active_) +
-         solid_.bytes();
+         b(cell_needed_) + solid_.bytes();
 }
 
 template <int Dim>
@@ -116,13 +134,13 @@ void PairRates<Dim>::gatherSlots() {
   if (batched) {
     set.cols_in.resize(std::size_t(Rec::inColumns(geom_.axisymmetric())) * n);
     set.cols_out.resize(out_stride * n);
-    set.flags.resize(n);
   } else {
     slot_in.resize(n);
     slot_out.resize(n);
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
+  set.flags.resize(n);  // both loops: scatterRates and the solid stress read them here
+  // Slot k's whole record (particle i = order[k]), with kNeeded among its flags.
+  auto gatherSlot = [&](std::size_t k) {
     const std::uint32_t i = order[k];
     slot_x_[k] = P_->x[i];
     slot_h_[k] = P_->h[i];
@@ -166,7 +184,9 @@ void PairRates<Dim>::gatherSlots() {
     const bool compatible_axial =
         geom_.axisymmetric() && !areaAxialForce(P_->x[i][0], P_->h[i], geom_.axial_force);
     if (compatible_axial) f |= kCompatibleAxial;
+    f |= kNeeded;
     s.flags = f;
+    set.flags[k] = f;
     if (batched) {  // the same values in columns (batch::SlotRecords); the sums zeroed
       R* in = set.cols_in.data();
       auto put = [&](int c, R value) { in[std::size_t(c) * n + k] = value; };
@@ -181,23 +201,44 @@ void PairRates<Dim>::gatherSlots() {
           put(Rec::kSigma + a * Dim + b, s.sigma(a, b));
           put(Rec::kArt + a * Dim + b, s.art(a, b));
         }
-      set.flags[k] = f;
       std::fill_n(set.cols_out.data() + k * out_stride, out_stride, R(0));
     } else {
       slot_in[k] = s;
       slot_out[k] = SlotOut<R>{};
     }
+  };
+  if (!num_.skip_quiescent) {  // the pair loop then visits every cell pair: every slot is needed
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) gatherSlot(k);
+    return;
   }
-  if (!num_.skip_quiescent) return;  // the pair loop then visits every cell pair
+  // With quiescent pairs skipped, the pair loop reads only the slots of cells within one cell of
+  // a cell holding a non-quiescent particle (CellGrid::dilateCells); the others' records are
+  // neither gathered nor their (zero) sums read back (scatterRates), which on a scene mostly at
+  // rest is most of the particles. Strong slots are gathered wherever they are: SolidStress
+  // takes a node of each.
   const std::size_t ncell = grid_->cellCount();
   cell_active_.assign(ncell, 0);
+  cell_needed_.resize(ncell);
 #pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < ncell; ++c)
     for (std::uint32_t k = grid_->cellBegin(c); k < grid_->cellBegin(c + 1); ++k)
-      if ((batched ? set.flags[k] : slot_in[k].flags) & kActive) {
+      if (!quiescent(*P_, order[k])) {
         cell_active_[c] = 1;
         break;
       }
+  grid_->dilateCells(cell_active_.data(), cell_needed_.data());
+  // Dynamic: the needed cells lie together (around the charge), so static blocks would give one
+  // thread most of the records to gather.
+#pragma omp parallel for schedule(dynamic, 512)
+  for (std::size_t c = 0; c < ncell; ++c)
+    for (std::uint32_t k = grid_->cellBegin(c); k < grid_->cellBegin(c + 1); ++k) {
+      const std::uint32_t i = order[k];
+      if (cell_needed_[c] || (mats_[P_->mat[i]].hasStrength() && !P_->failed[i]))
+        gatherSlot(k);
+      else
+        set.flags[k] = i >= nr ? kGhost : 0;
+    }
 }
 
 template <int Dim>
@@ -228,7 +269,8 @@ void PairRates<Dim>::pairLoop() {
   auto strongPair = [&](std::uint32_t k, std::uint32_t l) {
     return strongSameMaterial(slot_in[k].flags, slot_in[l].flags, k, l);
   };
-  if (conj) beginSolidStress(slot_in.size(), [&](std::size_t k) { return slot_in[k].flags; });
+  const unsigned char* flags = slots<R>().flags.data();  // every slot's, gathered or not
+  if (conj) beginSolidStress(slot_in.size(), [&](std::size_t k) { return flags[k]; });
   // numerics.solid_kernel ≠ kernel: the strong pairs take the other kernel (same 2h support).
   using Other = typename OtherKernel<Kernel>::type;
   const bool other_for_strong = solidPairsTakeOtherKernel();
@@ -488,8 +530,7 @@ void PairRates<Dim>::finishSolidStress() {
         }
         return node;
       },
-      [&](std::size_t k) { return !((batched ? set.flags[k] : set.in[k].flags) & kGhost); },
-      solidKernel(num_));
+      [&](std::size_t k) { return !(set.flags[k] & kGhost); }, solidKernel(num_));
 }
 
 template <int Dim>
@@ -526,11 +567,23 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
   double dt_bound = std::numeric_limits<double>::infinity();
   double dt_row_sum = std::numeric_limits<double>::infinity(), dt_two_hop = dt_row_sum;
   const bool two_hop = conjugateSolid() && num_.solid_dt_bound == SolidDtBound::TwoHop;
-#pragma omp parallel for schedule(static) reduction(min : dt_bound, dt_row_sum, dt_two_hop)
+  // Dynamic: a dormant particle costs a few loads, one in the active region a Jaumann rate and
+  // more; they lie in blocks (cell order), which static blocks would hand to one thread.
+#pragma omp parallel for schedule(dynamic, 4096) reduction(min : dt_bound, dt_row_sum, dt_two_hop)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
     if (i >= nr) continue;
-    const SlotOut<R> so = batched() ? outFromColumns(k) : set.out[k];
+    // A slot outside the pair loop's reach (gatherSlots) has zero sums. If its particle was
+    // dormant already, the rates below would come out as they are (zero) and revertToStart would
+    // change nothing: only its time-step bound is taken, from the same expression.
+    const bool needed = set.flags[k] & kNeeded;
+    if (!needed && dormant_ && dormant_[i]) {
+      const double h = P_->h[i], c = P_->c[i];
+      const double dt_cv = h / (c + 0.6 * (alpha * c + beta * 0.0));
+      dt_bound = std::min({dt_bound, dt_cv, dt_cv * 1e3});
+      continue;
+    }
+    const SlotOut<R> so = !needed ? SlotOut<R>{} : batched() ? outFromColumns(k) : set.out[k];
     Vec<Dim> o_dv = so.dv.template cast<double>();
     Mat<Dim> o_L = so.L.template cast<double>();
     double o_drho = so.drho, o_de = so.de;
@@ -579,7 +632,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     P_->strain_rate[i] =
         strong ? strength::equivalentStrainRate<Dim>(o_L, ring.strain_rate_out) : 0.0;
     // Monaghan (1992) signal-speed condition with the viscous term, and the force condition.
-    const double h = slot_h_[k], c = P_->c[i];
+    const double h = P_->h[i], c = P_->c[i];  // h: slot_h_[k] where gathered
     const double dt_cv = h / (c + 0.6 * (alpha * c + beta * o_mu_max));
     const double a = P_->dv[i].norm();
     const double dt_f = a > 0.0 ? std::sqrt(h / a) : dt_cv * 1e3;
@@ -605,6 +658,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
         dt_two_hop = std::min(dt_two_hop, dt_cv * std::min(ratio_two_hop, 1.0));
       }
     }
+    if (dormant_) dormant_[i] = !needed && dormantAfterRates(i, mat);
   }
   dt_bound_ = dt_bound;  // this process's; Simulation reduces it
   dt_solid_row_sum_ = dt_row_sum, dt_solid_two_hop_ = dt_two_hop;

@@ -47,8 +47,14 @@ class PairRates {
     double dt_solid_two_hop_s = std::numeric_limits<double>::infinity();
   };
   // P holds the real particles [0, n_real) and their ghosts; `grid` is built over all of them.
+  // `dormant` (optional, one flag per real particle; used with numerics.skip_quiescent only):
+  // on entry which particles the last evaluation left dormant, on return which this one does. A
+  // dormant particle is a fluid at exact rest whose rates are exactly zero and whose pairs the
+  // loop skipped: until a non-quiescent particle comes within a cell of it, its predictor, EOS,
+  // evaluation and corrector change none of its bits, so Simulation skips them, and this pass
+  // takes only its time-step bound (the same value as in full).
   Result evaluate(Particles<Dim>& P, const CellGrid<Dim>& grid, PredictorCorrector<Dim>& integrator,
-                  double revert_hdt);
+                  double revert_hdt, std::vector<unsigned char>* dormant = nullptr);
 
   void release();  // frees the working set (rebuilt by the next evaluation)
   // Particle i is quiescent: (nearly) at rest and stress-free (numerics.quiescent_tolerance of
@@ -162,7 +168,13 @@ class PairRates {
     return conjugateSolid() && solidKernel(num_) != num_.kernel;
   }
   SolidStress<Dim> solid_;
-  std::vector<unsigned char> cell_active_;     // cell holds a non-quiescent particle
+  // Particle i (its rates just written by scatterRates, outside the pair loop's reach) stays
+  // dormant (evaluate): every stage of its next step would leave its bits as they are.
+  bool dormantAfterRates(std::size_t i, const Material& mat) const;
+  std::vector<unsigned char> cell_active_;  // cell holds a non-quiescent particle
+  // Within one cell of an active cell: its slots take part in pairs (gatherSlots).
+  std::vector<unsigned char> cell_needed_;
+  unsigned char* dormant_ = nullptr;           // evaluate's `dormant` while it runs
   std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]
 };
 

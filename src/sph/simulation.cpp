@@ -156,8 +156,11 @@ void Simulation<Dim>::redistribute() {
 template <int Dim>
 void Simulation<Dim>::computeDerived(std::size_t n) {
   const double t = time_;
-#pragma omp parallel for schedule(static)
+  const unsigned char* dormant = dormant_.size() == n ? dormant_.data() : nullptr;
+  // Dynamic: the dormant particles (skipped) lie in blocks, cell order.
+#pragma omp parallel for schedule(dynamic, 4096)
   for (std::size_t i = 0; i < n; ++i) {
+    if (dormant && dormant[i]) continue;  // its state, hence h, p, c and S, did not change
     const Material& mat = mats_[P_.mat[i]];
     double h = P_.h0[i];
     if (mat.adaptive_h) {
@@ -205,6 +208,7 @@ template <int Dim>
 void Simulation<Dim>::computeRates(double revert_hdt) {
   auto t0 = Clock::now();
   const std::size_t nr = P_.n_real;
+  if (dormancy() && dormant_.size() != nr) dormant_.assign(nr, 0);  // none known dormant yet
   computeDerived(nr);
   timings_.eos += secondsSince(t0);
   t0 = Clock::now();
@@ -257,7 +261,7 @@ void Simulation<Dim>::computeRates(double revert_hdt) {
     grid_.build(P_.x, n, 2.0 * hmax, layout);
     timings_.grid += secondsSince(t0);
     t0 = Clock::now();
-    result = rates_.evaluate(P_, grid_, integrator_, revert_hdt);
+    result = rates_.evaluate(P_, grid_, integrator_, revert_hdt, dormancy() ? &dormant_ : nullptr);
   }
   dt_bound_ = reduce_.min(result.dt_bound_s);
   if (num_.solid_dt_bound == SolidDtBound::TwoHop)  // PairRates::Result: the larger global minimum
@@ -296,14 +300,14 @@ void Simulation<Dim>::step() {
   if (decomp_)  // the predictor moves each particle by ½dt·v before the halos are chosen
     halo_margin_m_ =
         hdt * reduce_.maxOver(P_.n_real, [&](std::size_t i) { return P_.v[i].norm(); });
-  integrator_.predict(P_, dt, mats_, num_.min_density_ratio);
+  integrator_.predict(P_, dt, mats_, num_.min_density_ratio, dormantFlags());
   timings_.integrate += secondsSince(t0);
   const double t_start = time_;
   time_ = t_start + hdt;  // rates at the midpoint (burn fractions use it)
   computeRates(hdt);      // and the particles back at qⁿ
   time_ = t_start;
   t0 = Clock::now();
-  integrator_.correct(P_, dt, mats_, num_.min_density_ratio);
+  integrator_.correct(P_, dt, mats_, num_.min_density_ratio, dormantFlags());
   time_ = t_start + dt;
   ++step_;
   dt_ = nextDt();
@@ -357,12 +361,14 @@ void Simulation<Dim>::sortParticles() {
   if (n == 0) return;
   grid_.build(P_.x, n, 2.0 * std::max(hmax, 1e-12));
   const auto& order = grid_.order();
-  P_.forEachArray([&](auto& a) {
+  auto permute = [&](auto& a) {
     using T = typename std::decay_t<decltype(a)>::value_type;
     std::vector<T> tmp(n);
     for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
     std::copy(tmp.begin(), tmp.end(), a.begin());  // not swap: `a` keeps its room for ghosts
-  });
+  };
+  P_.forEachArray(permute);
+  if (dormant_.size() == n) permute(dormant_);
 }
 
 template <int Dim>
@@ -454,7 +460,8 @@ template <int Dim>
 std::size_t Simulation<Dim>::memoryBytes() const {
   auto b = [](const auto& a) { return a.capacity() * sizeof(a[0]); };
   return P_.bytes() + grid_.bytes() + ghosts_.bytes() + rates_.bytes() + integrator_.bytes() +
-         b(vb_pos_) + b(vb_vel_) + b(vb_disp_) + b(vb_sig_) + b(vb_vm_) + b(vb_mpair_);
+         b(dormant_) + b(vb_pos_) + b(vb_vel_) + b(vb_disp_) + b(vb_sig_) + b(vb_vm_) +
+         b(vb_mpair_);
 }
 
 template <int Dim>

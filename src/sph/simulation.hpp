@@ -13,6 +13,7 @@
 // (2006) density-weighted pair stress; momentum to round-off and Σ(½mv² + m e) exactly in
 // continuous time (equations.hpp says how).
 #pragma once
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -74,7 +75,11 @@ class Simulation {
   long stepCount() const { return step_; }
   double dt() const { return dt_; }
   const Particles<Dim>& particles() const { return P_; }
-  Particles<Dim>& mutableParticles() { return P_; }
+  // Any change made through it is unknown to the solver: it forgets which particles were dormant.
+  Particles<Dim>& mutableParticles() {
+    dormant_.clear();
+    return P_;
+  }
   const std::vector<Material>& materials() const { return mats_; }
   const parallel::Reduction& reduction() const { return reduce_; }
   const Numerics& numerics() const { return num_; }
@@ -83,6 +88,10 @@ class Simulation {
   double totalMass() const;
   const StepTimings& timings() const { return timings_; }
   std::size_t pairCount() const { return pairs_; }
+  // Real particles the last evaluation left dormant (skipped by the next step; dormant_ below).
+  std::size_t dormantCount() const {
+    return std::size_t(std::count(dormant_.begin(), dormant_.end(), 1));
+  }
   // MPI: this rank's share; halo copies in the last evaluation; rebalances so far.
   const parallel::Communicator& communicator() const { return reduce_.communicator(); }
   std::size_t haloCount() const { return halos_; }
@@ -185,6 +194,16 @@ class Simulation {
   long migrated_ = 0;
   double halo_margin_m_ = 0.0;          // how far a particle moved since the step's migration [m]
   PredictorCorrector<Dim> integrator_;  // holds ρⁿ between its stages
+  // One flag per real particle: dormant after the last evaluation (PairRates::evaluate), so its
+  // predictor, EOS and corrector are skipped (they would leave its bits as they are). Derived,
+  // not state: empty (none dormant) after a restore or any change through mutableParticles(),
+  // and the next step computes every particle in full. With numerics.skip_quiescent in one
+  // process only (a migrating particle would need its flag sent along).
+  std::vector<unsigned char> dormant_;
+  bool dormancy() const { return num_.skip_quiescent && num_.skip_dormant && !decomp_; }
+  const unsigned char* dormantFlags() const {
+    return dormant_.size() == P_.n_real && !dormant_.empty() ? dormant_.data() : nullptr;
+  }
   // view buffers (3D-padded positions, velocity, displacement, stress; von Mises)
   std::vector<double> vb_pos_, vb_vel_, vb_disp_, vb_sig_, vb_vm_;
   std::vector<double> vb_mpair_;  // r–z: the pair mass ρA per particle (mass_kg_m)

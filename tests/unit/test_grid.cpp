@@ -129,6 +129,53 @@ void checkParallelSortMatchesSerial(double cell) {
   }
   omp_set_num_threads(threads_before);
 }
+// dilateCells, which tells the pair loop's gather which slots a pair can reach: a cell is marked
+// exactly where a particle of a marked cell lies in its 3^Dim block (forEachNear's cells, checked
+// from every particle), and every pair the half stencil visits with the marks as its active cells
+// has both particles in marked cells of the dilation (what gatherSlots relies on to leave the other
+// slots ungathered). Active cells: those of ~3 % of the particles, picked at random.
+template <int Dim>
+void checkDilation(double cell) {
+  const std::size_t n = 3000;
+  const auto x = randomPoints<Dim>(n, 5u + Dim);
+  CellGrid<Dim> grid;
+  grid.build(x, n, cell);
+  const std::size_t ncell = grid.cellCount();
+  std::vector<std::size_t> cell_of(n);  // particle → cell
+  for (std::size_t c = 0; c < ncell; ++c)
+    for (std::uint32_t k = grid.cellBegin(c); k < grid.cellBegin(c + 1); ++k)
+      cell_of[grid.order()[k]] = c;
+  std::mt19937 rng(17u + Dim);
+  std::vector<unsigned char> active(ncell, 0), needed(ncell, 7);
+  for (std::size_t q = 0; q < n / 32; ++q) active[cell_of[rng() % n]] = 1;
+  grid.dilateCells(active.data(), needed.data());
+  std::size_t marked = 0, checked = 0;
+  for (std::size_t c = 0; c < ncell; ++c) {
+    ASSERT_TRUE(needed[c] == 0 || needed[c] == 1);
+    marked += needed[c];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    bool near_active = false;
+    grid.forEachNear(x[i], [&](std::size_t j) { near_active |= active[cell_of[j]] != 0; });
+    EXPECT_EQ(needed[cell_of[i]], near_active ? 1 : 0) << "particle " << i;
+    ++checked;
+  }
+  std::size_t visited = 0;
+  grid.forEachSlotPair(0, grid.rows(), active.data(), [&](std::uint32_t k, std::uint32_t l) {
+    EXPECT_TRUE(needed[cell_of[grid.order()[k]]] && needed[cell_of[grid.order()[l]]]);
+    ++visited;
+  });
+  EXPECT_GT(visited, 0u);
+  EXPECT_GT(marked, 0u);
+  EXPECT_LT(marked, ncell);  // not everything: the dilation is local
+  EXPECT_EQ(checked, n);
+}
+TEST(CellGrid, DilatedActiveCellsHoldEveryPairTheSkippingLoopVisits) {
+  checkDilation<1>(0.01);
+  checkDilation<2>(0.05);
+  checkDilation<3>(0.15);
+}
+
 TEST(CellGrid, ParallelSortIsTheSerialOneIn2D) {
   checkParallelSortMatchesSerial<2>(0.03);
 }

@@ -91,6 +91,75 @@ TEST(PairLoop, SkippingExactlyQuiescentPairsAndThreadCountChangeNoBit) {
   EXPECT_LT(skip.pairCount(), all.pairCount());
 }
 
+// Dormant particles (water at exact rest outside the pair loop's reach: Simulation skips their
+// predictor, EOS, gather, scatter and corrector) must leave every bit as a run that computes them:
+// the same blast with a steel strip above it (strong particles are never dormant and are gathered
+// wherever they are; a corner of the water drifts below the quiescence threshold, in the pair
+// loop's skipped cells but not at rest), against numerics.skip_dormant = false and against a run
+// whose flags are forgotten before every step (mutableParticles(), as after a restore), with the
+// vector and the scalar pair loop. Every evolved field and the
+// last rates, bit for bit, after 30 steps, while a large part of the water was dormant throughout.
+Simulation<2> blastUnderStrip(PairKernel kernel, bool skip_dormant) {
+  Numerics num;
+  num.skip_dormant = skip_dormant;
+  num.dx_m = 2e-3;
+  num.pair_kernel = kernel;
+  num.symmetry = {SymmetryPlane{0, 0.0}};
+  InitialParticles<2> init;
+  for (double x = -0.079; x < 0.0; x += num.dx_m)
+    for (double y = -0.079; y < 0.08; y += num.dx_m) {
+      const int mat = std::hypot(x + 0.01, y + 0.04) < 0.012 ? 0 : y > 0.06 ? 2 : 1;
+      init.x.push_back(Vec2(x, y));
+      // A drift below the quiescence threshold (1.5e-6 m/s) in the far corner: quiescent, so
+      // its pairs are skipped, but moving, so never dormant (its x changes every step).
+      init.v.push_back(mat == 1 && x < -0.06 && y < -0.06 ? Vec2(0.0, 1e-7) : Vec2::Zero());
+      init.volume.push_back(num.dx_m * num.dx_m);
+      init.mat.push_back(mat);
+      init.body.push_back(mat);
+    }
+  DetonationSetup<2> det;
+  det.mode = Detonation::Mode::Programmed;
+  det.point = Vec2(-0.01, -0.04);
+  return Simulation<2>({materialPreset("tnt"), materialPreset("water"), materialPreset("steel")},
+                       num, init, det);
+}
+
+TEST(PairLoop, DormantParticlesSkipTheirStepsWithoutChangingABit) {
+  for (PairKernel kernel : {PairKernel::Vector, PairKernel::Scalar}) {
+    SCOPED_TRACE(kernel == PairKernel::Vector ? "vector" : "scalar");
+    Simulation<2> skipping = blastUnderStrip(kernel, true), full = blastUnderStrip(kernel, false),
+                  forgetting = blastUnderStrip(kernel, true);
+    std::size_t fewest_dormant = skipping.particles().n_real;
+    for (int s = 0; s < 30; ++s) {
+      skipping.step(), full.step();
+      forgetting.mutableParticles();  // forgets the flags (as a restore does) before its step
+      forgetting.step();
+      fewest_dormant = std::min(fewest_dormant, skipping.dormantCount());
+    }
+    EXPECT_EQ(full.dormantCount(), 0u);
+    const Particles<2>& A = skipping.particles();
+    for (const Simulation<2>* other : {&full, &forgetting}) {
+      const Particles<2>& B = other->particles();
+      ASSERT_EQ(A.n_real, B.n_real);
+      long differ = 0;
+      for (std::size_t i = 0; i < A.n_real; ++i)
+        differ += A.x[i] != B.x[i] || A.v[i] != B.v[i] || A.rho[i] != B.rho[i] ||
+                  A.e[i] != B.e[i] || A.S[i] != B.S[i] || A.p[i] != B.p[i] || A.c[i] != B.c[i] ||
+                  A.h[i] != B.h[i] || A.dv[i] != B.dv[i] || A.drho[i] != B.drho[i] ||
+                  A.de[i] != B.de[i] || A.dS[i] != B.dS[i] || A.eps_p[i] != B.eps_p[i] ||
+                  A.id[i] != B.id[i];
+      EXPECT_EQ(differ, 0) << (other == &full ? "skip_dormant = false" : "flags forgotten");
+      EXPECT_EQ(skipping.dt(), other->dt());
+    }
+    // Not vacuous: the front has not reached the far water, which stayed dormant at every step
+    // (a quarter of the particles at least), while the blast itself moved.
+    EXPECT_GT(fewest_dormant, A.n_real / 4);
+    double v_max = 0.0;
+    for (std::size_t i = 0; i < A.n_real; ++i) v_max = std::max(v_max, A.v[i].norm());
+    EXPECT_GT(v_max, 100.0);
+  }
+}
+
 // Default tolerance 1e-9 (water: 1.5e-6 m/s, 2.2 Pa): the shock state differs from the all-pairs
 // run by far less than the resolution error; the bound 1e-6 of the peak is 1000× the dropped terms'
 // relative size (2 Pa against ~1 GPa), leaving room for their growth over 60 steps.
