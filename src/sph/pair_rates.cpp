@@ -98,17 +98,31 @@ void PairRates<Dim>::release() {
   solid_.release();
 }
 
+namespace {
+// +0 exactly (not −0: x + (+0) turns −0 into +0, and an unchanged state is the point).
+bool plusZero(double x) {
+  return x == 0.0 && !std::signbit(x);
+}
+bool noMinusZero(double x) {
+  return !(x == 0.0 && std::signbit(x));
+}
+}  // namespace
+
+template <int Dim>
+bool PairRates<Dim>::zeroRates(std::size_t i) const {
+  const Particles<Dim>& P = *P_;
+  for (int a = 0; a < Dim; ++a)
+    if (!plusZero(P.dv[i][a])) return false;
+  return plusZero(P.drho[i]) && plusZero(P.de[i]);
+}
+
 template <int Dim>
 bool PairRates<Dim>::dormantAfterRates(std::size_t i, const Material& mat) const {
-  // +0 exactly (not −0: x + (+0) turns −0 into +0, and an unchanged state is the point).
-  auto plusZero = [](double x) { return x == 0.0 && !std::signbit(x); };
-  auto noMinusZero = [](double x) { return !(x == 0.0 && std::signbit(x)); };
   if (mat.hasStrength() || mat.explosive) return false;
   const Particles<Dim>& P = *P_;
   for (int a = 0; a < Dim; ++a)
-    if (!plusZero(P.v[i][a]) || !plusZero(P.dv[i][a]) || !noMinusZero(P.x[i][a])) return false;
-  return plusZero(P.drho[i]) && plusZero(P.de[i]) && noMinusZero(P.e[i]) &&
-         P.rho[i] >= num_.min_density_ratio * mat.density0_kg_m3;
+    if (!plusZero(P.v[i][a]) || !noMinusZero(P.x[i][a])) return false;
+  return noMinusZero(P.e[i]) && P.rho[i] >= num_.min_density_ratio * mat.density0_kg_m3;
 }
 
 template <int Dim>
@@ -584,6 +598,9 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
       continue;
     }
     const SlotOut<R> so = !needed ? SlotOut<R>{} : batched() ? outFromColumns(k) : set.out[k];
+    // Dormancy needs the last rates to be exact zeros too: then this step's predictor left the
+    // particle at qⁿ, so the p, c and h it keeps while dormant are those of its state.
+    const bool rested = dormant_ && !needed && zeroRates(i);
     Vec<Dim> o_dv = so.dv.template cast<double>();
     Mat<Dim> o_L = so.L.template cast<double>();
     double o_drho = so.drho, o_de = so.de;
@@ -658,7 +675,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
         dt_two_hop = std::min(dt_two_hop, dt_cv * std::min(ratio_two_hop, 1.0));
       }
     }
-    if (dormant_) dormant_[i] = !needed && dormantAfterRates(i, mat);
+    if (dormant_) dormant_[i] = rested && zeroRates(i) && dormantAfterRates(i, mat);
   }
   dt_bound_ = dt_bound;  // this process's; Simulation reduces it
   dt_solid_row_sum_ = dt_row_sum, dt_solid_two_hop_ = dt_two_hop;

@@ -168,8 +168,11 @@ class PairRates {
     return conjugateSolid() && solidKernel(num_) != num_.kernel;
   }
   SolidStress<Dim> solid_;
-  // Particle i (its rates just written by scatterRates, outside the pair loop's reach) stays
-  // dormant (evaluate): every stage of its next step would leave its bits as they are.
+  // Particle i's rates in P are exact +0 (velocity, density and energy rates).
+  bool zeroRates(std::size_t i) const;
+  // Particle i, outside the pair loop's reach, whose last and new rates are exact +0, stays
+  // dormant (evaluate): a fluid at exact rest, so that every stage of its next step would leave
+  // its bits as they are.
   bool dormantAfterRates(std::size_t i, const Material& mat) const;
   std::vector<unsigned char> cell_active_;  // cell holds a non-quiescent particle
   // Within one cell of an active cell: its slots take part in pairs (gatherSlots).
