@@ -122,10 +122,12 @@ void writeVtp(vtkPolyData* particles, const fs::path& path, VtpEncoding encoding
     } else {
       writer->SetDataModeToBinary();  // base64 inside each <DataArray>: no <AppendedData>
     }
-    if (compression == VtpCompression::LZ4)
+    if (compression == VtpCompression::LZ4) {
       writer->SetCompressorTypeToLZ4();
-    else
+    } else {
       writer->SetCompressorTypeToZLib();
+      writer->SetCompressionLevel(kZLibLevel);
+    }
     writer->SetHeaderTypeToUInt64();  // > 4 GiB arrays stay addressable
     writer->SetIdTypeToInt64();
     const int ok = writer->Write();

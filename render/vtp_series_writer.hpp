@@ -29,13 +29,20 @@ enum class VtpEncoding {
 // How each array's blocks are compressed (vtkXMLWriter's compressor; the reader finds it in
 // the file's header, so ParaView needs no setting). Both are deterministic.
 enum class VtpCompression {
-  // zlib at VTK's default level 5: what every VTK XML reader decodes.
+  // zlib at level kZLibLevel: what every VTK XML reader decodes.
   ZLib,
   // LZ4 (in VTK's XML writer and readers since VTK 8, 2017): the paper's single hull (359 k
   // particles, 161 files to 1.6 ms) ran in 430 s against 540 s with zlib, its last file 53.6 MB
   // against 36.6 MB (measured).
   LZ4,
 };
+
+// zlib's level for the .vtp arrays: 1 (the fastest), not VTK's default 5. Measured on frames of
+// the paper's single hull at dx = 5 mm (359 k particles, VTK 9.1's writer, fastest of 3, in
+// memory): at 0.4 / 0.8 / 1.2 ms 0.275 / 0.457 / 0.879 s against 0.555 / 0.747 / 1.172 s, the
+// files 12.17 / 24.75 / 36.49 MB against 12.41 / 24.63 / 36.02 MB (−2 … +1.3 %). Any zlib reader
+// decodes every level.
+inline constexpr int kZLibLevel = 1;
 
 // Writes `particles` to `path` (`compression`, UInt64 headers, Int64 ids, `encoding`)
 // atomically: either the complete new file replaces `path` or `path` is untouched and
