@@ -3,7 +3,9 @@
 // and the time-step bound of every real particle. Three stages in the pair loop's scalar type R
 // (double, or float for numerics.pair_precision = float32):
 //   gatherSlots   the working set in cell order (one record per particle, positions and h apart)
-//                 and the cells that hold a non-quiescent particle;
+//                 and the cells that hold a non-quiescent particle; with skip_quiescent only the
+//                 records a pair can reach (cells within one cell of such a cell) and the strong
+//                 particles';
 //   pairLoop      every pair within the kernel support, calling the pair equations of
 //                 sph/equations.hpp (in r–z the rings' axial force and energy, ringPair);
 //   scatterRates  slot sums → per-particle rates, with the gradient correction, the r–z rings of
@@ -49,10 +51,11 @@ class PairRates {
   // P holds the real particles [0, n_real) and their ghosts; `grid` is built over all of them.
   // `dormant` (optional, one flag per real particle; used with numerics.skip_quiescent only):
   // on entry which particles the last evaluation left dormant, on return which this one does. A
-  // dormant particle is a fluid at exact rest whose rates are exactly zero and whose pairs the
-  // loop skipped: until a non-quiescent particle comes within a cell of it, its predictor, EOS,
-  // evaluation and corrector change none of its bits, so Simulation skips them, and this pass
-  // takes only its time-step bound (the same value as in full).
+  // dormant particle is a fluid at exact rest whose rates of this and the last evaluation are
+  // exactly zero and whose pairs the loop skipped: until a non-quiescent particle comes within a
+  // cell of it, its predictor, EOS, evaluation and corrector change none of its bits, so
+  // Simulation skips them, and this pass takes only its time-step bound (the same value as in
+  // full).
   Result evaluate(Particles<Dim>& P, const CellGrid<Dim>& grid, PredictorCorrector<Dim>& integrator,
                   double revert_hdt, std::vector<unsigned char>* dormant = nullptr);
 
