@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 
 #include "case/presets.hpp"
@@ -97,38 +98,49 @@ TEST(PairLoop, SkippingExactlyQuiescentPairsAndThreadCountChangeNoBit) {
 // wherever they are; a corner of the water drifts below the quiescence threshold, in the pair
 // loop's skipped cells but not at rest), against numerics.skip_dormant = false and against a run
 // whose flags are forgotten before every step (mutableParticles(), as after a restore), with the
-// vector and the scalar pair loop. Every evolved field and the
-// last rates, bit for bit, after 30 steps, while a large part of the water was dormant throughout.
-Simulation<2> blastUnderStrip(PairKernel kernel, bool skip_dormant) {
+// vector and the scalar pair loop in plane strain and the vector loop in r–z (a sphere on the
+// axis under a disk: there a ring at rest has exact-zero hoop terms, so it can be dormant). Every
+// evolved field and the last rates, bit for bit, after 30 steps, while a large part of the water
+// was dormant throughout.
+Simulation<2> blastUnderStrip(PairKernel kernel, bool skip_dormant, bool rz = false) {
   Numerics num;
   num.skip_dormant = skip_dormant;
   num.dx_m = 2e-3;
   num.pair_kernel = kernel;
-  num.symmetry = {SymmetryPlane{0, 0.0}};
+  // Plane strain: the plane x = 0 (keep x < 0), the charge off it; r–z: the axis (keep r > 0),
+  // the charge a sphere on it.
+  num.geometry = rz ? GeometryKind::Axisymmetric : GeometryKind::PlaneStrain;
+  num.symmetry = {rz ? SymmetryPlane{0, 0.0, true} : SymmetryPlane{0, 0.0}};
+  const double side = rz ? 1.0 : -1.0, charge_x = rz ? 0.0 : -0.01;
   InitialParticles<2> init;
-  for (double x = -0.079; x < 0.0; x += num.dx_m)
+  for (double a = 0.001; a < 0.08; a += num.dx_m)
     for (double y = -0.079; y < 0.08; y += num.dx_m) {
-      const int mat = std::hypot(x + 0.01, y + 0.04) < 0.012 ? 0 : y > 0.06 ? 2 : 1;
+      const double x = side * a;
+      const int mat = std::hypot(x - charge_x, y + 0.04) < 0.012 ? 0 : y > 0.06 ? 2 : 1;
       init.x.push_back(Vec2(x, y));
       // A drift below the quiescence threshold (1.5e-6 m/s) in the far corner: quiescent, so
       // its pairs are skipped, but moving, so never dormant (its x changes every step).
-      init.v.push_back(mat == 1 && x < -0.06 && y < -0.06 ? Vec2(0.0, 1e-7) : Vec2::Zero());
+      init.v.push_back(mat == 1 && a > 0.06 && y < -0.06 ? Vec2(0.0, 1e-7) : Vec2::Zero());
       init.volume.push_back(num.dx_m * num.dx_m);
       init.mat.push_back(mat);
       init.body.push_back(mat);
     }
   DetonationSetup<2> det;
   det.mode = Detonation::Mode::Programmed;
-  det.point = Vec2(-0.01, -0.04);
+  det.point = Vec2(charge_x, -0.04);
   return Simulation<2>({materialPreset("tnt"), materialPreset("water"), materialPreset("steel")},
                        num, init, det);
 }
 
 TEST(PairLoop, DormantParticlesSkipTheirStepsWithoutChangingABit) {
-  for (PairKernel kernel : {PairKernel::Vector, PairKernel::Scalar}) {
-    SCOPED_TRACE(kernel == PairKernel::Vector ? "vector" : "scalar");
-    Simulation<2> skipping = blastUnderStrip(kernel, true), full = blastUnderStrip(kernel, false),
-                  forgetting = blastUnderStrip(kernel, true);
+  for (const auto& [kernel, rz] :
+       {std::pair{PairKernel::Vector, false}, std::pair{PairKernel::Scalar, false},
+        std::pair{PairKernel::Vector, true}}) {
+    SCOPED_TRACE(std::string(kernel == PairKernel::Vector ? "vector" : "scalar") +
+                 (rz ? ", r-z" : ", plane strain"));
+    Simulation<2> skipping = blastUnderStrip(kernel, true, rz),
+                  full = blastUnderStrip(kernel, false, rz),
+                  forgetting = blastUnderStrip(kernel, true, rz);
     std::size_t fewest_dormant = skipping.particles().n_real;
     for (int s = 0; s < 30; ++s) {
       skipping.step(), full.step();
