@@ -583,6 +583,15 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
   const bool two_hop = conjugateSolid() && num_.solid_dt_bound == SolidDtBound::TwoHop;
   // Dynamic: a dormant particle costs a few loads, one in the active region a Jaumann rate and
   // more; they lie in blocks (cell order), which static blocks would hand to one thread.
+  // Monaghan (1992) signal-speed condition with the viscous term (μ_max: the largest viscous μ over
+  // the neighbours), and the force condition for acceleration |a|. One expression for the full
+  // pass and the dormant particles', so that both give the same bits.
+  auto signalDt = [&](double h, double c, double mu_max) {
+    return h / (c + 0.6 * (alpha * c + beta * mu_max));
+  };
+  auto forceDt = [](double h, double a, double dt_cv) {
+    return a > 0.0 ? std::sqrt(h / a) : dt_cv * 1e3;
+  };
 #pragma omp parallel for schedule(dynamic, 4096) reduction(min : dt_bound, dt_row_sum, dt_two_hop)
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
@@ -592,9 +601,8 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     // change nothing: only its time-step bound is taken, from the same expression.
     const bool needed = set.flags[k] & kNeeded;
     if (!needed && dormant_ && dormant_[i]) {
-      const double h = P_->h[i], c = P_->c[i];
-      const double dt_cv = h / (c + 0.6 * (alpha * c + beta * 0.0));
-      dt_bound = std::min({dt_bound, dt_cv, dt_cv * 1e3});
+      const double h = P_->h[i], dt_cv = signalDt(h, P_->c[i], 0.0);
+      dt_bound = std::min({dt_bound, dt_cv, forceDt(h, 0.0, dt_cv)});
       continue;
     }
     const SlotOut<R> so = !needed ? SlotOut<R>{} : batched() ? outFromColumns(k) : set.out[k];
@@ -648,12 +656,9 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     P_->dS[i] = dS;
     P_->strain_rate[i] =
         strong ? strength::equivalentStrainRate<Dim>(o_L, ring.strain_rate_out) : 0.0;
-    // Monaghan (1992) signal-speed condition with the viscous term, and the force condition.
-    const double h = P_->h[i], c = P_->c[i];  // h: slot_h_[k] where gathered
-    const double dt_cv = h / (c + 0.6 * (alpha * c + beta * o_mu_max));
-    const double a = P_->dv[i].norm();
-    const double dt_f = a > 0.0 ? std::sqrt(h / a) : dt_cv * 1e3;
-    dt_bound = std::min({dt_bound, dt_cv, dt_f});
+    const double h = P_->h[i];  // slot_h_[k] where gathered
+    const double dt_cv = signalDt(h, P_->c[i], o_mu_max);
+    dt_bound = std::min({dt_bound, dt_cv, forceDt(h, P_->dv[i].norm(), dt_cv)});
     if (conjugateSolid() && strong) {
       // The consistent gradient's operator is stiffer than the kernel's where the support is cut
       // (h Σ|g| 5.9 at a plate's surface, 2.2 inside, against the kernel form's 15/7): the

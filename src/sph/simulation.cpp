@@ -156,7 +156,7 @@ void Simulation<Dim>::redistribute() {
 template <int Dim>
 void Simulation<Dim>::computeDerived(std::size_t n) {
   const double t = time_;
-  const unsigned char* dormant = dormant_.size() == n ? dormant_.data() : nullptr;
+  const unsigned char* dormant = n == P_.n_real ? dormantFlags() : nullptr;
   // Dynamic: the dormant particles (skipped) lie in blocks, cell order.
 #pragma omp parallel for schedule(dynamic, 4096)
   for (std::size_t i = 0; i < n; ++i) {
