@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
                    "(density_ratio, cfl, tension, shell); damage: hulls (single_hull, "
                    "double_hull_100) and/or settings (ef0.3, ef0.1, ef0.2, ef0.5, jc_weldox, "
                    "quadratic, wendland, quadratic_wendland); axisymmetric: sphere_1kg, "
-                   "sphere_51kg, sphere_1kg_fine, sphere_1kg_fine_1m, taylor")
+                   "sphere_51kg, sphere_51kg_fine, sphere_1kg_fine, sphere_1kg_fine_1m, taylor")
       ->delimiter(',');
   study
       ->add_option("--resolution", study_opts.resolution,

@@ -239,7 +239,8 @@ TEST(StudySmoke, AxisymmetricQuickWritesTablesCsvAndCharts) {
   int sphere_rows = 0;
   for (const char* part :
        {"axisymmetric_sphere_1kg.csv", "axisymmetric_sphere_51kg.csv",
-        "axisymmetric_sphere_1kg_fine.csv", "axisymmetric_sphere_1kg_fine_1m.csv"}) {
+        "axisymmetric_sphere_1kg_fine.csv", "axisymmetric_sphere_1kg_fine_1m.csv",
+        "axisymmetric_sphere_51kg_fine.csv"}) {
     std::ifstream sphere(out / part);
     std::string line;
     std::getline(sphere, line);
@@ -256,9 +257,9 @@ TEST(StudySmoke, AxisymmetricQuickWritesTablesCsvAndCharts) {
       EXPECT_LT(std::abs(ta / ta_ref - 1.0), 0.03) << line;
     }
   }
-  // 1 kg at 0.5 m (three times: two dx and the wide run), 51.2 kg at 1.5 m and 1 kg at 1.0 m,
-  // axis and side
-  EXPECT_EQ(sphere_rows, 10);
+  // 1 kg at 0.5 m (three times: two dx and the wide run), 51.2 kg at 1.5 m (two dx) and 1 kg at
+  // 1.0 m, axis and side
+  EXPECT_EQ(sphere_rows, 12);
 
   std::ifstream taylor(out / "axisymmetric_taylor.csv");
   std::string line;
@@ -278,6 +279,7 @@ TEST(StudySmoke, AxisymmetricQuickWritesTablesCsvAndCharts) {
                         "axisymmetric_free_field_sphere_1kg_fine_0.5m.png",
                         "axisymmetric_free_field_sphere_1kg_fine_wide_1m.png",
                         "axisymmetric_free_field_sphere_51kg_1.5m.png",
+                        "axisymmetric_free_field_sphere_51kg_fine_1.5m.png",
                         "axisymmetric_taylor_convergence.png", "axisymmetric_taylor_profile.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
 
