@@ -172,6 +172,54 @@ TEST(PairLoop, DormantParticlesSkipTheirStepsWithoutChangingABit) {
   }
 }
 
+// The rule that dormancy needs the last evaluation's rates to be exact zeros too, in the case that
+// made it necessary: water at rest at ρ0, e0 (p = 0: no pair pushes), and one particle whose last
+// ρ̇ is small but not zero (as beside a neighbour that receded and has come to rest): its
+// predictor moves ρ (p −4e-4 Pa, below the quiescence threshold of 2.2 Pa), its new rates are zero
+// (every pair is quiescent, so skipped), and had it gone dormant it would keep the p and c of the
+// predicted ρ while its ρ went back to ρⁿ (checked: with the rule dropped, p, c and the time step
+// differ from the second step on). Every field bit for bit against skip_dormant = false.
+TEST(PairLoop, AParticleWhoseLastRatesAreNotZeroDoesNotGoDormant) {
+  const auto block = [](bool skip_dormant) {
+    Numerics num;
+    num.skip_dormant = skip_dormant;
+    num.dx_m = 2e-3;
+    const Material water = materialPreset("water");
+    InitialParticles<2> init;
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 20; ++j) {
+        init.x.push_back(Vec2(i * num.dx_m, j * num.dx_m));
+        init.volume.push_back(num.dx_m * num.dx_m);
+        init.mat.push_back(0);
+        init.body.push_back(0);
+      }
+    Simulation<2> sim({water}, num, init);
+    sim.step();  // the first rates (all zero); the predictor of the next step reuses what is set
+    Particles<2>& P = sim.mutableParticles();
+    for (std::size_t i = 0; i < P.n_real; ++i)
+      if (P.id[i] == 210) P.drho[i] = -1e-3;  // [kg/m³/s] the last ρ̇ of one inner particle
+    return sim;
+  };
+  Simulation<2> skipping = block(true), full = block(false);
+  for (const Particles<2>* P : {&skipping.particles(), &full.particles()})
+    for (std::size_t i = 0; i < P->n_real; ++i) ASSERT_EQ(P->p[i], 0.0);
+  for (int s = 0; s < 3; ++s) {
+    skipping.step(), full.step();
+    EXPECT_EQ(skipping.dt(), full.dt()) << "step " << s;
+    // After the step with its ρ moved, that one particle is not dormant; after the next, it is.
+    EXPECT_EQ(skipping.dormantCount(), skipping.particles().n_real - (s == 0 ? 1 : 0)) << s;
+  }
+  const Particles<2>& A = skipping.particles();
+  const Particles<2>& B = full.particles();
+  ASSERT_EQ(A.n_real, B.n_real);
+  long differ = 0;
+  for (std::size_t i = 0; i < A.n_real; ++i)
+    differ += A.x[i] != B.x[i] || A.v[i] != B.v[i] || A.rho[i] != B.rho[i] || A.e[i] != B.e[i] ||
+              A.p[i] != B.p[i] || A.c[i] != B.c[i] || A.h[i] != B.h[i] || A.drho[i] != B.drho[i] ||
+              A.id[i] != B.id[i];
+  EXPECT_EQ(differ, 0);
+}
+
 // Default tolerance 1e-9 (water: 1.5e-6 m/s, 2.2 Pa): the shock state differs from the all-pairs
 // run by far less than the resolution error; the bound 1e-6 of the peak is 1000× the dropped terms'
 // relative size (2 Pa against ~1 GPa), leaving room for their growth over 60 steps.
