@@ -59,8 +59,8 @@ std::vector<SphereScene> sphereScenes(bool quick) {
   // before the free surface's echo; the 1.5 m probes read the same run. 51.2 kg fine: half that
   // dx (R0/dx 157) for the 1.5 m probes alone, the water to 1.75 m (at 2.5 mm that trim reads
   // the untrimmed run's 1.5 m figures to every printed digit) and the end at 0.85 ms, after their
-  // decay to p_peak/e (≈0.84 ms): past ≈0.77 ms, when the shock has met the free surface, this
-  // run's time step collapses (README, "A collapsing time step"): a later end takes hours more.
+  // decay to p_peak/e (≈0.84 ms): by 0.853 ms, after the shock has met the free surface, this
+  // run's time step had collapsed (README, "A collapsing time step"): a later end takes hours.
   // 1 kg fine: the 0.5 m probes at the 51.2 kg run's R0/dx (78), trimmed as the
   // 0.5 m test (water to 0.65 m, end 0.34 ms): 0.73 M rings, ~13 min on 2 cores. 1 kg fine at
   // 1 m: the same dx with the 0.5 and 1.0 m probes, the water to 1.1 m and the end at 0.62 ms: the
