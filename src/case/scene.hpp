@@ -192,7 +192,7 @@ struct Numerics {
   // "moving" after a few hundred steps. Relative to each material's own scale, so that it holds in
   // any units (a Sod tube at p = 1 is not quiescent). Dropped terms: of relative size tol.
   bool skip_quiescent = true;
-  double quiescent_tolerance = 1e-9;  // water: 1.5e-6 m/s, 2.2 Pa
+  double quiescent_tolerance = 1e-9;  // water: 1.6e-6 m/s, 2.7 Pa
   // With skip_quiescent, in one process: a fluid particle at exact rest that no pair reaches is
   // dormant, and its predictor, EOS, gather, scatter and corrector are skipped (PairRates::
   // evaluate). The same bits either way; false computes every particle (for comparison).

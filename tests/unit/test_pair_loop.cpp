@@ -92,6 +92,17 @@ TEST(PairLoop, SkippingExactlyQuiescentPairsAndThreadCountChangeNoBit) {
   EXPECT_LT(skip.pairCount(), all.pairCount());
 }
 
+// Real particles that differ in any evolved field, derived value or last rate (bit for bit).
+long differingParticles(const Particles<2>& A, const Particles<2>& B) {
+  long differ = 0;
+  for (std::size_t i = 0; i < A.n_real; ++i)
+    differ += A.x[i] != B.x[i] || A.v[i] != B.v[i] || A.rho[i] != B.rho[i] || A.e[i] != B.e[i] ||
+              A.S[i] != B.S[i] || A.p[i] != B.p[i] || A.c[i] != B.c[i] || A.h[i] != B.h[i] ||
+              A.dv[i] != B.dv[i] || A.drho[i] != B.drho[i] || A.de[i] != B.de[i] ||
+              A.dS[i] != B.dS[i] || A.eps_p[i] != B.eps_p[i] || A.id[i] != B.id[i];
+  return differ;
+}
+
 // Dormant particles (water at exact rest outside the pair loop's reach: Simulation skips their
 // predictor, EOS, gather, scatter and corrector) must leave every bit as a run that computes them:
 // the same blast with a steel strip above it (strong particles are never dormant and are gathered
@@ -118,7 +129,7 @@ Simulation<2> blastUnderStrip(PairKernel kernel, bool skip_dormant, bool rz = fa
       const double x = side * a;
       const int mat = std::hypot(x - charge_x, y + 0.04) < 0.012 ? 0 : y > 0.06 ? 2 : 1;
       init.x.push_back(Vec2(x, y));
-      // A drift below the quiescence threshold (1.5e-6 m/s) in the far corner: quiescent, so
+      // A drift below the quiescence threshold (1.6e-6 m/s) in the far corner: quiescent, so
       // its pairs are skipped, but moving, so never dormant (its x changes every step).
       init.v.push_back(mat == 1 && a > 0.06 && y < -0.06 ? Vec2(0.0, 1e-7) : Vec2::Zero());
       init.volume.push_back(num.dx_m * num.dx_m);
@@ -153,14 +164,8 @@ TEST(PairLoop, DormantParticlesSkipTheirStepsWithoutChangingABit) {
     for (const Simulation<2>* other : {&full, &forgetting}) {
       const Particles<2>& B = other->particles();
       ASSERT_EQ(A.n_real, B.n_real);
-      long differ = 0;
-      for (std::size_t i = 0; i < A.n_real; ++i)
-        differ += A.x[i] != B.x[i] || A.v[i] != B.v[i] || A.rho[i] != B.rho[i] ||
-                  A.e[i] != B.e[i] || A.S[i] != B.S[i] || A.p[i] != B.p[i] || A.c[i] != B.c[i] ||
-                  A.h[i] != B.h[i] || A.dv[i] != B.dv[i] || A.drho[i] != B.drho[i] ||
-                  A.de[i] != B.de[i] || A.dS[i] != B.dS[i] || A.eps_p[i] != B.eps_p[i] ||
-                  A.id[i] != B.id[i];
-      EXPECT_EQ(differ, 0) << (other == &full ? "skip_dormant = false" : "flags forgotten");
+      EXPECT_EQ(differingParticles(A, B), 0)
+          << (other == &full ? "skip_dormant = false" : "flags forgotten");
       EXPECT_EQ(skipping.dt(), other->dt());
     }
     // Not vacuous: the front has not reached the far water, which stayed dormant at every step
@@ -175,7 +180,7 @@ TEST(PairLoop, DormantParticlesSkipTheirStepsWithoutChangingABit) {
 // The rule that dormancy needs the last evaluation's rates to be exact zeros too, in the case that
 // made it necessary: water at rest at ρ0, e0 (p = 0: no pair pushes), and one particle whose last
 // ρ̇ is small but not zero (as beside a neighbour that receded and has come to rest): its
-// predictor moves ρ (p −4e-4 Pa, below the quiescence threshold of 2.2 Pa), its new rates are zero
+// predictor moves ρ (p −4e-4 Pa, below the quiescence threshold of 2.7 Pa), its new rates are zero
 // (every pair is quiescent, so skipped), and had it gone dormant it would keep the p and c of the
 // predicted ρ while its ρ went back to ρⁿ (checked: with the rule dropped, p, c and the time step
 // differ from the second step on). Every field bit for bit against skip_dormant = false.
@@ -209,20 +214,13 @@ TEST(PairLoop, AParticleWhoseLastRatesAreNotZeroDoesNotGoDormant) {
     // After the step with its ρ moved, that one particle is not dormant; after the next, it is.
     EXPECT_EQ(skipping.dormantCount(), skipping.particles().n_real - (s == 0 ? 1 : 0)) << s;
   }
-  const Particles<2>& A = skipping.particles();
-  const Particles<2>& B = full.particles();
-  ASSERT_EQ(A.n_real, B.n_real);
-  long differ = 0;
-  for (std::size_t i = 0; i < A.n_real; ++i)
-    differ += A.x[i] != B.x[i] || A.v[i] != B.v[i] || A.rho[i] != B.rho[i] || A.e[i] != B.e[i] ||
-              A.p[i] != B.p[i] || A.c[i] != B.c[i] || A.h[i] != B.h[i] || A.drho[i] != B.drho[i] ||
-              A.id[i] != B.id[i];
-  EXPECT_EQ(differ, 0);
+  ASSERT_EQ(skipping.particles().n_real, full.particles().n_real);
+  EXPECT_EQ(differingParticles(skipping.particles(), full.particles()), 0);
 }
 
-// Default tolerance 1e-9 (water: 1.5e-6 m/s, 2.2 Pa): the shock state differs from the all-pairs
+// Default tolerance 1e-9 (water: 1.6e-6 m/s, 2.7 Pa): the shock state differs from the all-pairs
 // run by far less than the resolution error; the bound 1e-6 of the peak is 1000× the dropped terms'
-// relative size (2 Pa against ~1 GPa), leaving room for their growth over 60 steps.
+// relative size (3 Pa against ~1 GPa), leaving room for their growth over 60 steps.
 TEST(PairLoop, DefaultQuiescentThresholdsChangeTheShockNegligibly) {
   Numerics defaults;
   Simulation<2> all = smallBlast(false), skip = smallBlast(true, defaults.quiescent_tolerance);
