@@ -24,7 +24,8 @@
 // Why this formulation: it keeps the plane pair loop, its high-density-ratio terms (Hu & Adams
 // pair stress, Eq. 6 continuity) and its stability as they are, and the axis is an ordinary mirror.
 // The axial force and the energy term are used in a compatible form that keeps the rings' energy
-// exact and their axial momentum exact but for the particles within 2h of the axis (ringRates);
+// exact and their axial momentum exact but for the rings with shear strength within 2h of the axis
+// (ringRates);
 // numerics.rz_axial_force = "area" gives every ring the near-axis (area-mass) axial force instead,
 // the more accurate pulse on the axis at coarse dx at the price of exact axial momentum. The
 // volume-weighted alternative (García-Senz et al. 2009, 2012, AxisSPH) conserves them exactly but
@@ -73,10 +74,10 @@ struct RingRates {
 };
 
 // Whether a ring at radius r (x, signed) with smoothing length h takes the area-mass axial force
-// with the analytic S_rz/(ρr) (ringRates): within 2h of the axis, or everywhere with
-// AxialForce::AreaWeighted.
-inline bool areaAxialForce(double r_m, double h_m, AxialForce form) {
-  return form == AxialForce::AreaWeighted || std::abs(r_m) < 2.0 * h_m;
+// with the analytic S_rz/(ρr) (ringRates): a ring that carries shear stress (`strong`: a solid not
+// failed) within 2h of the axis, or every ring with AxialForce::AreaWeighted.
+inline bool areaAxialForce(double r_m, double h_m, AxialForce form, bool strong) {
+  return form == AxialForce::AreaWeighted || (strong && std::abs(r_m) < 2.0 * h_m);
 }
 
 // The rates of a ring (in-plane deviator S, S_θθ = −tr S, zero without strength; density ρ,
@@ -92,15 +93,21 @@ inline bool areaAxialForce(double r_m, double h_m, AxialForce form) {
 // reaches the ghosts across it) the compatible axial force does not tend to its limit:
 // Σ_j (r_i − |x_j|) V_j ∇W is not −e_r there (0.45 of S_rz/(ρ r) in the first ring on a
 // lattice), and the first three rings of a Taylor bar kept straining plastically after it had
-// stopped (mean εp 0.33 against 0.004 beside them). There the axial sum is the area-mass Σ F_z
-// and the axial force the analytic S_rz/(ρ r); the energy term stays compatible with the force the
+// stopped (mean εp 0.33 against 0.004 beside them). There a ring with shear strength takes the
+// area-mass Σ F_z and the analytic S_rz/(ρ r); the energy term stays compatible with the force the
 // particle gets, so the energy stays exact and the axial momentum is exact but for what those
-// particles exchange (6e-5 of Σ m|v_z| in the blast test).
+// particles exchange (1.2e-4 of Σ m|v_z| in the blast test). The price is heat that depends on the
+// frame: the energy of the axial momentum the area-mass force does not conserve, v_z (r_i − r_j)
+// F_z per pair, becomes the ring's internal energy. A fluid ring has no S_rz to get wrong and
+// keeps the compatible force on the axis too: with the area form there, the products on the axis
+// of a 51.2 kg sphere (r–z, dx 2.5 mm) cooled below e = 0 and the water at the bubble's tip heated
+// to 3.4 MJ/kg by 0.45 ms, and at dx 1.25 mm the run's time step collapsed (README, "Spherical
+// free field"; test Axisymmetric.FluidRingsHeatTheSameInAMovingFrame).
 inline RingRates ringRates(const Mat2& S, double rho, const Vec2& v, double r_m, double h_m,
                            double m_ring, const Vec2& pair_force, double pair_drho,
-                           double pair_energy, AxialForce form) {
+                           double pair_energy, AxialForce form, bool strong) {
   RingRates out;
-  const bool area_axial = areaAxialForce(r_m, h_m, form);
+  const bool area_axial = areaAxialForce(r_m, h_m, form, strong);
   const double inv_r = GeometryPolicy::inverseRadius(r_m, h_m);
   const double inv_rho = 1.0 / rho;
   const double two_pi_over_m = 2.0 * std::numbers::pi / m_ring;

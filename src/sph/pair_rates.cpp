@@ -22,7 +22,8 @@ constexpr unsigned char kGhost = 4;      // mirror ghost (rates discarded)
 constexpr unsigned char kActive = 8;     // moving or stressed (not quiescent)
 // σ = −p I exactly (S = 0, no artificial stress): the batched loop's isotropic form (pair_batch)
 constexpr unsigned char kIsotropic = 16;
-// r–z: the ring takes the compatible axial force (equations::ringPair): at r ≥ 2h, unless
+// r–z: the ring takes the compatible axial force (equations::ringPair): a fluid ring everywhere,
+// one with shear strength at r ≥ 2h (sph/geometry.hpp, areaAxialForce), unless
 // numerics.rz_axial_force = "area"
 constexpr unsigned char kCompatibleAxial = 32;
 // The slot's record was gathered (gatherSlots): its cell is within one cell of a non-quiescent
@@ -196,7 +197,7 @@ void PairRates<Dim>::gatherSlots() {
     // vanishes or is negligible: v_ij ≈ 0 (continuity, viscosity, L) and σ ≈ R ≈ 0 (force).
     if (!quiescent(*P_, i)) f |= kActive;
     const bool compatible_axial =
-        geom_.axisymmetric() && !areaAxialForce(P_->x[i][0], P_->h[i], geom_.axial_force);
+        geom_.axisymmetric() && !areaAxialForce(P_->x[i][0], P_->h[i], geom_.axial_force, strong);
     if (compatible_axial) f |= kCompatibleAxial;
     f |= kNeeded;
     s.flags = f;
@@ -634,7 +635,7 @@ void PairRates<Dim>::scatterRates(double revert_hdt) {
     if constexpr (Dim == 2) {
       if (geom_.axisymmetric())
         ring = ringRates(P_->S[i], P_->rho[i], P_->v[i], P_->x[i][0], P_->h[i], P_->m[i], o_dv,
-                         o_drho, o_de, geom_.axial_force);
+                         o_drho, o_de, geom_.axial_force, strong);
     }
     const Mat<Dim> dS = strong ? strength::jaumannRate<Dim>(mat.shear_modulus_pa, P_->S[i], o_L,
                                                             ring.strain_rate_out)

@@ -2,7 +2,9 @@
 // velocity fields (near the axis too), and conservation in a blast that is not symmetric in z.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <vector>
@@ -124,11 +126,12 @@ TEST(Axisymmetric, AxialStretchDensityRateHasNoHoopTerm) {
 // here independently of the solver). Energy Σ m(½v² + e): exact in continuous time (the
 // compatible energy term, sph/geometry.hpp), so what remains is the predictor–corrector's time
 // error; the plane-strain free field drifts 3e-5 … 7e-4 (Numerics::energy_drift_limit), and the
-// issue's bound is 1e-3. Axial momentum Σ m v_z: exact but for the particles within 2h of the
-// axis, which take the analytic axial force S_rz/(ρ r) (sph/geometry.hpp says why); they hold
-// about (2h/R)² = 0.3 % of the rings' mass here, and their force's sum is off by the kernel's
-// relative error (~2 %): ~6e-5 of Σ m |v_z| (measured 5.9e-5, where the fully compatible form
-// gave 1.5e-15). Bound 2e-4; a missing or mis-signed axial hoop force is off by > 1e-2.
+// issue's bound is 1e-3. Axial momentum Σ m v_z: exact but for the steel rings within 2h of the
+// axis, which take the analytic axial force S_rz/(ρ r) (sph/geometry.hpp says why; fluid rings
+// keep the compatible one there); their force's sum is off by the kernel's relative error
+// (~2 %): measured 1.2e-4 of Σ m |v_z| (5.9e-5 while the fluid rings within 2h took the area form
+// too, whose part partly cancelled the steel's; the fully compatible form gives 1.5e-15). Bound
+// 2e-4; a missing or mis-signed axial hoop force is off by > 1e-2.
 namespace {
 struct BlastBalance {
   double mass, axial_momentum, energy_drift, kinetic_fraction, steel_stress_pa;
@@ -283,4 +286,72 @@ TEST(Axisymmetric, ShearStressGivesAxialHoopForce) {
   // force (50 %) and for the compatible share near the axis (measured with it there: 27 %).
   EXPECT_LT(worst_far, 1e-3);
   EXPECT_LT(worst_near, 1e-3);
+}
+
+// Internal energy does not depend on the frame: water moving as a whole along the axis at V heats
+// exactly as water at rest. The configuration breaks the lattice's symmetries (positions jittered
+// by up to ±0.2 dx, a pressure that varies along z, 0.5–4.9 MPa), so that each pair's part of the
+// rings' axial momentum that the area-mass force does not conserve, (r_i − r_j) F_z, is far from
+// zero near the axis. A ring that takes that non-conserving force and still keeps the energy exact
+// turns the missing momentum's energy, V (r_i − r_j) F_z, into heat; the fluid rings within 2h of
+// the axis did so until they took the compatible axial force (only a ring with shear strength,
+// whose S_rz needs the analytic hoop force, keeps the area form: sph/geometry.hpp). In the 51.2 kg
+// sphere at dx 2.5 mm that heat had cooled products on the axis below e = 0 and heated the water
+// at the bubble's tip on the axis to 3.4 MJ/kg by 0.45 ms. Compared: each ring's de/dt at
+// V = 200 m/s against at rest, relative to (p/ρ)(V/h), the heating rate of a velocity jump V
+// across one smoothing length. Measured: 1.3e-16 within 2h of the axis (93 rings) and 6.6e-17
+// beyond; with the area form within 2h (the old rule) 4.6e-1 there. Bound 1e-9: far above the
+// round-off of sums over ~20 neighbours, far below the old error.
+TEST(Axisymmetric, FluidRingsHeatTheSameInAMovingFrame) {
+  const double dx = 2e-3, extent = 0.04, margin = 3.0 * dx, h = 1.3 * dx;
+  auto rates = [&](double V) {
+    InitialParticles<2> init;
+    std::uint64_t seed = 12345;
+    auto jitter = [&] {  // splitmix-like LCG in [−0.2, 0.2) dx
+      seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+      return (double((seed >> 11) & ((1ULL << 53) - 1)) / double(1ULL << 53) - 0.5) * 0.4 * dx;
+    };
+    for (double x = 0.5 * dx; x < extent; x += dx)
+      for (double z = -extent + 0.5 * dx; z < extent; z += dx) {
+        const double jx = jitter(), jz = jitter();
+        init.x.push_back(Vec2(std::max(x + jx, 0.1 * dx), z + jz));
+        init.v.push_back(Vec2(0.0, V));
+        init.volume.push_back(dx * dx);
+        init.rho.push_back(1000.0 * (1.0 + 1e-3 * (1.0 + 0.8 * std::sin(60.0 * z))));
+        init.mat.push_back(0);
+        init.body.push_back(0);
+      }
+    Numerics num = axisymmetricNumerics(dx);
+    num.max_steps = 1;
+    num.cfl = 1e-3;
+    Simulation<2> sim({materialPreset("water")}, num, init);
+    sim.advanceTo(1.0);
+    return sim.particles();
+  };
+  const auto rest = rates(0.0);
+  const double V = 200.0;
+  const auto moving = rates(V);
+  double worst_near = 0.0, worst_far = 0.0;
+  std::size_t near = 0;
+  for (std::size_t k = 0; k < rest.n_real; ++k) {
+    // the same particle in both runs (ids), away from the water's outer surfaces
+    const std::size_t i = k;
+    std::size_t j = 0;
+    while (j < moving.n_real && moving.id[j] != rest.id[i]) ++j;
+    ASSERT_LT(j, moving.n_real);
+    if (rest.x[i].x() > extent - margin || std::abs(rest.x[i].y()) > extent - margin) continue;
+    const double scale = std::abs(rest.p[i]) / rest.rho[i] * V / h;
+    const double err = std::abs(moving.de[j] - rest.de[i]) / scale;
+    if (rest.x[i].x() < 2.0 * h) {
+      worst_near = std::max(worst_near, err);
+      ++near;
+    } else {
+      worst_far = std::max(worst_far, err);
+    }
+  }
+  std::printf("frame dependence of de/dt: %.2e within 2h of the axis (%zu rings), %.2e beyond\n",
+              worst_near, near, worst_far);
+  EXPECT_GT(near, 50u);
+  EXPECT_LT(worst_near, 1e-9);
+  EXPECT_LT(worst_far, 1e-9);
 }

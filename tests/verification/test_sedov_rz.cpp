@@ -132,7 +132,7 @@ TEST(Verification, SedovBlastInRzMatchesSelfSimilarSolution) {
   // smearing at 42 particles per radius keeps it above half the jump (3).
   EXPECT_GT(s.rho_peak, 3.0);
   EXPECT_LT(s.rho_peak, 6.0 * 1.05);  // never above the jump (+5 % for the SPH overshoot)
-  // Energy exact in continuous time (compatible hoop terms); the time error of 585 steps
+  // Energy exact in continuous time (compatible hoop terms); the time error of 577 steps
   // through the hot core: −1.0e-3 measured (−5.3e-4 at 90 cells/m), bound 2e-3 (the plane-strain
   // guard's stable range reaches 7e-4 over runs with fewer steps).
   EXPECT_LT(std::abs(s.energy_drift), 2e-3);
