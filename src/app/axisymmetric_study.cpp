@@ -51,16 +51,16 @@ std::vector<SphereScene> sphereScenes(bool quick) {
     return {
         {"sphere_1kg", "free_field_sphere_1kg", 10e-3, 3.4e-4, 0.55, 0.65},
         {"sphere_51kg", "free_field_sphere_51kg", 20e-3, 0.9e-3, 1.55, 1.75},
-        {"sphere_51kg_fine", "free_field_sphere_51kg", 15e-3, 0.85e-3, 1.55, 1.75, "_fine"},
+        {"sphere_51kg_fine", "free_field_sphere_51kg", 15e-3, 0.9e-3, 1.55, 1.75, "_fine"},
         {"sphere_1kg_fine", "free_field_sphere_1kg", 7.5e-3, 3.4e-4, 0.55, 0.65, "_fine"},
         {"sphere_1kg_fine_1m", "free_field_sphere_1kg", 10e-3, 6.2e-4, 1.05, 1.1, "_fine_wide"}};
   // 1 kg: the whole case (water to 2.3 m, probes 0.5–2.0 m, to 1.3 ms) at its dx. 51.2 kg: the
   // water to 2.3 m and the end at 1.2 ms hold the 2.0 m probes' decay to p_peak/e (1.14 ms)
   // before the free surface's echo; the 1.5 m probes read the same run. 51.2 kg fine: half that
   // dx (R0/dx 157) for the 1.5 m probes alone, the water to 1.75 m (at 2.5 mm that trim reads
-  // the untrimmed run's 1.5 m figures to every printed digit) and the end at 0.85 ms, after their
-  // decay to p_peak/e (≈0.84 ms): by 0.853 ms, after the shock has met the free surface, this
-  // run's time step had collapsed (README, "A collapsing time step"): a later end takes hours.
+  // the untrimmed run's 1.5 m figures to every printed digit) and the end at 0.9 ms, after their
+  // decay to p_peak/e (≈0.84 ms): 9 552 steps, 36 min on 2 cores (README, "A collapsing time
+  // step, found and mended", for what stalled it once).
   // 1 kg fine: the 0.5 m probes at the 51.2 kg run's R0/dx (78), trimmed as the
   // 0.5 m test (water to 0.65 m, end 0.34 ms): 0.73 M rings, ~13 min on 2 cores. 1 kg fine at
   // 1 m: the same dx with the 0.5 and 1.0 m probes, the water to 1.1 m and the end at 0.62 ms: the
@@ -69,7 +69,7 @@ std::vector<SphereScene> sphereScenes(bool quick) {
   return {
       {"sphere_1kg", "free_field_sphere_1kg", 5e-3, 1.3e-3, 2.05, 0.0},
       {"sphere_51kg", "free_field_sphere_51kg", 2.5e-3, 1.2e-3, 2.05, 2.3},
-      {"sphere_51kg_fine", "free_field_sphere_51kg", 1.25e-3, 0.85e-3, 1.55, 1.75, "_fine"},
+      {"sphere_51kg_fine", "free_field_sphere_51kg", 1.25e-3, 0.9e-3, 1.55, 1.75, "_fine"},
       {"sphere_1kg_fine", "free_field_sphere_1kg", 0.675e-3, 3.4e-4, 0.55, 0.65, "_fine"},
       {"sphere_1kg_fine_1m", "free_field_sphere_1kg", 0.675e-3, 6.2e-4, 1.05, 1.1, "_fine_wide"}};
 }
