@@ -244,11 +244,11 @@ TEST(RevolvedSeries, EndToEndOnASphereInWater) {
   EXPECT_EQ(pr->GetComponent(o, 0), ph->GetComponent(fast, 0));
 }
 
-// cases/plate_contact_rz.toml at dx = 1 mm (--resolution 2, 3 400 particles, ~10 s): damage.csv
+// cases/plate_contact_rz.toml at dx = 1 mm (--resolution 2, 3 400 particles, ~4 s): damage.csv
 // has the plate's four columns and no shell's; the centre dishes away from the charge without
-// opening for the first 20 us (a hole opened at 32 us in this run, at 30 us at dx = 0.5 mm, so
-// 20 us leaves a margin), and a hole is open at 40 us; the plastic zone grows from the axis; the
-// plate figure is drawn.
+// opening for the first 20 us (a hole opens between 36 and 38 us in this run, between 28 and
+// 30 us at dx = 0.5 mm, so 20 us leaves a margin), and a hole is open at 40 us (0.73 R); the
+// plastic zone grows from the axis; the plate figure is drawn.
 TEST(PlateMetrics, ContactChargeDishesThenHolesThePlate) {
   const fs::path dir = freshDir("plate");
   const fs::path out = runCase(dir, "plate.toml",

@@ -121,19 +121,24 @@ TEST(Verification, SedovBlastInRzMatchesSelfSimilarSolution) {
   const double h = 1.3 / 60.0;
   // The densest shell sits behind the exact front: SPH spreads the jump over the kernel support
   // (2h) and the exact density falls steeply behind it (to half the jump at 0.9 R); measured
-  // −1.2 % here and −2.4 % at 90 cells/m (shells of width dx: ±1.2 % at 60). Bound: 2h/R = 6.2 %. A
-  // missing or doubled hoop term changes the blast's law (R ∝ t^(1/2) without it): tens of percent.
+  // −3.6 % here, in the axis cone (the equator's −1.2 %; shells of width dx: ±1.2 % at 60; −1.2 %
+  // and −2.4 % at 90 cells/m before the fluid rings within 2h of the axis took the compatible
+  // axial force, sph/geometry.hpp). Bound: 2h/R = 6.2 %. A missing or doubled hoop term changes
+  // the blast's law (R ∝ t^(1/2) without it): tens of percent.
   EXPECT_LT(std::abs(s.R_peak / s.R_exact - 1.0), 2.0 * h / s.R_exact);
   // Spherical symmetry in r–z: the front along the axis (where the rings are thinnest and the
-  // ghosts across the axis matter) and along the equator agree to two shells (2 dx; measured 0
-  // here, 1 at 90 cells/m).
+  // ghosts across the axis matter) and along the equator agree to two shells (2 dx; measured 1
+  // here, the axis behind: the compatible axial force is the less accurate in the first rings
+  // where the density varies steeply along z; 0 here and 1 at 90 cells/m with the area form
+  // there, which heated fluid on the axis in a frame-dependent way, test_axisymmetric.cpp).
   EXPECT_LE(std::abs(s.R_axis - s.R_equator), 2.0 / 60.0 + 1e-12);
-  // The peak density: 3.67 here, 4.25 at 90 cells/m, towards the exact 6; a kernel's width of
-  // smearing at 42 particles per radius keeps it above half the jump (3).
+  // The peak density: 3.60 here (3.67 with the area form near the axis, 4.25 at 90 cells/m with
+  // it), towards the exact 6; a kernel's width of smearing at 42 particles per radius keeps it
+  // above half the jump (3).
   EXPECT_GT(s.rho_peak, 3.0);
   EXPECT_LT(s.rho_peak, 6.0 * 1.05);  // never above the jump (+5 % for the SPH overshoot)
-  // Energy exact in continuous time (compatible hoop terms); the time error of 577 steps
-  // through the hot core: −1.0e-3 measured (−5.3e-4 at 90 cells/m), bound 2e-3 (the plane-strain
-  // guard's stable range reaches 7e-4 over runs with fewer steps).
+  // Energy exact in continuous time (compatible hoop terms); the time error of 585 steps
+  // through the hot core: −1.1e-3 measured (−5.3e-4 at 90 cells/m, before), bound 2e-3 (the
+  // plane-strain guard's stable range reaches 7e-4 over runs with fewer steps).
   EXPECT_LT(std::abs(s.energy_drift), 2e-3);
 }

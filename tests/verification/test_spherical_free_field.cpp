@@ -119,27 +119,30 @@ TEST(SphericalFreeField, OneKilogramAt05mAxisymmetricMatches1DSpherical) {
 // y = 0: at 20 mm the probes read the same to every printed digit as the whole half-disk's, with
 // half the particles); the water is trimmed to 2.3 m and the run ends at 1.2 ms, once θ at 2.0 m
 // (p_peak/e at 1.14 ms) has been read and before the free surface's echo arrives. 664 767
-// particles, 6 170 steps, 14–18 min on 2 cores (852 s measured alone). Measured:
+// particles, 5 957 steps, 12–16 min on 2 cores (710 s in the study). Measured:
 //   probe      p_peak [MPa] (vs 1D)   t_a (vs 1D)   θ (vs 1D)   θ_fit (vs 1D)
-//   axis 1.5 m 170.31 (−2.2 %)        −0.6 %        −6.0 %      −3.0 %
-//   side 1.5 m 169.82 (−2.5 %)        −0.8 %        −3.3 %      −2.1 %
-//   axis 2.0 m 116.82 (−3.6 %)        −0.9 %        −3.3 %      −3.7 %
-//   side 2.0 m 116.48 (−3.9 %)        −1.0 %        −3.1 %      −2.7 %
-//   45°  2.0 m 116.17 (−4.2 %)        −1.3 %        −1.4 %      −0.9 %
+//   axis 1.5 m 170.32 (−2.2 %)        −0.6 %        −5.8 %      −2.9 %
+//   side 1.5 m 169.84 (−2.4 %)        −0.8 %        −3.7 %      −2.0 %
+//   axis 2.0 m 116.81 (−3.6 %)        −0.9 %        −4.4 %      −3.7 %
+//   side 2.0 m 116.49 (−3.9 %)        −1.0 %        −3.0 %      −2.7 %
+//   45°  2.0 m 116.16 (−4.2 %)        −1.3 %        −1.3 %      −0.9 %
+// (θ −6.0 / −3.3 / −3.3 / −3.1 / −1.4 % before the fluid rings within 2h of the axis took the
+// compatible axial force, sph/geometry.hpp; peaks and arrivals moved by ≤ 0.02 MPa / 0.1 %.)
 // (θ_fit from the study's 1 µs histories; the 1D θ_fit at N = 400, spherical_charge.hpp.)
 // The 1.5 m probes read the same to every printed digit with the water trimmed to 1.75 m and the
 // end at 0.9 ms (384 843 particles). At 5 mm (R0/dx 39): 1.5 m peak −6.2 / −5.9 %, θ −4.1 /
 // −4.3 %; at 20 mm −22 / −20 %: the peak converges from below, the smeared front clipping it,
-// and the error grows with distance (−2.2 … −2.5 % at 1.5 m, −3.6 … −4.2 % at 2.0 m).
+// and the error grows with distance (−2.2 … −2.4 % at 1.5 m, −3.6 … −4.2 % at 2.0 m).
 // Why the axis θ at 1.5 m is off (measured on the histories): the pressure behind the front
 // carries a ripple of a few % with a period of ~25–40 µs, larger on the axis: axis − side spans
 // −3.3 … +1.1 % between 0.80 and 0.90 ms, where the
 // decay crosses p_peak/e (0.84 ms). A ripple of ±δ moves the first crossing by about ±δθ; here
-// it falls on a trough, −2.7 points against the side. Not the axis's ghosts (on the 1 kg sphere
+// it falls on a trough, −2.1 points against the side (−2.7 before; the spans above were measured
+// then). Not the axis's ghosts (on the 1 kg sphere
 // probes 0 … 16h off the axis read the same trough, README) nor the compatible axial force
 // (numerics.rz_axial_force = "area": −5.9 %). The exponential fitted to the decay
 // (analysis::PulseMetrics theta_fit_s, as one fits a hydrophone record) weighs every sample from
-// the peak to the crossing and is within 3.7 % at every probe, the axis at 1.5 m −3.0 %.
+// the peak to the crossing and is within 3.7 % at every probe, the axis at 1.5 m −2.9 %.
 // Bounds: the peak within the 5 % (the 45° probe has 0.8 points of margin: the peaks of
 // the three 2.0 m probes spread by 0.5 points, and are sampled every 1 µs). Arrival within 2 %
 // (the 1 kg test's bound). θ_fit within the 5 % at every probe. The first-crossing θ
