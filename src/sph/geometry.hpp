@@ -25,9 +25,9 @@
 // pair stress, Eq. 6 continuity) and its stability as they are, and the axis is an ordinary mirror.
 // The axial force and the energy term are used in a compatible form that keeps the rings' energy
 // exact and their axial momentum exact but for the rings with shear strength within 2h of the axis
-// (ringRates);
-// numerics.rz_axial_force = "area" gives every ring the near-axis (area-mass) axial force instead,
-// the more accurate pulse on the axis at coarse dx at the price of exact axial momentum. The
+// (ringRates); numerics.rz_axial_force = "area" gives every ring the near-axis (area-mass) axial
+// force instead, the more accurate pulse on the axis at coarse dx at the price of exact axial
+// momentum and of heat that depends on the frame (ringRates). The
 // volume-weighted alternative (García-Senz et al. 2009, 2012, AxisSPH) conserves them exactly but
 // needs kernel corrections at the axis.
 #pragma once

@@ -18,13 +18,13 @@
 // smeared over ~3 h (at 5 mm ~10 µs of rise against a 62 µs decay) and the smeared front clips
 // the peak, as the 1D Lagrangian reference's own N = 25 run (dr = 2.1 mm) is 9 % low. The issue's
 // 5 % of the 1D peak takes R0/dx ≈ 78 (the 51.2 kg test below: dx = 2.5 mm; for 1 kg dx = 0.675
-// mm, measured with DISABLED_Measure: 728 299 rings, 6 510 steps, 747 s on 2 cores, beyond a
-// test's cost: peaks 128.6 / 128.2 MPa (−3.3 / −3.6 %), arrival −0.8 / −0.9 %, θ −4.6 / −3.0 %,
-// axis / side); this test checks what 5 mm reaches, with
+// mm, measured in `undex study axisymmetric --only sphere_1kg_fine`: 728 299 rings, 6 363 steps,
+// 623 s on 2 cores, beyond a test's cost: peaks 128.6 / 128.3 MPa (−3.3 / −3.6 %), arrival −0.8 /
+// −0.9 %, θ −3.5 / −2.9 %, axis / side); this test checks what 5 mm reaches, with
 // margins of a few % for the machine's round-off order and the sampling: peak 15–27 % below the
 // reference (never above: an overshoot would be a new error), arrival within 2 % (the half-peak
 // point of the smeared front; measured ≤ 1.1 %, one sample is 0.45 %), θ within 10 % (measured
-// ≤ 5.6 %). Axis against side at the same r: peaks within 5 % (measured 2.6 %: the axis ring sees
+// ≤ 5.7 %). Axis against side at the same r: peaks within 5 % (measured 2.6 %: the axis ring sees
 // its mirror ghosts, the side the lattice), arrivals within 1.5 % (measured 0.8 %). A plane-strain
 // run of the same disk (a line charge, decaying as r^(−1/2)) or an r–z formulation without the hoop
 // terms fails these.
