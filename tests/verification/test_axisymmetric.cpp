@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "case/presets.hpp"
@@ -299,21 +299,18 @@ TEST(Axisymmetric, ShearStressGivesAxialHoopForce) {
 // sphere at dx 2.5 mm that heat had cooled products on the axis below e = 0 and heated the water
 // at the bubble's tip on the axis to 3.4 MJ/kg by 0.45 ms. Compared: each ring's de/dt at
 // V = 200 m/s against at rest, relative to (p/ρ)(V/h), the heating rate of a velocity jump V
-// across one smoothing length. Measured: 1.3e-16 within 2h of the axis (93 rings) and 6.6e-17
-// beyond; with the area form within 2h (the old rule) 4.6e-1 there. Bound 1e-9: far above the
+// across one smoothing length. Measured: 9.9e-17 within 2h of the axis (93 rings) and 5.2e-17
+// beyond; with the area form within 2h (the old rule) 2.3e-1 there. Bound 1e-9: far above the
 // round-off of sums over ~20 neighbours, far below the old error.
 TEST(Axisymmetric, FluidRingsHeatTheSameInAMovingFrame) {
   const double dx = 2e-3, extent = 0.04, margin = 3.0 * dx, h = 1.3 * dx;
   auto rates = [&](double V) {
     InitialParticles<2> init;
-    std::uint64_t seed = 12345;
-    auto jitter = [&] {  // splitmix-like LCG in [−0.2, 0.2) dx
-      seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-      return (double((seed >> 11) & ((1ULL << 53) - 1)) / double(1ULL << 53) - 0.5) * 0.4 * dx;
-    };
+    std::mt19937 rng(12345);  // the same jitter in both runs
+    std::uniform_real_distribution<double> jitter(-0.2 * dx, 0.2 * dx);
     for (double x = 0.5 * dx; x < extent; x += dx)
       for (double z = -extent + 0.5 * dx; z < extent; z += dx) {
-        const double jx = jitter(), jz = jitter();
+        const double jx = jitter(rng), jz = jitter(rng);
         init.x.push_back(Vec2(std::max(x + jx, 0.1 * dx), z + jz));
         init.v.push_back(Vec2(0.0, V));
         init.volume.push_back(dx * dx);
@@ -331,14 +328,14 @@ TEST(Axisymmetric, FluidRingsHeatTheSameInAMovingFrame) {
   const auto rest = rates(0.0);
   const double V = 200.0;
   const auto moving = rates(V);
+  ASSERT_EQ(rest.n_real, moving.n_real);
+  std::vector<std::size_t> moving_index(moving.n_real);  // the same particle in both runs (ids)
+  for (std::size_t j = 0; j < moving.n_real; ++j) moving_index[moving.id[j]] = j;
   double worst_near = 0.0, worst_far = 0.0;
   std::size_t near = 0;
-  for (std::size_t k = 0; k < rest.n_real; ++k) {
-    // the same particle in both runs (ids), away from the water's outer surfaces
-    const std::size_t i = k;
-    std::size_t j = 0;
-    while (j < moving.n_real && moving.id[j] != rest.id[i]) ++j;
-    ASSERT_LT(j, moving.n_real);
+  for (std::size_t i = 0; i < rest.n_real; ++i) {
+    const std::size_t j = moving_index[rest.id[i]];
+    // away from the water's outer surfaces
     if (rest.x[i].x() > extent - margin || std::abs(rest.x[i].y()) > extent - margin) continue;
     const double scale = std::abs(rest.p[i]) / rest.rho[i] * V / h;
     const double err = std::abs(moving.de[j] - rest.de[i]) / scale;

@@ -128,9 +128,9 @@ TEST(Verification, SedovBlastInRzMatchesSelfSimilarSolution) {
   EXPECT_LT(std::abs(s.R_peak / s.R_exact - 1.0), 2.0 * h / s.R_exact);
   // Spherical symmetry in r–z: the front along the axis (where the rings are thinnest and the
   // ghosts across the axis matter) and along the equator agree to two shells (2 dx; measured 1
-  // here, the axis behind: the compatible axial force is the less accurate in the first rings
-  // where the density varies steeply along z; 0 here and 1 at 90 cells/m with the area form
-  // there, which heated fluid on the axis in a frame-dependent way, test_axisymmetric.cpp).
+  // here, the axis behind, since the fluid rings within 2h of the axis take the compatible axial
+  // force, the one change between the two; 0 here and 1 at 90 cells/m with the area form there,
+  // which heated fluid on the axis in a frame-dependent way, test_axisymmetric.cpp).
   EXPECT_LE(std::abs(s.R_axis - s.R_equator), 2.0 / 60.0 + 1e-12);
   // The peak density: 3.60 here (3.67 with the area form near the axis, 4.25 at 90 cells/m with
   // it), towards the exact 6; a kernel's width of smearing at 42 particles per radius keeps it
