@@ -126,13 +126,35 @@ class CellGrid {
   template <class F>
   void forEachSlotPair(std::int64_t row0, std::int64_t row1, const unsigned char* cell_active,
                        F&& f) const {
-    auto visit = [&](std::int64_t a, std::int64_t b, bool same) {
-      if (cell_active && !cell_active[a] && !cell_active[b]) return;
-      const std::uint32_t a0 = cell_start_[a], a1 = cell_start_[a + 1];
-      const std::uint32_t b1 = cell_start_[b + 1];
-      for (std::uint32_t k = a0; k < a1; ++k)
-        for (std::uint32_t l = same ? k + 1 : cell_start_[b]; l < b1; ++l) f(k, l);
-    };
+    // always_inline here and below: the visitors hold the pair loops' innermost loops (GCC's
+    // limits left such a visitor out of line in the 3D vector loop: 8 % slower steps).
+    forEachCellPair(
+        row0, row1, cell_active,
+        [&](std::uint32_t a0, std::uint32_t a1, std::uint32_t b0, std::uint32_t b1, bool same)
+            __attribute__((always_inline)) {
+              for (std::uint32_t k = a0; k < a1; ++k)
+                for (std::uint32_t l = same ? k + 1 : b0; l < b1; ++l) f(k, l);
+            });
+  }
+
+  // forEachSlotPair's cell pairs in its order: v(a0, a1, b0, b1, same) with the slots [a0, a1)
+  // of a cell and [b0, b1) of a cell of its stencil (same: the cell itself, whose pairs are
+  // those with l > k).
+  template <class V>
+  void forEachCellPair(std::int64_t row0, std::int64_t row1, const unsigned char* cell_active,
+                       V&& v) const {
+    forEachStencil(
+        row0, row1, [&](std::int64_t a, std::int64_t b, bool same) __attribute__((always_inline)) {
+          if (cell_active && !cell_active[a] && !cell_active[b]) return;
+          v(cell_start_[a], cell_start_[a + 1], cell_start_[b], cell_start_[b + 1], same);
+        });
+  }
+
+ private:
+  // visit(a, b, a == b) for every cell a of rows [row0, row1) and each cell b of its half stencil
+  // (forEachSlotPair), a's cells ascending from a itself.
+  template <class Visit>
+  void forEachStencil(std::int64_t row0, std::int64_t row1, Visit&& visit) const {
     if constexpr (Dim == 1) {
       for (std::int64_t cx = 0; cx < dims_[0]; ++cx) {
         visit(cx, cx, true);
@@ -171,6 +193,7 @@ class CellGrid {
     }
   }
 
+ public:
   // out[c] = 1 where any cell of the 3^Dim block around c (c included) has in[·] ≠ 0, else 0:
   // the cells whose particles forEachSlotPair(…, in, …) can pair with a particle of a cell marked
   // in `in` (every pair it visits has both cells within one block).

@@ -3,6 +3,7 @@
 #include "sph/pair_batch.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 
@@ -349,8 +350,9 @@ void computeBatch(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBa
   // The isotropic form where every particle of the batch is isotropic (most batches of a hull
   // scene: the water and the products), else the general one.
   unsigned char all = kIsotropic;
-  for (std::size_t p = 0; p < B.n; ++p) all &= S.flags[B.k[p]] & S.flags[B.l[p]];
-  // (Steel not yet stressed is isotropic and strong: its pairs take the other kernel too.)
+  for (std::size_t p = 0; p < B.n; ++p)
+    all &= S.flags[B.k[p]] & S.flags[B.l[p]];  // (Steel not yet stressed is isotropic and strong:
+                                               // its pairs take the other kernel too.)
   if (set.other_kernel_for_strong) {
     if (all)
       computeForm<StrongPairsOther<Kernel>, true>(S, set, B);
@@ -373,7 +375,87 @@ void evaluate(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBatch<
   addToSlots(S, set, B);
 }
 
+// supportCandidates (pair_batch.hpp): the test over a run in the vector units (each component
+// written out: GCC 12 does not vectorise the loop with an inner loop over them), a lane of all
+// ones per candidate inside, then those lanes' bits OR-ed together (also in the vector units;
+// GCC 12 vectorises neither a shift by the lane index in the first loop nor a packing of bytes).
+constexpr std::array<std::uint64_t, kSupportRun> kLaneBit = [] {
+  std::array<std::uint64_t, kSupportRun> bits{};
+  for (int j = 0; j < kSupportRun; ++j) bits[std::size_t(j)] = std::uint64_t(1) << j;
+  return bits;
+}();
+template <int Dim>
+[[gnu::always_inline]] inline std::uint64_t supportRun(const double* xk, double hk, const double* x,
+                                                       const double* h, int m, double support) {
+  constexpr double kMargin = 1.0 + 1e-12;  // r² differs from the scalar test's by a few ulp
+  const double x0 = xk[0], x1 = Dim > 1 ? xk[1] : 0.0, x2 = Dim > 2 ? xk[2] : 0.0;
+  std::int64_t inside[kSupportRun];  // 64-bit lanes like the doubles' (a byte gives no vector type)
+  // Whole blocks of kSupportPad candidates (the slot arrays run on past the last slot; the
+  // caller drops the bits past m): no remainder loop.
+  const int mb = (m + kSupportPad - 1) / kSupportPad * kSupportPad;
+#pragma omp simd
+  for (int j = 0; j < mb; ++j) {
+    const double* p = x + j * Dim;
+    const double d0 = x0 - p[0];
+    double r2 = d0 * d0;
+    if constexpr (Dim > 1) {
+      const double d1 = x1 - p[1];
+      r2 += d1 * d1;
+    }
+    if constexpr (Dim > 2) {
+      const double d2 = x2 - p[2];
+      r2 += d2 * d2;
+    }
+    const double supp = support * (0.5 * (hk + h[j]));
+    inside[j] = r2 < supp * supp * kMargin ? -1 : 0;
+  }
+  std::uint64_t mask = 0;
+#pragma omp simd reduction(| : mask)
+  for (int j = 0; j < mb; ++j) mask |= std::uint64_t(inside[j]) & kLaneBit[std::size_t(j)];
+  return mask;
+}
+// Each of the slots [0, n) at x, h against the run: one call per cell pair, not per slot.
+template <int Dim>
+[[gnu::always_inline]] inline void supportCandidatesBody(const double* x, const double* h, int n,
+                                                         const double* x_run, const double* h_run,
+                                                         int m, double support,
+                                                         std::uint64_t* masks) {
+  for (int i = 0; i < n; ++i)
+    masks[i] = supportRun<Dim>(x + i * Dim, h[i], x_run, h_run, m, support);
+}
+#define UNDEX_SUPPORT_VARIANT(NAME, TARGET)                                                   \
+  template <int Dim>                                                                          \
+  TARGET __attribute__((noinline)) void NAME(const double* x, const double* h, int n,         \
+                                             const double* x_run, const double* h_run, int m, \
+                                             double support, std::uint64_t* masks) {          \
+    supportCandidatesBody<Dim>(x, h, n, x_run, h_run, m, support, masks);                     \
+  }
+UNDEX_SUPPORT_VARIANT(supportV4, __attribute__((target(UNDEX_TARGET_V4))))
+UNDEX_SUPPORT_VARIANT(supportV3, __attribute__((target(UNDEX_TARGET_V3))))
+UNDEX_SUPPORT_VARIANT(supportBaseline, )
+#undef UNDEX_SUPPORT_VARIANT
+
 }  // namespace
+
+template <int Dim>
+void supportCandidates(const double* x, const double* h, int n, const double* x_run,
+                       const double* h_run, int m, double support, std::uint64_t* masks) {
+  switch (kIsa) {
+    case Isa::V4:
+      return supportV4<Dim>(x, h, n, x_run, h_run, m, support, masks);
+    case Isa::V3:
+      return supportV3<Dim>(x, h, n, x_run, h_run, m, support, masks);
+    default:
+      return supportBaseline<Dim>(x, h, n, x_run, h_run, m, support, masks);
+  }
+}
+#define UNDEX_SUPPORT_INSTANCE(DIM)                                                      \
+  template void supportCandidates<DIM>(const double*, const double*, int, const double*, \
+                                       const double*, int, double, std::uint64_t*);
+UNDEX_SUPPORT_INSTANCE(1)
+UNDEX_SUPPORT_INSTANCE(2)
+UNDEX_SUPPORT_INSTANCE(3)
+#undef UNDEX_SUPPORT_INSTANCE
 
 #define UNDEX_PAIR_BATCH_TARGETS __attribute__((target_clones("avx512f", "avx2", "default")))
 

@@ -11,6 +11,10 @@
 // so the two loops give the same bits: on every machine, at any thread count, whatever vector
 // width the CPU has.
 //
+// In 3D the traversal's support test is done here too, a cell pair at a time (supportCandidates,
+// below; PairRates::forEachPairInSupportVectorTest), with the scalar test repeated on the pairs
+// it keeps: the same pairs in the same order.
+//
 // Dispatch: each form of step 1 is compiled for AVX-512, AVX2 + FMA and the SSE2 baseline (GCC
 // `target` attributes on functions of its own, the rest of the translation unit baseline), and
 // the best the CPU runs is chosen once at start-up (__builtin_cpu_supports); the binary runs on
@@ -95,6 +99,22 @@ struct PairBatch {
 template <class R, int Dim>
 void evaluatePairBatch(const SlotRecords<R, Dim>&, const BatchSettings&, PairBatch<R, Dim>&,
                        KernelKind);
+
+// The support test of the slots of one cell against the run of candidates of another in the
+// vector units: bit j of masks[i] is set where candidate j < m (position x_run[j·Dim …],
+// smoothing length h_run[j]) may lie inside the support of the pair with slot i < n (x[i·Dim …],
+// h[i]): r² < (support·h_kl)² with a margin of 1e-12, so that every pair the scalar test keeps
+// has its bit; the caller repeats the exact test on the set bits, which keeps the scalar test's
+// pairs and their order. m ≤ kSupportRun. Compiled for each instruction set, as
+// evaluatePairBatch. Instantiated for Dim = 1, 2, 3.
+constexpr int kSupportRun = 64;
+// The candidates are tested in whole blocks of this many (the AVX-512 lanes): the arrays at x_run
+// and h_run hold at least m rounded up to a multiple of it, and the bits past m are the caller's
+// to drop.
+constexpr int kSupportPad = 8;
+template <int Dim>
+void supportCandidates(const double* x, const double* h, int n, const double* x_run,
+                       const double* h_run, int m, double support, std::uint64_t* masks);
 
 // The bench's vector floor: `n` rounds of s[j] = s[j]·a + b over 32 independent chains, compiled
 // like evaluatePairBatch (the same instruction set, no fused multiply–add): 64 flops a round.

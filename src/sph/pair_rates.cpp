@@ -142,8 +142,13 @@ void PairRates<Dim>::gatherSlots() {
   auto& slot_in = set.in;
   auto& slot_out = set.out;
   const bool batched = this->batched();
-  slot_x_.resize(n);
-  slot_h_.resize(n);
+  // Past the last slot, batch::kSupportPad slots far from every particle: the vector support
+  // test reads whole blocks of candidates (forEachPairInSupportVectorTest).
+  slot_x_.resize(n + batch::kSupportPad);
+  slot_h_.resize(n + batch::kSupportPad);
+  std::fill(slot_x_.begin() + std::ptrdiff_t(n), slot_x_.end(),
+            Vec<Dim>::Constant(std::numeric_limits<double>::infinity()));
+  std::fill(slot_h_.begin() + std::ptrdiff_t(n), slot_h_.end(), 0.0);
   using Rec = batch::SlotRecords<R, Dim>;
   const std::size_t out_stride = std::size_t(Rec::outStride(num_.gradient_correction));
   if (batched) {
@@ -433,6 +438,65 @@ void PairRates<Dim>::forEachPairInSupport(std::int64_t stripe, double support, P
 }
 
 template <int Dim>
+template <class PairFn>
+void PairRates<Dim>::forEachPairInSupportVectorTest(std::int64_t stripe, double support,
+                                                    PairFn&& f) const {
+  const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
+  const std::int64_t offset = grid_->firstRow() % kStripeRows;  // local row of lattice row 0
+  const Vec<Dim>* const xs = slot_x_.data();
+  const double* const hs = slot_h_.data();
+  constexpr std::uint32_t kRun = batch::kSupportRun;
+  // forEachPairInSupport's test, exactly, on a candidate the vector test kept
+  auto exact = [&](std::uint32_t k, std::uint32_t l) {
+    const Vec<Dim> dx = xs[k] - xs[l];
+    const double r2 = dx.squaredNorm();
+    const double hij = 0.5 * (hs[k] + hs[l]);
+    const double supp = support * hij;
+    if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
+    f(k, l, dx, r2, hij);
+  };
+  grid_->forEachCellPair(
+      std::max<std::int64_t>(0, stripe * kStripeRows - offset), (stripe + 1) * kStripeRows - offset,
+      active,
+      // always_inline: left to GCC's limits this visitor stayed a function of its own, called
+      // per cell pair, and the 3D steps were 8 % slower.
+      [&](std::uint32_t a0, std::uint32_t a1, std::uint32_t b0, std::uint32_t b1, bool same)
+          __attribute__((always_inline)) {
+            // The candidates in runs of kRun, each against up to kRun slots of the cell at a time;
+            // for each slot its runs in order, so the pairs come in forEachPairInSupport's order.
+            std::uint64_t masks[kRun];
+            for (std::uint32_t k0 = a0; k0 < a1; k0 += kRun) {
+              const std::uint32_t n = std::min(kRun, a1 - k0);
+              if (b1 - b0 <= kRun) {  // one run (nearly always: a cell holds ~18 particles in 3D)
+                batch::supportCandidates<Dim>(xs[k0].data(), hs + k0, int(n), xs[b0].data(),
+                                              hs + b0, int(b1 - b0), support, masks);
+                const std::uint64_t in_run =
+                    b1 - b0 == kRun ? ~std::uint64_t(0) : (std::uint64_t(1) << (b1 - b0)) - 1;
+                for (std::uint32_t i = 0; i < n; ++i) {
+                  const std::uint32_t k = k0 + i;
+                  std::uint64_t bits = masks[i] & in_run;
+                  // The own cell: only l > k (bit k − b0 and those below it dropped).
+                  if (same) bits &= ~((std::uint64_t(2) << (k - b0)) - 1);
+                  for (; bits; bits &= bits - 1)
+                    exact(k, b0 + std::uint32_t(__builtin_ctzll(bits)));
+                }
+              } else {
+                for (std::uint32_t k = k0; k < k0 + n; ++k)
+                  for (std::uint32_t c0 = same ? k + 1 : b0; c0 < b1; c0 += kRun) {
+                    const std::uint32_t m = std::min(kRun, b1 - c0);
+                    std::uint64_t bits;
+                    batch::supportCandidates<Dim>(xs[k].data(), hs + k, 1, xs[c0].data(), hs + c0,
+                                                  int(m), support, &bits);
+                    if (m < kRun) bits &= (std::uint64_t(1) << m) - 1;
+                    for (; bits; bits &= bits - 1)
+                      exact(k, c0 + std::uint32_t(__builtin_ctzll(bits)));
+                  }
+              }
+            }
+          });
+}
+
+template <int Dim>
 bool PairRates<Dim>::strongSameMaterial(unsigned char flags_k, unsigned char flags_l,
                                         std::uint32_t k, std::uint32_t l) const {
   const auto& order = grid_->order();
@@ -490,26 +554,33 @@ void PairRates<Dim>::pairLoopBatched() {
   // the scalar loop's order (pairLoop), and the batch leaves their stress out.
   const bool conj = conjugateSolid();
   if (conj) beginSolidStress(set.flags.size(), [&](std::size_t k) { return flags[k]; });
+  // The support test in the vector units in 3D, where a slot meets ~18 candidates per
+  // neighbour cell and 15 % of them interact: 1.31× faster vector steps (bench, 209 k particles,
+  // one thread). In 2D (runs of ~7, 35 % interacting) the scalar test is faster: 0.160 against
+  // 0.175 s/step at 701 k.
+  constexpr bool vector_test = Dim == 3;
   // The scalar loop's stripes and visiting order (pairLoop); each thread queues its stripe's
   // interacting pairs in that order and has them evaluated a batch at a time.
   pairs_ = overStripes([&](std::int64_t stripe) {
     batch::PairBatch<R, Dim>& B = set.batches[std::size_t(omp_get_thread_num())];
     B.n = 0;
     std::size_t local = 0;
-    forEachPairInSupport(
-        stripe, support,
-        [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2, double hij) {
-          const bool strong = conj && strongSameMaterial(flags[k], flags[l], k, l);
-          if (strong) solid_.addPair(std::size_t(stripe), k, l);
-          if (flags[k] & flags[l] & kGhost) return;  // acts on no real particle
-          const std::size_t p = B.n++;
-          B.k[p] = k, B.l[p] = l;
-          B.keep_stress[p] = strong ? R(0) : R(1);
-          for (int a = 0; a < Dim; ++a) B.dx[a][p] = R(dx[a]);
-          B.r2[p] = R(r2), B.h[p] = R(hij);
-          ++local;
-          if (B.full()) batch::evaluatePairBatch(S, settings, B, kernel);
-        });
+    auto queue = [&](std::uint32_t k, std::uint32_t l, const Vec<Dim>& dx, double r2, double hij) {
+      const bool strong = conj && strongSameMaterial(flags[k], flags[l], k, l);
+      if (strong) solid_.addPair(std::size_t(stripe), k, l);
+      if (flags[k] & flags[l] & kGhost) return;  // acts on no real particle
+      const std::size_t p = B.n++;
+      B.k[p] = k, B.l[p] = l;
+      B.keep_stress[p] = strong ? R(0) : R(1);
+      for (int a = 0; a < Dim; ++a) B.dx[a][p] = R(dx[a]);
+      B.r2[p] = R(r2), B.h[p] = R(hij);
+      ++local;
+      if (B.full()) batch::evaluatePairBatch(S, settings, B, kernel);
+    };
+    if constexpr (vector_test)
+      forEachPairInSupportVectorTest(stripe, support, queue);
+    else
+      forEachPairInSupport(stripe, support, queue);
     if (B.n > 0) batch::evaluatePairBatch(S, settings, B, kernel);
     return local;
   });

@@ -96,6 +96,10 @@ class PairRates {
   std::int64_t stripeCount() const;  // stripes of this evaluation's grid
   template <class PairFn>
   void forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const;
+  // The same pairs in the same order, the support test done a cell pair at a time in the vector
+  // units (batch::supportCandidates) and repeated exactly on the candidates it keeps.
+  template <class PairFn>
+  void forEachPairInSupportVectorTest(std::int64_t stripe, double support, PairFn&& f) const;
   template <class R>
   void scatterRates(double revert_hdt);  // slot sums → per-particle rates (and qⁿ, see above)
 

@@ -16,9 +16,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "case/presets.hpp"
+#include "sph/pair_batch.hpp"
 #include "sph/simulation.hpp"
 
 namespace undex {
@@ -281,6 +285,123 @@ TEST(PairBatch, RoundOffAgreementWithTheScalarLoop3D) {
         form.name, diff);
     EXPECT_LT(diff, 1e-12);
   }
+}
+
+// The 3D traversal's support test in the vector units (batch::supportCandidates): its bits must
+// hold every pair the scalar test keeps (the traversal then repeats the exact test on them, so a
+// pair it missed would be lost) and nothing far outside. Candidates drawn around a slot, half of
+// them within a few ulp of the support radius (where the two tests' r² may round apart), for runs
+// of every length 1–64 (the arrays padded past the run as the traversal pads its slots), in 1, 2
+// and 3D, several slots per call.
+template <int Dim>
+void expectVectorSupportTestKeepsTheScalarTestsPairs() {
+  std::mt19937 rng(20261225u + Dim);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), spread(0.8, 1.2);
+  const double support = 2.0, h0 = 1.3e-3;
+  constexpr int kSlots = 5;
+  long near_boundary = 0, inside = 0;
+  for (int m = 1; m <= batch::kSupportRun; ++m)
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> xk(kSlots * Dim), hk(kSlots);
+      for (int i = 0; i < kSlots; ++i) {
+        for (int a = 0; a < Dim; ++a) xk[std::size_t(i * Dim + a)] = 0.3 * h0 * unit(rng);
+        hk[std::size_t(i)] = h0 * spread(rng);
+      }
+      const int padded = m + batch::kSupportPad;
+      std::vector<double> x(std::size_t(padded * Dim), std::numeric_limits<double>::infinity());
+      std::vector<double> h(std::size_t(padded), 0.0);
+      for (int j = 0; j < m; ++j) {
+        h[std::size_t(j)] = h0 * spread(rng);
+        // Around slot 0: a random direction at a radius on the support (within 4 ulp) or anywhere
+        // up to 1.5 supports.
+        double dir[3] = {unit(rng), unit(rng), unit(rng)}, norm = 0.0;
+        for (int a = 0; a < Dim; ++a) norm += dir[a] * dir[a];
+        norm = std::sqrt(norm);
+        const double supp0 = support * 0.5 * (hk[0] + h[std::size_t(j)]);
+        const double radius =
+            j % 2 == 0 ? supp0 * (1.0 + 4e-16 * unit(rng)) : 1.5 * supp0 * std::abs(unit(rng));
+        for (int a = 0; a < Dim; ++a)
+          x[std::size_t(j * Dim + a)] = xk[std::size_t(a)] - radius * dir[a] / norm;
+      }
+      std::uint64_t masks[kSlots];
+      batch::supportCandidates<Dim>(xk.data(), hk.data(), kSlots, x.data(), h.data(), m, support,
+                                    masks);
+      for (int i = 0; i < kSlots; ++i)
+        for (int j = 0; j < m; ++j) {
+          // The traversal's scalar test (PairRates::forEachPairInSupport), term by term.
+          Vec<Dim> d;
+          for (int a = 0; a < Dim; ++a)
+            d[a] = xk[std::size_t(i * Dim + a)] - x[std::size_t(j * Dim + a)];
+          const double r2 = d.squaredNorm();
+          const double supp = support * (0.5 * (hk[std::size_t(i)] + h[std::size_t(j)]));
+          const bool bit = (masks[i] >> j) & 1u;
+          if (r2 < supp * supp) {
+            ++inside;
+            EXPECT_TRUE(bit) << "Dim " << Dim << ", m " << m << ", slot " << i << ", j " << j;
+          }
+          if (r2 >= supp * supp * (1.0 + 1e-11)) {
+            EXPECT_FALSE(bit) << "Dim " << Dim << ", j " << j;
+          }
+          near_boundary += std::abs(r2 / (supp * supp) - 1.0) < 1e-14;
+        }
+    }
+  // Not vacuous: many pairs inside, and many within round-off of the support.
+  EXPECT_GT(inside, 2000);
+  EXPECT_GT(near_boundary, 1000);
+}
+TEST(PairBatch, VectorSupportTestKeepsEveryPairOfTheScalarTest) {
+  expectVectorSupportTestKeepsTheScalarTestsPairs<1>();
+  expectVectorSupportTestKeepsTheScalarTestsPairs<2>();
+  expectVectorSupportTestKeepsTheScalarTestsPairs<3>();
+}
+
+// The 3D traversal with cells of more than batch::kSupportRun slots (smoothing length 2.6 dx:
+// cells of 5.2 dx, ~140 particles), where the vector test splits a cell into several runs:
+// a water cube with a pressure bump, the same pairs as the scalar loop and the same state to
+// round-off after 5 steps (bound as in RoundOffAgreementWithTheScalarLoop3D; no strength here,
+// so measured 0: the same bits).
+TEST(PairBatch, VectorSupportTestWithCellsOfManySlots3D) {
+  auto cube = [](PairKernel kernel) {
+    Numerics num;
+    num.dx_m = 1e-3;
+    num.h_over_dx = 2.6;
+    num.pair_kernel = kernel;
+    InitialParticles<3> init;
+    std::mt19937 rng(7u);
+    std::uniform_real_distribution<double> jitter(-0.1e-3, 0.1e-3);
+    for (int i = 0; i < 16; ++i)
+      for (int j = 0; j < 16; ++j)
+        for (int k = 0; k < 16; ++k) {
+          const Vec<3> x((i + 0.5) * 1e-3 + jitter(rng), (j + 0.5) * 1e-3 + jitter(rng),
+                         (k + 0.5) * 1e-3 + jitter(rng));
+          init.x.push_back(x);
+          init.volume.push_back(1e-9);
+          init.v.push_back(Vec<3>(0.0, 0.0, 0.0));
+          // a warm core: pressure gradients from the first step
+          init.e.push_back((x - Vec<3>(8e-3, 8e-3, 8e-3)).norm() < 4e-3 ? 2e5 : 0.0);
+          init.mat.push_back(0);
+          init.body.push_back(0);
+        }
+    Simulation<3> sim({materialPreset("water")}, num, init, DetonationSetup<3>{});
+    for (int s = 0; s < 5; ++s) sim.step();
+    return sim;
+  };
+  const Simulation<3> a = cube(PairKernel::Scalar);
+  const Simulation<3> b = cube(PairKernel::Vector);
+  EXPECT_GT(double(a.pairCount()) / double(a.particles().n_real), 100.0);  // large supports
+  EXPECT_EQ(a.pairCount(), b.pairCount());
+  const auto &P = a.particles(), &Q = b.particles();
+  ASSERT_EQ(P.n_real, Q.n_real);
+  double v_max = 0.0, diff_v = 0.0, diff_rho = 0.0, rho_max = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    ASSERT_EQ(P.id[i], Q.id[i]);
+    v_max = std::max(v_max, P.v[i].norm()), rho_max = std::max(rho_max, P.rho[i]);
+    diff_v = std::max(diff_v, (P.v[i] - Q.v[i]).norm());
+    diff_rho = std::max(diff_rho, std::abs(P.rho[i] - Q.rho[i]));
+  }
+  EXPECT_GT(v_max, 0.0);  // the bump has set the water moving
+  EXPECT_LT(diff_v / v_max, 1e-12);
+  EXPECT_LT(diff_rho / rho_max, 1e-12);
 }
 
 // Any thread count: the batches follow the stripes, which do not depend on it.
