@@ -390,8 +390,8 @@ template <int Dim>
   constexpr double kMargin = 1.0 + 1e-12;  // r² differs from the scalar test's by a few ulp
   const double x0 = xk[0], x1 = Dim > 1 ? xk[1] : 0.0, x2 = Dim > 2 ? xk[2] : 0.0;
   std::int64_t inside[kSupportRun];  // 64-bit lanes like the doubles' (a byte gives no vector type)
-  // Whole blocks of kSupportPad candidates (the slot arrays run on past the last slot; the
-  // caller drops the bits past m): no remainder loop.
+  // Whole blocks of kSupportPad candidates (the slot arrays run on past the last slot), the
+  // bits past m dropped at the end: no remainder loop.
   const int mb = (m + kSupportPad - 1) / kSupportPad * kSupportPad;
 #pragma omp simd
   for (int j = 0; j < mb; ++j) {
@@ -412,7 +412,7 @@ template <int Dim>
   std::uint64_t mask = 0;
 #pragma omp simd reduction(| : mask)
   for (int j = 0; j < mb; ++j) mask |= std::uint64_t(inside[j]) & kLaneBit[std::size_t(j)];
-  return mask;
+  return m == kSupportRun ? mask : mask & (kLaneBit[std::size_t(m)] - 1);  // the bits j < m
 }
 // Each of the slots [0, n) at x, h against the run: one call per cell pair, not per slot.
 template <int Dim>

@@ -109,8 +109,7 @@ void evaluatePairBatch(const SlotRecords<R, Dim>&, const BatchSettings&, PairBat
 // evaluatePairBatch. Instantiated for Dim = 1, 2, 3.
 constexpr int kSupportRun = 64;
 // The candidates are tested in whole blocks of this many (the AVX-512 lanes): the arrays at x_run
-// and h_run hold at least m rounded up to a multiple of it, and the bits past m are the caller's
-// to drop.
+// and h_run must hold m rounded up to a multiple of it (the values past m are read, not used).
 constexpr int kSupportPad = 8;
 template <int Dim>
 void supportCandidates(const double* x, const double* h, int n, const double* x_run,

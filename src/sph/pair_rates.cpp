@@ -16,6 +16,20 @@
 namespace undex {
 namespace {
 
+// Both traversals' support test of slots k and l (positions xs, smoothing lengths hs): f(k, l,
+// x_kl, r², h_kl) where the pair lies inside `support`·h_kl and its particles do not coincide.
+template <int Dim, class PairFn>
+[[gnu::always_inline]] inline void ifInSupport(const Vec<Dim>* xs, const double* hs,
+                                               std::uint32_t k, std::uint32_t l, double support,
+                                               PairFn& f) {
+  const Vec<Dim> dx = xs[k] - xs[l];
+  const double r2 = dx.squaredNorm();
+  const double hij = 0.5 * (hs[k] + hs[l]);
+  const double supp = support * hij;
+  if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
+  f(k, l, dx, r2, hij);
+}
+
 constexpr unsigned char kStrength = 1;   // particle carries deviatoric stress
 constexpr unsigned char kArtStress = 2;  // particle has a non-zero artificial stress
 constexpr unsigned char kGhost = 4;      // mirror ghost (rates discarded)
@@ -428,12 +442,7 @@ void PairRates<Dim>::forEachPairInSupport(std::int64_t stripe, double support, P
   grid_->forEachSlotPair(std::max<std::int64_t>(0, stripe * kStripeRows - offset),
                          (stripe + 1) * kStripeRows - offset, active,
                          [&](std::uint32_t k, std::uint32_t l) {
-                           const Vec<Dim> dx = slot_x_[k] - slot_x_[l];
-                           const double r2 = dx.squaredNorm();
-                           const double hij = 0.5 * (slot_h_[k] + slot_h_[l]);
-                           const double supp = support * hij;
-                           if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
-                           f(k, l, dx, r2, hij);
+                           ifInSupport<Dim>(slot_x_.data(), slot_h_.data(), k, l, support, f);
                          });
 }
 
@@ -448,12 +457,7 @@ void PairRates<Dim>::forEachPairInSupportVectorTest(std::int64_t stripe, double 
   constexpr std::uint32_t kRun = batch::kSupportRun;
   // forEachPairInSupport's test, exactly, on a candidate the vector test kept
   auto exact = [&](std::uint32_t k, std::uint32_t l) {
-    const Vec<Dim> dx = xs[k] - xs[l];
-    const double r2 = dx.squaredNorm();
-    const double hij = 0.5 * (hs[k] + hs[l]);
-    const double supp = support * hij;
-    if (r2 >= supp * supp || r2 < 1e-24 * hij * hij) return;
-    f(k, l, dx, r2, hij);
+    ifInSupport<Dim>(xs, hs, k, l, support, f);
   };
   grid_->forEachCellPair(
       std::max<std::int64_t>(0, stripe * kStripeRows - offset), (stripe + 1) * kStripeRows - offset,
@@ -470,11 +474,9 @@ void PairRates<Dim>::forEachPairInSupportVectorTest(std::int64_t stripe, double 
               if (b1 - b0 <= kRun) {  // one run (nearly always: a cell holds ~18 particles in 3D)
                 batch::supportCandidates<Dim>(xs[k0].data(), hs + k0, int(n), xs[b0].data(),
                                               hs + b0, int(b1 - b0), support, masks);
-                const std::uint64_t in_run =
-                    b1 - b0 == kRun ? ~std::uint64_t(0) : (std::uint64_t(1) << (b1 - b0)) - 1;
                 for (std::uint32_t i = 0; i < n; ++i) {
                   const std::uint32_t k = k0 + i;
-                  std::uint64_t bits = masks[i] & in_run;
+                  std::uint64_t bits = masks[i];
                   // The own cell: only l > k (bit k − b0 and those below it dropped).
                   if (same) bits &= ~((std::uint64_t(2) << (k - b0)) - 1);
                   for (; bits; bits &= bits - 1)
@@ -487,7 +489,6 @@ void PairRates<Dim>::forEachPairInSupportVectorTest(std::int64_t stripe, double 
                     std::uint64_t bits;
                     batch::supportCandidates<Dim>(xs[k].data(), hs + k, 1, xs[c0].data(), hs + c0,
                                                   int(m), support, &bits);
-                    if (m < kRun) bits &= (std::uint64_t(1) << m) - 1;
                     for (; bits; bits &= bits - 1)
                       exact(k, c0 + std::uint32_t(__builtin_ctzll(bits)));
                   }

@@ -219,7 +219,7 @@ TEST(PairBatch, SameBitsAsTheScalarLoop1D) {
 // (step ~10), then differ by round-off in the strength pairs, 3.6e-16 of the rates at step 10,
 // growing to 5e-15 by step 30 (measured; the 3 × 3 products are where the order of the adds is
 // not yet pinned down). So this asserts round-off agreement of the state after 30 steps, relative
-// to each field's largest value (measured 2.7e-16): bound 1e-12, far below any real difference of
+// to each field's largest value (measured 2.9e-16): bound 1e-12, far below any real difference of
 // a pair term.
 // The quadratic solid gradient in 3D likewise (its fits' sums are SolidStress's, the same in
 // both loops), with the same bound, with the scene's kernel and with Wendland C2 solid pairs.
@@ -291,8 +291,8 @@ TEST(PairBatch, RoundOffAgreementWithTheScalarLoop3D) {
 // hold every pair the scalar test keeps (the traversal then repeats the exact test on them, so a
 // pair it missed would be lost) and nothing far outside. Candidates drawn around a slot, half of
 // them within a few ulp of the support radius (where the two tests' r² may round apart), for runs
-// of every length 1–64 (the arrays padded past the run as the traversal pads its slots), in 1, 2
-// and 3D, several slots per call.
+// of every length 1–64 (the arrays padded past the run as the traversal pads its slots; no bit
+// past the run), in 1, 2 and 3D, several slots per call.
 template <int Dim>
 void expectVectorSupportTestKeepsTheScalarTestsPairs() {
   std::mt19937 rng(20261225u + Dim);
@@ -326,7 +326,10 @@ void expectVectorSupportTestKeepsTheScalarTestsPairs() {
       std::uint64_t masks[kSlots];
       batch::supportCandidates<Dim>(xk.data(), hk.data(), kSlots, x.data(), h.data(), m, support,
                                     masks);
-      for (int i = 0; i < kSlots; ++i)
+      for (int i = 0; i < kSlots; ++i) {
+        if (m < batch::kSupportRun) {
+          EXPECT_EQ(masks[i] >> m, 0u) << "bits past the run, m " << m;
+        }
         for (int j = 0; j < m; ++j) {
           // The traversal's scalar test (PairRates::forEachPairInSupport), term by term.
           Vec<Dim> d;
@@ -344,6 +347,7 @@ void expectVectorSupportTestKeepsTheScalarTestsPairs() {
           }
           near_boundary += std::abs(r2 / (supp * supp) - 1.0) < 1e-14;
         }
+      }
     }
   // Not vacuous: many pairs inside, and many within round-off of the support.
   EXPECT_GT(inside, 2000);
@@ -400,6 +404,10 @@ TEST(PairBatch, VectorSupportTestWithCellsOfManySlots3D) {
     diff_rho = std::max(diff_rho, std::abs(P.rho[i] - Q.rho[i]));
   }
   EXPECT_GT(v_max, 0.0);  // the bump has set the water moving
+  std::printf(
+      "3D cells of ~140 slots: vector against scalar loop, |dv|/v_max %.2e, |drho|/rho_max "
+      "%.2e\n",
+      diff_v / v_max, diff_rho / rho_max);
   EXPECT_LT(diff_v / v_max, 1e-12);
   EXPECT_LT(diff_rho / rho_max, 1e-12);
 }
