@@ -350,9 +350,8 @@ void computeBatch(const SlotRecords<R, Dim>& S, const BatchSettings& set, PairBa
   // The isotropic form where every particle of the batch is isotropic (most batches of a hull
   // scene: the water and the products), else the general one.
   unsigned char all = kIsotropic;
-  for (std::size_t p = 0; p < B.n; ++p)
-    all &= S.flags[B.k[p]] & S.flags[B.l[p]];  // (Steel not yet stressed is isotropic and strong:
-                                               // its pairs take the other kernel too.)
+  for (std::size_t p = 0; p < B.n; ++p) all &= S.flags[B.k[p]] & S.flags[B.l[p]];
+  // (Steel not yet stressed is isotropic and strong: its pairs take the other kernel too.)
   if (set.other_kernel_for_strong) {
     if (all)
       computeForm<StrongPairsOther<Kernel>, true>(S, set, B);
