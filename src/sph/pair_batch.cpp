@@ -386,7 +386,10 @@ constexpr std::array<std::uint64_t, kSupportRun> kLaneBit = [] {
 template <int Dim>
 [[gnu::always_inline]] inline std::uint64_t supportRun(const double* xk, double hk, const double* x,
                                                        const double* h, int m, double support) {
-  constexpr double kMargin = 1.0 + 1e-12;  // r² differs from the scalar test's by a few ulp
+  // The components are added in squaredNorm's order ((x² + y²) + z², checked against Eigen 3.4
+  // here), but this code is compiled apart, for other instruction sets: the margin keeps the
+  // test from resting on its rounding being the scalar test's to the last bit.
+  constexpr double kMargin = 1.0 + 1e-12;
   const double x0 = xk[0], x1 = Dim > 1 ? xk[1] : 0.0, x2 = Dim > 2 ? xk[2] : 0.0;
   std::int64_t inside[kSupportRun];  // 64-bit lanes like the doubles' (a byte gives no vector type)
   // Whole blocks of kSupportPad candidates (the slot arrays run on past the last slot), the

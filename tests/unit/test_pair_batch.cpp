@@ -290,7 +290,7 @@ TEST(PairBatch, RoundOffAgreementWithTheScalarLoop3D) {
 // The 3D traversal's support test in the vector units (batch::supportCandidates): its bits must
 // hold every pair the scalar test keeps (the traversal then repeats the exact test on them, so a
 // pair it missed would be lost) and nothing far outside. Candidates drawn around a slot, half of
-// them within a few ulp of the support radius (where the two tests' r² may round apart), for runs
+// them within a few ulp of the support radius (where a rounding apart would show), for runs
 // of every length 1–64 (the arrays padded past the run as the traversal pads its slots; no bit
 // past the run), in 1, 2 and 3D, several slots per call.
 template <int Dim>
