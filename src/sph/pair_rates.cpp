@@ -437,21 +437,25 @@ std::int64_t PairRates<Dim>::stripeCount() const {
 template <int Dim>
 template <class PairFn>
 void PairRates<Dim>::forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const {
-  const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
-  const std::int64_t offset = grid_->firstRow() % kStripeRows;  // local row of lattice row 0
-  grid_->forEachSlotPair(std::max<std::int64_t>(0, stripe * kStripeRows - offset),
-                         (stripe + 1) * kStripeRows - offset, active,
+  const StripeCells cells = stripeCells(stripe);
+  grid_->forEachSlotPair(cells.row0, cells.row1, cells.active,
                          [&](std::uint32_t k, std::uint32_t l) {
                            ifInSupport<Dim>(slot_x_.data(), slot_h_.data(), k, l, support, f);
                          });
 }
 
 template <int Dim>
+typename PairRates<Dim>::StripeCells PairRates<Dim>::stripeCells(std::int64_t stripe) const {
+  const std::int64_t offset = grid_->firstRow() % kStripeRows;  // local row of lattice row 0
+  return {std::max<std::int64_t>(0, stripe * kStripeRows - offset),
+          (stripe + 1) * kStripeRows - offset, num_.skip_quiescent ? cell_active_.data() : nullptr};
+}
+
+template <int Dim>
 template <class PairFn>
 void PairRates<Dim>::forEachPairInSupportVectorTest(std::int64_t stripe, double support,
                                                     PairFn&& f) const {
-  const unsigned char* active = num_.skip_quiescent ? cell_active_.data() : nullptr;
-  const std::int64_t offset = grid_->firstRow() % kStripeRows;  // local row of lattice row 0
+  const StripeCells cells = stripeCells(stripe);
   const Vec<Dim>* const xs = slot_x_.data();
   const double* const hs = slot_h_.data();
   constexpr std::uint32_t kRun = batch::kSupportRun;
@@ -460,8 +464,7 @@ void PairRates<Dim>::forEachPairInSupportVectorTest(std::int64_t stripe, double 
     ifInSupport<Dim>(xs, hs, k, l, support, f);
   };
   grid_->forEachCellPair(
-      std::max<std::int64_t>(0, stripe * kStripeRows - offset), (stripe + 1) * kStripeRows - offset,
-      active,
+      cells.row0, cells.row1, cells.active,
       // always_inline: left to GCC's limits this visitor stayed a function of its own, called
       // per cell pair, and the 3D steps were 8 % slower.
       [&](std::uint32_t a0, std::uint32_t a1, std::uint32_t b0, std::uint32_t b1, bool same)

@@ -96,6 +96,13 @@ class PairRates {
   std::int64_t stripeCount() const;  // stripes of this evaluation's grid
   template <class PairFn>
   void forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const;
+  // A stripe's cell rows [row0, row1) in this evaluation's grid, and the active cells where
+  // quiescent ones are skipped (else null): what both traversals hand the grid.
+  struct StripeCells {
+    std::int64_t row0, row1;
+    const unsigned char* active;
+  };
+  StripeCells stripeCells(std::int64_t stripe) const;
   // The same pairs in the same order, the support test done a cell pair at a time in the vector
   // units (batch::supportCandidates) and repeated exactly on the candidates it keeps.
   template <class PairFn>
