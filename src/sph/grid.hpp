@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #ifdef _OPENMP
@@ -129,36 +130,65 @@ class CellGrid {
     // always_inline here and below: the visitors hold the pair loops' innermost loops (GCC's
     // limits left such a visitor out of line in the 3D vector loop: 8 % slower steps).
     forEachCellPair(
-        row0, row1, cell_active,
-        [&](std::uint32_t a0, std::uint32_t a1, std::uint32_t b0, std::uint32_t b1, bool same)
-            __attribute__((always_inline)) {
-              for (std::uint32_t k = a0; k < a1; ++k)
-                for (std::uint32_t l = same ? k + 1 : b0; l < b1; ++l) f(k, l);
-            });
+        row0, row1, cell_active, [&](const CellPair& c) __attribute__((always_inline)) {
+          for (std::uint32_t k = c.a0; k < c.a1; ++k)
+            for (std::uint32_t l = c.same ? k + 1 : c.b0; l < c.b1; ++l) f(k, l);
+        });
   }
 
-  // forEachSlotPair's cell pairs in its order: v(a0, a1, b0, b1, same) with the slots [a0, a1)
-  // of a cell and [b0, b1) of a cell of its stencil (same: the cell itself, whose pairs are
-  // those with l > k).
+  // The box of a cell in physical coordinates, widened by a millionth of a cell on each side
+  // (and without bound past the grid's first and last cells, where build() clamps): every
+  // particle binned into the cell lies inside it, whatever the rounding of the binning.
+  struct CellBox {
+    Vec<Dim> lo, hi;
+    // The squared distance from p to the box (0 inside): no particle of the cell is nearer.
+    double squaredDistance(const Vec<Dim>& p) const {
+      double d2 = 0.0;
+      for (int a = 0; a < Dim; ++a) {
+        const double g = std::max({lo[a] - p[a], p[a] - hi[a], 0.0});
+        d2 += g * g;
+      }
+      return d2;
+    }
+    // Whether a point of the box can lie within `reach` of p. The factor keeps the answer on the
+    // safe side of the roundings of this distance and of a pair's r² (~1e-16 relative each).
+    bool reaches(const Vec<Dim>& p, double reach) const {
+      return squaredDistance(p) <= reach * reach * (1.0 + 1e-12);
+    }
+  };
+  // One cell pair of forEachCellPair: the slots [a0, a1) of cell a and [b0, b1) of cell b of its
+  // half stencil (same: b is a, whose pairs are those with l > k), and b's box.
+  struct CellPair {
+    std::uint32_t a0, a1, b0, b1;
+    std::size_t b;
+    bool same;
+    CellBox box;
+  };
+  // forEachSlotPair's cell pairs in its order: v(pair) for each.
   template <class V>
   void forEachCellPair(std::int64_t row0, std::int64_t row1, const unsigned char* cell_active,
                        V&& v) const {
     forEachStencil(
-        row0, row1, [&](std::int64_t a, std::int64_t b, bool same) __attribute__((always_inline)) {
-          if (cell_active && !cell_active[a] && !cell_active[b]) return;
-          v(cell_start_[a], cell_start_[a + 1], cell_start_[b], cell_start_[b + 1], same);
-        });
+        row0, row1,
+        [&](std::int64_t a, std::int64_t b, bool same, const std::int64_t* cb)
+            __attribute__((always_inline)) {
+              if (cell_active && !cell_active[a] && !cell_active[b]) return;
+              v(CellPair{cell_start_[a], cell_start_[a + 1], cell_start_[b], cell_start_[b + 1],
+                         std::size_t(b), same, cellBox(cb)});
+            });
   }
 
  private:
-  // visit(a, b, a == b) for every cell a of rows [row0, row1) and each cell b of its half stencil
-  // (forEachSlotPair), a's cells ascending from a itself.
+  // visit(a, b, a == b, cb) for every cell a of rows [row0, row1) and each cell b of its half
+  // stencil (forEachSlotPair), a's cells ascending from a itself; cb: b's cell coordinates along
+  // the grid axes.
   template <class Visit>
   void forEachStencil(std::int64_t row0, std::int64_t row1, Visit&& visit) const {
     if constexpr (Dim == 1) {
       for (std::int64_t cx = 0; cx < dims_[0]; ++cx) {
-        visit(cx, cx, true);
-        if (cx + 1 < dims_[0]) visit(cx, cx + 1, false);
+        const std::int64_t here[3] = {cx, 0, 0}, next[3] = {cx + 1, 0, 0};
+        visit(cx, cx, true, here);
+        if (cx + 1 < dims_[0]) visit(cx, cx + 1, false, next);
       }
     } else if constexpr (Dim == 3) {
       const std::int64_t nx = dims_[0], ny = dims_[1], nz = dims_[2];
@@ -166,7 +196,8 @@ class CellGrid {
         for (std::int64_t cy = 0; cy < ny; ++cy)
           for (std::int64_t cx = 0; cx < nx; ++cx) {
             const std::int64_t c = (cz * ny + cy) * nx + cx;
-            visit(c, c, true);
+            const std::int64_t here[3] = {cx, cy, cz};
+            visit(c, c, true, here);
             for (std::int64_t dz = 0; dz <= 1; ++dz)
               for (std::int64_t dy = -1; dy <= 1; ++dy)
                 for (std::int64_t dx = -1; dx <= 1; ++dx) {
@@ -174,7 +205,8 @@ class CellGrid {
                   if (dz == 0 && (dy < 0 || (dy == 0 && dx <= 0))) continue;
                   const std::int64_t x = cx + dx, y = cy + dy, z = cz + dz;
                   if (x < 0 || x >= nx || y < 0 || y >= ny || z >= nz) continue;
-                  visit(c, (z * ny + y) * nx + x, false);
+                  const std::int64_t there[3] = {x, y, z};
+                  visit(c, (z * ny + y) * nx + x, false, there);
                 }
           }
     } else {
@@ -182,15 +214,31 @@ class CellGrid {
       for (std::int64_t cy = row0; cy < std::min(row1, ny); ++cy)
         for (std::int64_t cx = 0; cx < nx; ++cx) {
           const std::int64_t c = cy * nx + cx;
-          visit(c, c, true);
-          if (cx + 1 < nx) visit(c, c + 1, false);
+          const std::int64_t here[3] = {cx, cy, 0}, right[3] = {cx + 1, cy, 0};
+          visit(c, c, true, here);
+          if (cx + 1 < nx) visit(c, c + 1, false, right);
           if (cy + 1 < ny) {
-            if (cx > 0) visit(c, c + nx - 1, false);
-            visit(c, c + nx, false);
-            if (cx + 1 < nx) visit(c, c + nx + 1, false);
+            const std::int64_t up_left[3] = {cx - 1, cy + 1, 0}, up[3] = {cx, cy + 1, 0},
+                               up_right[3] = {cx + 1, cy + 1, 0};
+            if (cx > 0) visit(c, c + nx - 1, false, up_left);
+            visit(c, c + nx, false, up);
+            if (cx + 1 < nx) visit(c, c + nx + 1, false, up_right);
           }
         }
     }
+  }
+  // The box of the cell at grid coordinates cb (CellBox).
+  CellBox cellBox(const std::int64_t* cb) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double slack = 1e-6 * cell_size_;
+    CellBox box;
+    for (int d = 0; d < Dim; ++d) {
+      const int a = axis_[d];
+      const double lo = lo_[a] + double(cb[d] + skip_[a]) * cell_size_;
+      box.lo[a] = cb[d] == 0 ? -inf : lo - slack;
+      box.hi[a] = cb[d] == dims_[d] - 1 ? inf : lo + cell_size_ + slack;
+    }
+    return box;
   }
 
  public:

@@ -30,6 +30,17 @@ template <int Dim, class PairFn>
   f(k, l, dx, r2, hij);
 }
 
+// Whether a slot at x_k with smoothing length h_k can have a pair within `support`·h_kl with any
+// slot of a cell of box `box` whose largest h is h_b: else the traversal skips that cell for it,
+// which leaves the pairs and their order as they are (ifInSupport's h_kl and support·h_kl are
+// rounded alike, from h_l ≤ h_b, so never above this reach).
+template <int Dim>
+[[gnu::always_inline]] inline bool reaches(const typename CellGrid<Dim>::CellBox& box,
+                                           const Vec<Dim>& x_k, double h_k, double h_b,
+                                           double support) {
+  return box.reaches(x_k, support * (0.5 * (h_k + h_b)));
+}
+
 constexpr unsigned char kStrength = 1;   // particle carries deviatoric stress
 constexpr unsigned char kArtStress = 2;  // particle has a non-zero artificial stress
 constexpr unsigned char kGhost = 4;      // mirror ghost (rates discarded)
@@ -108,7 +119,8 @@ typename PairRates<Dim>::Result PairRates<Dim>::evaluate(Particles<Dim>& P,
 template <int Dim>
 void PairRates<Dim>::release() {
   auto release = [](auto& a) { std::decay_t<decltype(a)>().swap(a); };
-  release(slot_x_), release(slot_h_), release(cell_active_), release(cell_needed_);
+  release(slot_x_), release(slot_h_), release(cell_active_), release(cell_needed_),
+      release(cell_h_max_);
   slots64_.release(), slots32_.release();
   solid_.release();
 }
@@ -144,7 +156,7 @@ template <int Dim>
 std::size_t PairRates<Dim>::bytes() const {
   auto b = [](const auto& a) { return a.capacity() * sizeof(a[0]); };
   return b(slot_x_) + b(slot_h_) + slots64_.bytes() + slots32_.bytes() + b(cell_active_) +
-         b(cell_needed_) + solid_.bytes();
+         b(cell_needed_) + b(cell_h_max_) + solid_.bytes();
 }
 
 template <int Dim>
@@ -241,9 +253,27 @@ void PairRates<Dim>::gatherSlots() {
       slot_out[k] = SlotOut<R>{};
     }
   };
+  const std::size_t ncell = grid_->cellCount();
+  cell_h_max_.resize(ncell);
+  // Cell c's largest h; returns the slots it holds (counted, with the cells holding any, for
+  // slots_per_cell_).
+  auto cellHMax = [&](std::size_t c) -> std::size_t {
+    double h_max = 0.0;
+    for (std::uint32_t k = grid_->cellBegin(c); k < grid_->cellBegin(c + 1); ++k)
+      h_max = std::max(h_max, slot_h_[k]);
+    cell_h_max_[c] = h_max;
+    return grid_->cellBegin(c + 1) - grid_->cellBegin(c);
+  };
+  std::size_t cells_held = 0, slots_held = 0;
   if (!num_.skip_quiescent) {  // the pair loop then visits every cell pair: every slot is needed
 #pragma omp parallel for schedule(static)
     for (std::size_t k = 0; k < n; ++k) gatherSlot(k);
+#pragma omp parallel for schedule(static) reduction(+ : cells_held, slots_held)
+    for (std::size_t c = 0; c < ncell; ++c) {
+      const std::size_t held = cellHMax(c);
+      cells_held += held > 0, slots_held += held;
+    }
+    slots_per_cell_ = cells_held > 0 ? double(slots_held) / double(cells_held) : 0.0;
     return;
   }
   // With quiescent pairs skipped, the pair loop reads only the slots of cells within one cell of
@@ -251,7 +281,6 @@ void PairRates<Dim>::gatherSlots() {
   // neither gathered nor their (zero) sums read back (scatterRates), which on a scene mostly at
   // rest is most of the particles. Strong slots are gathered wherever they are: SolidStress
   // takes a node of each.
-  const std::size_t ncell = grid_->cellCount();
   cell_active_.assign(ncell, 0);
   cell_needed_.resize(ncell);
 #pragma omp parallel for schedule(static)
@@ -264,8 +293,8 @@ void PairRates<Dim>::gatherSlots() {
   grid_->dilateCells(cell_active_.data(), cell_needed_.data());
   // Dynamic: the needed cells lie together (around the charge), so static blocks would give one
   // thread most of the records to gather.
-#pragma omp parallel for schedule(dynamic, 512)
-  for (std::size_t c = 0; c < ncell; ++c)
+#pragma omp parallel for schedule(dynamic, 512) reduction(+ : cells_held, slots_held)
+  for (std::size_t c = 0; c < ncell; ++c) {
     for (std::uint32_t k = grid_->cellBegin(c); k < grid_->cellBegin(c + 1); ++k) {
       const std::uint32_t i = order[k];
       if (cell_needed_[c] || (mats_[P_->mat[i]].hasStrength() && !P_->failed[i]))
@@ -273,6 +302,13 @@ void PairRates<Dim>::gatherSlots() {
       else
         set.flags[k] = i >= nr ? kGhost : 0;
     }
+    // Every slot of a needed cell was gathered; the pair loop reads no other cell.
+    if (cell_needed_[c]) {
+      const std::size_t held = cellHMax(c);
+      cells_held += held > 0, slots_held += held;
+    }
+  }
+  slots_per_cell_ = cells_held > 0 ? double(slots_held) / double(cells_held) : 0.0;
 }
 
 template <int Dim>
@@ -438,10 +474,31 @@ template <int Dim>
 template <class PairFn>
 void PairRates<Dim>::forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const {
   const StripeCells cells = stripeCells(stripe);
-  grid_->forEachSlotPair(cells.row0, cells.row1, cells.active,
-                         [&](std::uint32_t k, std::uint32_t l) {
-                           ifInSupport<Dim>(slot_x_.data(), slot_h_.data(), k, l, support, f);
-                         });
+  grid_->forEachCellPair(
+      cells.row0, cells.row1,
+      cells.active, [&](const typename CellGrid<Dim>::CellPair& c) __attribute__((always_inline)) {
+        testCellPair(c, support, f);
+      });
+}
+
+template <int Dim>
+template <class PairFn>
+[[gnu::always_inline]] inline void PairRates<Dim>::testCellPair(
+    const typename CellGrid<Dim>::CellPair& c, double support, PairFn& f) const {
+  const Vec<Dim>* const xs = slot_x_.data();
+  const double* const hs = slot_h_.data();
+  if (c.same) {
+    for (std::uint32_t k = c.a0; k < c.a1; ++k)
+      for (std::uint32_t l = k + 1; l < c.b1; ++l) ifInSupport<Dim>(xs, hs, k, l, support, f);
+    return;
+  }
+  // A neighbour cell out of a slot's reach (reaches) is skipped for it. Where the cells are larger
+  // than most supports (an expanded charge's h sets the cell size) most neighbour cells are out of
+  // reach of most slots.
+  const double h_b = cell_h_max_[c.b];
+  for (std::uint32_t k = c.a0; k < c.a1; ++k)
+    if (reaches<Dim>(c.box, xs[k], hs[k], h_b, support))
+      for (std::uint32_t l = c.b0; l < c.b1; ++l) ifInSupport<Dim>(xs, hs, k, l, support, f);
 }
 
 template <int Dim>
@@ -456,48 +513,73 @@ template <class PairFn>
 void PairRates<Dim>::forEachPairInSupportVectorTest(std::int64_t stripe, double support,
                                                     PairFn&& f) const {
   const StripeCells cells = stripeCells(stripe);
-  const Vec<Dim>* const xs = slot_x_.data();
-  const double* const hs = slot_h_.data();
-  constexpr std::uint32_t kRun = batch::kSupportRun;
-  // forEachPairInSupport's test, exactly, on a candidate the vector test kept
-  auto exact = [&](std::uint32_t k, std::uint32_t l) {
-    ifInSupport<Dim>(xs, hs, k, l, support, f);
-  };
   grid_->forEachCellPair(
       cells.row0, cells.row1, cells.active,
       // always_inline: left to GCC's limits this visitor stayed a function of its own, called
       // per cell pair, and the 3D steps were 8 % slower.
-      [&](std::uint32_t a0, std::uint32_t a1, std::uint32_t b0, std::uint32_t b1, bool same)
-          __attribute__((always_inline)) {
-            // The candidates in runs of kRun, each against up to kRun slots of the cell at a time;
-            // for each slot its runs in order, so the pairs come in forEachPairInSupport's order.
-            std::uint64_t masks[kRun];
-            for (std::uint32_t k0 = a0; k0 < a1; k0 += kRun) {
-              const std::uint32_t n = std::min(kRun, a1 - k0);
-              if (b1 - b0 <= kRun) {  // one run (nearly always: a cell holds ~18 particles in 3D)
-                batch::supportCandidates<Dim>(xs[k0].data(), hs + k0, int(n), xs[b0].data(),
-                                              hs + b0, int(b1 - b0), support, masks);
-                for (std::uint32_t i = 0; i < n; ++i) {
-                  const std::uint32_t k = k0 + i;
-                  std::uint64_t bits = masks[i];
-                  // The own cell: only l > k (bit k − b0 and those below it dropped).
-                  if (same) bits &= ~((std::uint64_t(2) << (k - b0)) - 1);
-                  for (; bits; bits &= bits - 1)
-                    exact(k, b0 + std::uint32_t(__builtin_ctzll(bits)));
-                }
-              } else {
-                for (std::uint32_t k = k0; k < k0 + n; ++k)
-                  for (std::uint32_t c0 = same ? k + 1 : b0; c0 < b1; c0 += kRun) {
-                    const std::uint32_t m = std::min(kRun, b1 - c0);
-                    std::uint64_t bits;
-                    batch::supportCandidates<Dim>(xs[k].data(), hs + k, 1, xs[c0].data(), hs + c0,
-                                                  int(m), support, &bits);
-                    for (; bits; bits &= bits - 1)
-                      exact(k, c0 + std::uint32_t(__builtin_ctzll(bits)));
-                  }
-              }
-            }
-          });
+      [&](const typename CellGrid<Dim>::CellPair& c)
+          __attribute__((always_inline)) { vectorTestCellPair(c, support, f); });
+}
+
+template <int Dim>
+template <class PairFn>
+[[gnu::always_inline]] inline void PairRates<Dim>::vectorTestCellPair(
+    const typename CellGrid<Dim>::CellPair& c, double support, PairFn& f) const {
+  const Vec<Dim>* const xs = slot_x_.data();
+  const double* const hs = slot_h_.data();
+  constexpr std::uint32_t kRun = batch::kSupportRun;
+  const std::uint32_t a0 = c.a0, a1 = c.a1, b0 = c.b0, b1 = c.b1;
+  const bool same = c.same;
+  const double h_b = cell_h_max_[c.b];
+  // testCellPair's test, exactly, on a candidate the vector test kept
+  auto exact = [&](std::uint32_t k, std::uint32_t l) {
+    ifInSupport<Dim>(xs, hs, k, l, support, f);
+  };
+  // The candidates in runs of kRun, each against up to kRun slots of the cell at a time; for each
+  // slot its runs in order, so the pairs come in testCellPair's order.
+  std::uint64_t masks[kRun];
+  for (std::uint32_t k0 = a0; k0 < a1; k0 += kRun) {
+    const std::uint32_t n = std::min(kRun, a1 - k0);
+    if (b1 - b0 <= kRun) {  // one run (nearly always: a cell holds ~18 particles in 3D)
+      // The slots that reach the other cell (all of the own cell's; testCellPair), their
+      // positions and h side by side for the one call.
+      std::uint32_t reached[kRun];
+      alignas(64) double x_reached[kRun * Dim], h_reached[kRun];
+      std::uint32_t nr = 0;
+      if (same) {
+        for (std::uint32_t i = 0; i < n; ++i) reached[i] = k0 + i;
+        nr = n;
+        batch::supportCandidates<Dim>(xs[k0].data(), hs + k0, int(n), xs[b0].data(), hs + b0,
+                                      int(b1 - b0), support, masks);
+      } else {
+        for (std::uint32_t k = k0; k < k0 + n; ++k)
+          if (reaches<Dim>(c.box, xs[k], hs[k], h_b, support)) {
+            for (int a = 0; a < Dim; ++a) x_reached[nr * Dim + std::uint32_t(a)] = xs[k][a];
+            h_reached[nr] = hs[k];
+            reached[nr++] = k;
+          }
+        if (nr == 0) continue;
+        batch::supportCandidates<Dim>(x_reached, h_reached, int(nr), xs[b0].data(), hs + b0,
+                                      int(b1 - b0), support, masks);
+      }
+      for (std::uint32_t i = 0; i < nr; ++i) {
+        const std::uint32_t k = reached[i];
+        std::uint64_t bits = masks[i];
+        // The own cell: only l > k (bit k − b0 and those below it dropped).
+        if (same) bits &= ~((std::uint64_t(2) << (k - b0)) - 1);
+        for (; bits; bits &= bits - 1) exact(k, b0 + std::uint32_t(__builtin_ctzll(bits)));
+      }
+    } else {
+      for (std::uint32_t k = k0; k < k0 + n; ++k)
+        for (std::uint32_t c0 = same ? k + 1 : b0; c0 < b1; c0 += kRun) {
+          const std::uint32_t m = std::min(kRun, b1 - c0);
+          std::uint64_t bits;
+          batch::supportCandidates<Dim>(xs[k].data(), hs + k, 1, xs[c0].data(), hs + c0, int(m),
+                                        support, &bits);
+          for (; bits; bits &= bits - 1) exact(k, c0 + std::uint32_t(__builtin_ctzll(bits)));
+        }
+    }
+  }
 }
 
 template <int Dim>
@@ -560,9 +642,13 @@ void PairRates<Dim>::pairLoopBatched() {
   if (conj) beginSolidStress(set.flags.size(), [&](std::size_t k) { return flags[k]; });
   // The support test in the vector units in 3D, where a slot meets ~18 candidates per
   // neighbour cell and 15 % of them interact: 1.31× faster vector steps (bench, 209 k particles,
-  // one thread). In 2D (runs of ~7, 35 % interacting) the scalar test is faster: 0.160 against
-  // 0.175 s/step at 701 k.
-  constexpr bool vector_test = Dim == 3;
+  // one thread). In 2D it pays where the cells hold many slots: cells of 2 h_max hold ~7
+  // particles at a uniform h, where the scalar test is faster (0.160 against 0.175 s/step at
+  // 701 k), but ~27 on the paper's hulls once the charge's products have doubled their h, where
+  // the vector test gives 6 % more steps per second than the scalar one (7.66–7.78 against 7.30,
+  // single hull from 1.25 ms, one thread). The choice changes no pair and no order.
+  constexpr double kVectorTestSlotsPerCell = 12.0;
+  const bool vector_test = Dim == 3 || slots_per_cell_ >= kVectorTestSlotsPerCell;
   // The scalar loop's stripes and visiting order (pairLoop); each thread queues its stripe's
   // interacting pairs in that order and has them evaluated a batch at a time.
   pairs_ = overStripes([&](std::int64_t stripe) {
@@ -581,7 +667,7 @@ void PairRates<Dim>::pairLoopBatched() {
       ++local;
       if (B.full()) batch::evaluatePairBatch(S, settings, B, kernel);
     };
-    if constexpr (vector_test)
+    if (vector_test)
       forEachPairInSupportVectorTest(stripe, support, queue);
     else
       forEachPairInSupport(stripe, support, queue);

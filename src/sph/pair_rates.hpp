@@ -96,6 +96,15 @@ class PairRates {
   std::int64_t stripeCount() const;  // stripes of this evaluation's grid
   template <class PairFn>
   void forEachPairInSupport(std::int64_t stripe, double support, PairFn&& f) const;
+  // forEachPairInSupport's test on one cell pair of the grid.
+  template <class PairFn>
+  [[gnu::always_inline]] void testCellPair(const typename CellGrid<Dim>::CellPair& c,
+                                           double support, PairFn& f) const;
+  // The same pairs in the same order, the candidates tested in the vector units
+  // (forEachPairInSupportVectorTest).
+  template <class PairFn>
+  [[gnu::always_inline]] void vectorTestCellPair(const typename CellGrid<Dim>::CellPair& c,
+                                                 double support, PairFn& f) const;
   // A stripe's cell rows [row0, row1) in this evaluation's grid, and the active cells where
   // quiescent ones are skipped (else null): what both traversals hand the grid.
   struct StripeCells {
@@ -191,7 +200,11 @@ class PairRates {
   std::vector<unsigned char> cell_active_;  // cell holds a non-quiescent particle
   // Within one cell of an active cell: its slots take part in pairs (gatherSlots).
   std::vector<unsigned char> cell_needed_;
-  unsigned char* dormant_ = nullptr;           // evaluate's `dormant` while it runs
+  // Per cell the largest h of its slots [m] (gatherSlots; set where the pair loop reads a cell):
+  // the traversal skips a slot's neighbour cell that no support of the pair can reach.
+  std::vector<double> cell_h_max_;
+  double slots_per_cell_ = 0.0;       // mean slots of the cells the pair loop reads (gatherSlots)
+  unsigned char* dormant_ = nullptr;  // evaluate's `dormant` while it runs
   std::vector<double> quiet_v_, quiet_sigma_;  // per material: quiescence thresholds [m/s], [Pa]
 };
 

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <utility>
@@ -181,6 +183,62 @@ TEST(CellGrid, ParallelSortIsTheSerialOneIn2D) {
 }
 TEST(CellGrid, ParallelSortIsTheSerialOneIn3D) {
   checkParallelSortMatchesSerial<3>(0.1);
+}
+
+// The pair loop's skip of a neighbour cell out of a slot's reach (CellGrid::CellBox::reaches,
+// with the reach support·½(h_k + the cell's largest h)): the pairs within support·h_kl it keeps
+// are every such pair of brute force, with smoothing lengths from h0 to 2 h0 and cells of 2 h_max
+// (an expanded charge's h sets the cell size for all). It fails with the slot's own h for the
+// reach (a neighbour of larger h missed; checked). Not vacuous: many slot–cell visits are skipped
+// (measured 21 % in 1D, 30 % in 2D, 40 % in 3D).
+template <int Dim>
+void checkReachSkip(std::size_t n, double h0) {
+  const auto x = randomPoints<Dim>(n, 11u + Dim);
+  std::mt19937 rng(5u + Dim);
+  std::uniform_real_distribution<double> u(1.0, 2.0);
+  std::vector<double> h(n);
+  for (double& hi : h) hi = h0 * u(rng);
+  const double h_max = *std::max_element(h.begin(), h.end());
+  CellGrid<Dim> grid;
+  grid.build(x, n, 2.0 * h_max);
+  const auto& order = grid.order();
+  std::vector<double> cell_h_max(grid.cellCount(), 0.0);
+  for (std::size_t c = 0; c < grid.cellCount(); ++c)
+    for (std::uint32_t k = grid.cellBegin(c); k < grid.cellBegin(c + 1); ++k)
+      cell_h_max[c] = std::max(cell_h_max[c], h[order[k]]);
+  auto inside = [&](std::uint32_t i, std::uint32_t j) {
+    const double supp = 2.0 * (0.5 * (h[i] + h[j]));
+    return (x[i] - x[j]).squaredNorm() < supp * supp;
+  };
+  std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+  std::size_t visits = 0, skipped = 0;
+  grid.forEachCellPair(0, grid.rows(), nullptr, [&](const typename CellGrid<Dim>::CellPair& c) {
+    for (std::uint32_t k = c.a0; k < c.a1; ++k) {
+      const std::uint32_t i = order[k];
+      if (!c.same) {
+        ++visits;
+        if (!c.box.reaches(x[i], 2.0 * (0.5 * (h[i] + cell_h_max[c.b])))) {
+          ++skipped;
+          continue;
+        }
+      }
+      for (std::uint32_t l = c.same ? k + 1 : c.b0; l < c.b1; ++l)
+        if (inside(i, order[l])) seen.insert({std::min(i, order[l]), std::max(i, order[l])});
+    }
+  });
+  std::set<std::pair<std::uint32_t, std::uint32_t>> truth;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = i + 1; j < n; ++j)
+      if (inside(i, j)) truth.insert({i, j});
+  EXPECT_EQ(seen, truth);
+  EXPECT_GT(truth.size(), 2 * n);
+  EXPECT_GT(double(skipped), 0.15 * double(visits));
+  std::printf("%dD: %zu of %zu slot-cell visits skipped\n", Dim, skipped, visits);
+}
+TEST(CellGrid, ReachSkipKeepsEveryPairWithinTheSupport) {
+  checkReachSkip<1>(400, 0.004);
+  checkReachSkip<2>(3000, 0.02);
+  checkReachSkip<3>(4000, 0.06);
 }
 
 }  // namespace

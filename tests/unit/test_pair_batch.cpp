@@ -412,6 +412,45 @@ TEST(PairBatch, VectorSupportTestWithCellsOfManySlots3D) {
   EXPECT_LT(diff_rho / rho_max, 1e-12);
 }
 
+// Plane strain with cells of many slots (h = 2.6 dx: cells of 5.2 dx, ~27 particles, above the
+// 12 per cell from which the 2D vector loop tests its candidates in the vector units, as on a
+// hull once the charge's h has doubled): a jittered water square with a warm core, the same pairs
+// as the scalar loop and the same bits after 5 steps (plane strain adds in the same order in
+// both loops).
+TEST(PairBatch, VectorSupportTestWithCellsOfManySlots2D) {
+  auto square = [](PairKernel kernel) {
+    Numerics num;
+    num.dx_m = 1e-3;
+    num.h_over_dx = 2.6;
+    num.pair_kernel = kernel;
+    InitialParticles<2> init;
+    std::mt19937 rng(7u);
+    std::uniform_real_distribution<double> jitter(-0.1e-3, 0.1e-3);
+    for (int i = 0; i < 48; ++i)
+      for (int j = 0; j < 48; ++j) {
+        const Vec<2> x((i + 0.5) * 1e-3 + jitter(rng), (j + 0.5) * 1e-3 + jitter(rng));
+        init.x.push_back(x);
+        init.volume.push_back(1e-6);
+        init.v.push_back(Vec<2>(0.0, 0.0));
+        init.e.push_back((x - Vec<2>(24e-3, 24e-3)).norm() < 8e-3 ? 2e5 : 0.0);
+        init.mat.push_back(0);
+        init.body.push_back(0);
+      }
+    Simulation<2> sim({materialPreset("water")}, num, init, DetonationSetup<2>{});
+    for (int s = 0; s < 5; ++s) sim.step();
+    return sim;
+  };
+  const Simulation<2> a = square(PairKernel::Scalar);
+  const Simulation<2> b = square(PairKernel::Vector);
+  EXPECT_GT(double(a.pairCount()) / double(a.particles().n_real), 30.0);  // large supports
+  EXPECT_EQ(a.pairCount(), b.pairCount());
+  double v_max = 0.0;
+  for (std::size_t i = 0; i < a.particles().n_real; ++i)
+    v_max = std::max(v_max, a.particles().v[i].norm());
+  EXPECT_GT(v_max, 0.0);  // the warm core has set the water moving
+  EXPECT_EQ(differing(a.particles(), b.particles()), 0);
+}
+
 // Any thread count: the batches follow the stripes, which do not depend on it.
 TEST(PairBatch, SameBitsOnOneAndTwoThreads) {
   const int threads0 = omp_get_max_threads();
