@@ -567,7 +567,11 @@ int runBench(const BenchOptions& options) {
     const double floor_s = std::max(pairs_per_step * kFlopsPerPair / (rate * w.threads),
                                     double(w.particles) * kBytesPerParticleStep / bandwidth);
     const double step_s = 1.0 / w.steps_per_s;
-    double speedup = NAN, vs_scalar = NAN;
+    double speedup = NAN, vs_scalar = NAN;  // NaN: the run to compare with was not measured
+    // JSON has no NaN: a ratio without its reference run is null.
+    auto jsonRatio = [](double x) {
+      return std::isfinite(x) ? fmt::format("{:.3f}", x) : std::string("null");
+    };
     for (const Row& o : rows) {
       if (o.target == w.target && o.skip == w.skip && o.precision == w.precision &&
           o.geometry == w.geometry && o.kernel == w.kernel && o.threads == 1)
@@ -585,11 +589,11 @@ int runBench(const BenchOptions& options) {
     js << fmt::format(
         "    {{\"target\": {}, \"particles\": {}, \"threads\": {}, \"geometry\": \"{}\", "
         "\"pair_precision\": \"{}\", \"pair_kernel\": \"{}\", "
-        "\"skip_quiescent\": {}, \"speedup_vs_scalar_float64\": {:.3f}, "
+        "\"skip_quiescent\": {}, \"speedup_vs_scalar_float64\": {}, "
         "\"wall_s\": {:.4f}, \"s_per_step\": {:.6f}, \"particle_steps_per_s\": {:.4g}, "
         "\"pairs_per_s\": {:.4g}, \"pairs_per_particle\": {:.3f}, \"bytes_per_particle_peak\": "
         "{:.1f}, \"bytes_per_particle_by_stage\": {{\"setup\": {:.1f}, \"steps\": {:.1f}, "
-        "\"output\": {:.1f}, \"solver_arrays\": {:.1f}}}, \"speedup_vs_1_thread\": {:.3f}, "
+        "\"output\": {:.1f}, \"solver_arrays\": {:.1f}}}, \"speedup_vs_1_thread\": {}, "
         "\"floor_s_per_step\": {:.6f}, "
         "\"measured_over_floor\": {:.2f}, \"phase_s_per_step\": {{\"eos_strength_derived\": "
         "{:.6f}, "
@@ -599,11 +603,11 @@ int runBench(const BenchOptions& options) {
         "\"ms_per_frame\": {:.3f}}}, \"appended\": {{\"bytes_per_particle\": {:.2f}, "
         "\"ms_per_frame\": {:.3f}}}}}}}{}\n",
         w.target, w.particles, w.threads, w.geometry, w.precision, w.kernel,
-        w.skip ? "true" : "false", vs_scalar, w.wall_s, step_s, w.particle_steps_per_s,
+        w.skip ? "true" : "false", jsonRatio(vs_scalar), w.wall_s, step_s, w.particle_steps_per_s,
         w.pairs_per_s, w.pairs_per_particle, w.bytes_per_particle, w.bytes_setup, w.bytes_steps,
-        w.bytes_output, w.bytes_arrays, speedup, floor_s, step_s / floor_s, w.per_step.eos,
-        w.per_step.ghosts, w.per_step.grid, w.per_step.pairs, w.per_step.integrate, w.per_step.sort,
-        w.output_s, w.vtp_inline.bytes_per_particle, w.vtp_inline.ms_per_frame,
+        w.bytes_output, w.bytes_arrays, jsonRatio(speedup), floor_s, step_s / floor_s,
+        w.per_step.eos, w.per_step.ghosts, w.per_step.grid, w.per_step.pairs, w.per_step.integrate,
+        w.per_step.sort, w.output_s, w.vtp_inline.bytes_per_particle, w.vtp_inline.ms_per_frame,
         w.vtp_appended.bytes_per_particle, w.vtp_appended.ms_per_frame,
         r + 1 < rows.size() ? "," : "");
   }
