@@ -261,7 +261,11 @@ void PairRates<Dim>::gatherSlots() {
     double h_max = 0.0;
     for (std::uint32_t k = grid_->cellBegin(c); k < grid_->cellBegin(c + 1); ++k)
       h_max = std::max(h_max, slot_h_[k]);
-    cell_h_max_[c] = h_max;
+    // In float, rounded up: never below the largest h (and half the bytes of a double per cell,
+    // 19 B per particle in the 3D bench's slab, whose grid holds ~5 cells per particle).
+    float h_up = float(h_max);
+    if (double(h_up) < h_max) h_up = std::nextafter(h_up, std::numeric_limits<float>::infinity());
+    cell_h_max_[c] = h_up;
     return grid_->cellBegin(c + 1) - grid_->cellBegin(c);
   };
   std::size_t cells_held = 0, slots_held = 0;
@@ -495,7 +499,12 @@ template <class PairFn>
   // A neighbour cell out of a slot's reach (reaches) is skipped for it. Where the cells are larger
   // than most supports (an expanded charge's h sets the cell size) most neighbour cells are out of
   // reach of most slots.
-  const double h_b = cell_h_max_[c.b];
+  if constexpr (Dim == 3) {  // not in 3D: see vectorTestCellPair
+    for (std::uint32_t k = c.a0; k < c.a1; ++k)
+      for (std::uint32_t l = c.b0; l < c.b1; ++l) ifInSupport<Dim>(xs, hs, k, l, support, f);
+    return;
+  }
+  const double h_b = double(cell_h_max_[c.b]);
   for (std::uint32_t k = c.a0; k < c.a1; ++k)
     if (reaches<Dim>(c.box, xs[k], hs[k], h_b, support))
       for (std::uint32_t l = c.b0; l < c.b1; ++l) ifInSupport<Dim>(xs, hs, k, l, support, f);
@@ -530,7 +539,7 @@ template <class PairFn>
   constexpr std::uint32_t kRun = batch::kSupportRun;
   const std::uint32_t a0 = c.a0, a1 = c.a1, b0 = c.b0, b1 = c.b1;
   const bool same = c.same;
-  const double h_b = cell_h_max_[c.b];
+  const double h_b = double(cell_h_max_[c.b]);
   // testCellPair's test, exactly, on a candidate the vector test kept
   auto exact = [&](std::uint32_t k, std::uint32_t l) {
     ifInSupport<Dim>(xs, hs, k, l, support, f);
@@ -546,6 +555,20 @@ template <class PairFn>
       std::uint32_t reached[kRun];
       alignas(64) double x_reached[kRun * Dim], h_reached[kRun];
       std::uint32_t nr = 0;
+      if constexpr (Dim == 3) {
+        // All slots, in place, without the skip (testCellPair): the 3D cells are 2 h wide and most
+        // slots reach most neighbour cells; with it the 3D bench gained nothing (209 k: vector
+        // 0.290–0.293 against 0.287–0.291 s/step, scalar 0.532–0.535 against 0.525–0.527).
+        batch::supportCandidates<Dim>(xs[k0].data(), hs + k0, int(n), xs[b0].data(), hs + b0,
+                                      int(b1 - b0), support, masks);
+        for (std::uint32_t i = 0; i < n; ++i) {
+          const std::uint32_t k = k0 + i;
+          std::uint64_t bits = masks[i];
+          if (same) bits &= ~((std::uint64_t(2) << (k - b0)) - 1);  // as below
+          for (; bits; bits &= bits - 1) exact(k, b0 + std::uint32_t(__builtin_ctzll(bits)));
+        }
+        continue;
+      }
       if (same) {
         for (std::uint32_t i = 0; i < n; ++i) reached[i] = k0 + i;
         nr = n;
