@@ -555,21 +555,11 @@ template <class PairFn>
       std::uint32_t reached[kRun];
       alignas(64) double x_reached[kRun * Dim], h_reached[kRun];
       std::uint32_t nr = 0;
-      if constexpr (Dim == 3) {
-        // All slots, in place, without the skip (testCellPair): the 3D cells are 2 h wide and most
-        // slots reach most neighbour cells; with it the 3D bench gained nothing (209 k: vector
-        // 0.290–0.293 against 0.287–0.291 s/step, scalar 0.532–0.535 against 0.525–0.527).
-        batch::supportCandidates<Dim>(xs[k0].data(), hs + k0, int(n), xs[b0].data(), hs + b0,
-                                      int(b1 - b0), support, masks);
-        for (std::uint32_t i = 0; i < n; ++i) {
-          const std::uint32_t k = k0 + i;
-          std::uint64_t bits = masks[i];
-          if (same) bits &= ~((std::uint64_t(2) << (k - b0)) - 1);  // as below
-          for (; bits; bits &= bits - 1) exact(k, b0 + std::uint32_t(__builtin_ctzll(bits)));
-        }
-        continue;
-      }
-      if (same) {
+      // All slots in place for the own cell, and in 3D, which has no skip (testCellPair): the 3D
+      // cells are 2 h wide and most slots reach most neighbour cells; with it the 3D bench gained
+      // nothing (209 k: vector 0.290–0.293 against 0.287–0.291 s/step, scalar 0.532–0.535
+      // against 0.525–0.527).
+      if (same || Dim == 3) {
         for (std::uint32_t i = 0; i < n; ++i) reached[i] = k0 + i;
         nr = n;
         batch::supportCandidates<Dim>(xs[k0].data(), hs + k0, int(n), xs[b0].data(), hs + b0,

@@ -201,8 +201,8 @@ class PairRates {
   // Within one cell of an active cell: its slots take part in pairs (gatherSlots).
   std::vector<unsigned char> cell_needed_;
   // Per cell the largest h of its slots [m], rounded up to a float (gatherSlots; set where the pair
-  // loop reads a cell):
-  // the traversal skips a slot's neighbour cell that no support of the pair can reach.
+  // loop reads a cell): the traversal skips a slot's neighbour cell that no support of the pair
+  // can reach.
   std::vector<float> cell_h_max_;
   double slots_per_cell_ = 0.0;       // mean slots of the cells the pair loop reads (gatherSlots)
   unsigned char* dormant_ = nullptr;  // evaluate's `dormant` while it runs
