@@ -231,46 +231,60 @@ template <class Kernel, bool Axisymmetric, bool DensityWeighted, bool Isotropic,
 }
 
 // Step 2: the sums, pair by pair in queue order (each slot's additions in the scalar loop's order).
+// The queue holds a slot's pairs with one neighbour cell one after the other (PairRates visits
+// slot k against the candidates l of a cell in turn), so slot k's own sums stay in registers over
+// each run of pairs with the same k and go back to its record once: the same additions in the same
+// order (no pair of a run writes to k's record from its l side, as l ≠ k), without the chain of
+// store-to-load round trips through k's record that one pair after another would make.
 template <class R, int Dim>
 [[gnu::always_inline]] inline void addToSlots(const SlotRecords<R, Dim>& S,
                                               const BatchSettings& set, PairBatch<R, Dim>& B) {
   using Rec = SlotRecords<R, Dim>;
   const bool rz = Dim == 2 && set.axisymmetric, correct = set.gradient_correction;
   const bool conj = set.conjugate_solid;
-  const std::size_t stride = std::size_t(S.out_stride);
-  for (std::size_t p = 0; p < B.n; ++p) {
-    const std::uint32_t k = B.k[p], l = B.l[p];
+  const std::size_t stride = std::size_t(S.out_stride), n = B.n;
+  for (std::size_t p = 0; p < n;) {
+    const std::uint32_t k = B.k[p];
     R* oi = S.out + k * stride;
-    R* oj = S.out + l * stride;
     // Conjugate solid gradient: a strong particle's ρ̇ is SolidStress's (the scalar loop's
     // own_rho).
-    if (!(conj && (S.flags[k] & kStrength))) oi[Rec::kDrho] += B.drho_i[p];
-    if (!(conj && (S.flags[l] & kStrength))) oj[Rec::kDrho] += B.drho_j[p];
-    oi[Rec::kMu] = std::max(oi[Rec::kMu], B.mu[p]);
-    oj[Rec::kMu] = std::max(oj[Rec::kMu], B.mu[p]);
-    for (int a = 0; a < Dim; ++a) {
-      oi[Rec::kDv + a] += B.F[a][p];
-      // r–z: j's axial sum is its own (equations::ringPair)
-      oj[Rec::kDv + a] -= (rz && a == 1) ? B.Fz_j[p] : B.F[a][p];
-    }
-    oi[Rec::kDe] += B.de_i[p];
-    oj[Rec::kDe] += B.de_j[p];
-    if (!conj && ((S.flags[k] | S.flags[l]) & kStrength)) {
-      const R ai = B.a_i[p], aj = B.a_j[p];
-      for (int a = 0; a < Dim; ++a)
-        for (int b = 0; b < Dim; ++b) {
-          const R vg = B.vij[a][p] * B.gradW[b][p];
-          oi[Rec::kL + a * Dim + b] -= ai * vg;
-          oj[Rec::kL + a * Dim + b] -= aj * vg;
-        }
-      if (correct)
+    const bool drho_k = !(conj && (S.flags[k] & kStrength));
+    R dv_k[Dim];
+    for (int a = 0; a < Dim; ++a) dv_k[a] = oi[Rec::kDv + a];
+    R drho = oi[Rec::kDrho], de = oi[Rec::kDe], mu = oi[Rec::kMu];
+    for (; p < n && B.k[p] == k; ++p) {
+      const std::uint32_t l = B.l[p];
+      R* oj = S.out + l * stride;
+      if (drho_k) drho += B.drho_i[p];
+      if (!(conj && (S.flags[l] & kStrength))) oj[Rec::kDrho] += B.drho_j[p];
+      mu = std::max(mu, B.mu[p]);
+      oj[Rec::kMu] = std::max(oj[Rec::kMu], B.mu[p]);
+      for (int a = 0; a < Dim; ++a) {
+        dv_k[a] += B.F[a][p];
+        // r–z: j's axial sum is its own (equations::ringPair)
+        oj[Rec::kDv + a] -= (rz && a == 1) ? B.Fz_j[p] : B.F[a][p];
+      }
+      de += B.de_i[p];
+      oj[Rec::kDe] += B.de_j[p];
+      if (!conj && ((S.flags[k] | S.flags[l]) & kStrength)) {  // L and M: in the record
+        const R ai = B.a_i[p], aj = B.a_j[p];
         for (int a = 0; a < Dim; ++a)
           for (int b = 0; b < Dim; ++b) {
-            const R xg = B.dx[a][p] * B.gradW[b][p];
-            oi[Rec::kM_ + a * Dim + b] -= ai * xg;
-            oj[Rec::kM_ + a * Dim + b] -= aj * xg;
+            const R vg = B.vij[a][p] * B.gradW[b][p];
+            oi[Rec::kL + a * Dim + b] -= ai * vg;
+            oj[Rec::kL + a * Dim + b] -= aj * vg;
           }
+        if (correct)
+          for (int a = 0; a < Dim; ++a)
+            for (int b = 0; b < Dim; ++b) {
+              const R xg = B.dx[a][p] * B.gradW[b][p];
+              oi[Rec::kM_ + a * Dim + b] -= ai * xg;
+              oj[Rec::kM_ + a * Dim + b] -= aj * xg;
+            }
+      }
     }
+    for (int a = 0; a < Dim; ++a) oi[Rec::kDv + a] = dv_k[a];
+    oi[Rec::kDrho] = drho, oi[Rec::kDe] = de, oi[Rec::kMu] = mu;
   }
   B.n = 0;
 }
