@@ -479,10 +479,11 @@ int runBenchRanks(const BenchOptions& options) {
 }
 
 int runBench(const BenchOptions& options) {
-  // A fixed mmap threshold (the default one): glibc raises it after each large block freed, so a
-  // run that followed another put its large arrays on the heap instead, where their growth
-  // leaves the old copies resident, and its peak came out higher than the same run's alone (the
-  // 700 k vector loop: 548 B per particle after the scalar run, 485 B first in the process).
+  // A fixed mmap threshold (the default one). Left dynamic, glibc raises it to the size of each
+  // mapped block freed (mallopt(3)), so a run that followed another took its large arrays from
+  // the heap, whose freed blocks stay resident, and its peak came out higher than the same run's
+  // alone (the 700 k vector loop: 548 B per particle after the scalar run, 485 B first in the
+  // process; 480 B either way with the threshold fixed).
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   const std::string case_path = options.case_path.empty()
                                     ? std::string(UNDEX_SOURCE_DIR) + "/cases/single_hull.toml"
