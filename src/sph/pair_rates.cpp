@@ -498,15 +498,11 @@ template <class PairFn>
   }
   // A neighbour cell out of a slot's reach (reaches) is skipped for it. Where the cells are larger
   // than most supports (an expanded charge's h sets the cell size) most neighbour cells are out of
-  // reach of most slots.
-  if constexpr (Dim == 3) {  // not in 3D: see vectorTestCellPair
-    for (std::uint32_t k = c.a0; k < c.a1; ++k)
-      for (std::uint32_t l = c.b0; l < c.b1; ++l) ifInSupport<Dim>(xs, hs, k, l, support, f);
-    return;
-  }
+  // reach of most slots. Not in 3D (see vectorTestCellPair): there every slot takes every
+  // neighbour cell.
   const double h_b = double(cell_h_max_[c.b]);
   for (std::uint32_t k = c.a0; k < c.a1; ++k)
-    if (reaches<Dim>(c.box, xs[k], hs[k], h_b, support))
+    if (Dim == 3 || reaches<Dim>(c.box, xs[k], hs[k], h_b, support))
       for (std::uint32_t l = c.b0; l < c.b1; ++l) ifInSupport<Dim>(xs, hs, k, l, support, f);
 }
 
